@@ -1,0 +1,2 @@
+add_library(clasp_common STATIC error.cpp checksum.cpp binary_io.cpp progress.cpp)
+target_link_libraries(clasp_common PUBLIC Threads::Threads)
