@@ -41,12 +41,12 @@ std::vector<Vec2> star_outline() {
   return v;
 }
 
-// Moon: a crescent opening towards +y, 52.5 x 25.7 mm. Convex arc: circle centre (0, 12.1 mm),
-// radius 25.0 mm (through the horns (+-25, 12) and (0, -12.9)); concave arc: circle centre
-// (0, 97.0 mm), radius 88.6 mm (through the horns and (0, 8.4)).
-constexpr double kMoonOuterCy = 0.0121, kMoonOuterR = 0.0250;
-constexpr double kMoonInnerCy = 0.0970, kMoonInnerR = 0.0886;
-constexpr double kMoonHornX = 0.0248;
+// Moon: a crescent opening towards +y, 52.5 x 25 mm. Convex arc: circle centre (0, 13.39 mm),
+// radius 26.29 mm (through the horns (+-26.2, 12) and (0, -12.9)); concave arc: circle centre
+// (0, 105.9 mm), radius 97.5 mm (through the horns and (0, 8.4)).
+constexpr double kMoonOuterCy = 0.01339, kMoonOuterR = 0.02629;
+constexpr double kMoonInnerCy = 0.1059, kMoonInnerR = 0.0975;
+constexpr double kMoonHornX = 0.0262;
 constexpr int kMoonStrips = 6;
 double moon_outer_y(double x) { return kMoonOuterCy - std::sqrt(kMoonOuterR * kMoonOuterR - x * x); }
 double moon_inner_y(double x) { return kMoonInnerCy - std::sqrt(kMoonInnerR * kMoonInnerR - x * x); }
@@ -72,8 +72,9 @@ std::vector<ConvexPiece> moon_pieces() {
     const double x0 = -kMoonHornX + 2 * kMoonHornX * s / kMoonStrips;
     const double x1 = -kMoonHornX + 2 * kMoonHornX * (s + 1) / kMoonStrips;
     const double xm = 0.5 * (x0 + x1);
+    // The concave arc is replaced by its chord (sagitta ~0.1 mm) to keep the strip convex.
     ConvexPiece p{{x0, moon_outer_y(x0)}, {xm, moon_outer_y(xm)}, {x1, moon_outer_y(x1)},
-                  {x1, moon_inner_y(x1)}, {xm, moon_inner_y(xm)}, {x0, moon_inner_y(x0)}};
+                  {x1, moon_inner_y(x1)}, {x0, moon_inner_y(x0)}};
     pieces.push_back(std::move(p));
   }
   return pieces;
