@@ -1,0 +1,4 @@
+# clasp_index: the distribution index (exact, graph, diffusion re-ranking, persistence) and its tool.
+add_library(clasp_index STATIC
+  gaussian.cpp index.cpp vector_store.cpp kernels.cpp scoring.cpp flat_index.cpp)
+target_link_libraries(clasp_index PUBLIC clasp_common OpenMP::OpenMP_CXX)

@@ -1,0 +1,204 @@
+#include "index/flat_index.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <limits>
+#include <mutex>
+
+#include "common/error.h"
+#include "index/kernels.h"
+#include "index/scoring.h"
+#include "index/topk.h"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace clasp::index {
+
+namespace {
+
+// Rows per block: a block of 240 rows x 256 floats (240 KiB; 480 KiB for W2) stays in the 1 MiB
+// L2 while every query tile passes over it. 240 is a multiple of the kernels' 4- and 12-row steps.
+constexpr size_t kBlockRows = 240;
+constexpr size_t kTileQueries = 32;  // batches of >= 32 use the tiled micro-kernel
+
+// Per-thread scan state: one top-k and a cached threshold per query.
+struct Collector {
+  std::vector<TopK> heaps;
+  std::vector<float> thr;
+  Collector(size_t b, size_t k) : heaps(b, TopK(k)), thr(b, -std::numeric_limits<float>::infinity()) {}
+  void push(size_t j, float key, uint32_t row) {
+    heaps[j].push(key, row);
+    thr[j] = heaps[j].threshold();
+  }
+};
+
+// Turns a block of dots (n rows x b queries, row-major with row pitch `pitch`) into keys and feeds
+// the ones that beat each query's threshold into its heap. Rows failing the modality filter are
+// skipped. The common case (nothing beats the threshold) is one fma + compare per 16 pairs.
+void epilogue(const QueryPlan& plan, const VectorStore& s, size_t row0, size_t n, const float* dots,
+              size_t pitch, size_t j0, size_t b, int filter, Collector& c) {
+  const uint8_t* mod = s.modalities();
+  const float* bias = s.biases();
+  const float* inv = s.inv_norms();
+  for (size_t i = 0; i < n; ++i) {
+    const size_t r = row0 + i;
+    if (filter >= 0 && mod[r] != filter) continue;
+    float scale = 1.0f, add = 0.0f;
+    if (plan.key == QueryPlan::Key::kInvNorm) scale = inv[r];
+    if (plan.key == QueryPlan::Key::kBiased) scale = 2.0f, add = bias[r];
+    const float* d = dots + i * pitch;
+    size_t j = 0;
+#if defined(__AVX512F__)
+    const __m512 vs = _mm512_set1_ps(scale), va = _mm512_set1_ps(add);
+    for (; j + 16 <= b; j += 16) {
+      const __m512 key = _mm512_fmadd_ps(_mm512_loadu_ps(d + j), vs, va);
+      __mmask16 m = _mm512_cmp_ps_mask(key, _mm512_loadu_ps(c.thr.data() + j0 + j), _CMP_GT_OQ);
+      while (m) {
+        const int l = __builtin_ctz(m);
+        m &= m - 1;
+        const float kv = d[j + l] * scale + add;
+        if (kv > c.thr[j0 + j + l]) c.push(j0 + j + l, kv, static_cast<uint32_t>(r));
+      }
+    }
+#endif
+    for (; j < b; ++j) {
+      const float kv = d[j] * scale + add;
+      if (kv > c.thr[j0 + j]) c.push(j0 + j, kv, static_cast<uint32_t>(r));
+    }
+  }
+}
+
+}  // namespace
+
+FlatIndex::FlatIndex(size_t dim) : store_(dim) {}
+FlatIndex::FlatIndex(VectorStore store) : store_(std::move(store)) {}
+
+size_t FlatIndex::size() const {
+  std::shared_lock lock(mu_);
+  return store_.size();
+}
+
+void FlatIndex::add(const Item& item) {
+  check_item(item, store_.dim());
+  std::unique_lock lock(mu_);
+  store_.append(item);
+}
+
+void FlatIndex::add_batch(std::span<const Item> items) {
+  for (const Item& it : items) check_item(it, store_.dim());
+  std::unique_lock lock(mu_);
+  for (size_t i = 0; i < items.size(); ++i)
+    CLASP_CHECK(!store_.find(items[i].id), "add_batch: item id ", items[i].id, " is already in the index");
+  store_.reserve(store_.size() + items.size());
+  for (const Item& it : items) store_.append(it);  // a duplicate within the batch throws mid-way
+}
+
+bool FlatIndex::remove(uint64_t id) {
+  std::unique_lock lock(mu_);
+  auto r = store_.find(id);
+  if (!r) return false;
+  store_.swap_remove(*r);
+  return true;
+}
+
+std::optional<Item> FlatIndex::get(uint64_t id) const {
+  std::shared_lock lock(mu_);
+  auto r = store_.find(id);
+  if (!r) return std::nullopt;
+  return store_.item(*r);
+}
+
+std::vector<uint64_t> FlatIndex::ids() const {
+  std::shared_lock lock(mu_);
+  return store_.ids();
+}
+
+std::vector<std::vector<Hit>> FlatIndex::search(std::span<const GaussianView> queries, size_t k,
+                                                const SearchParams& params) const {
+  check_queries(queries, store_.dim(), k, params);
+  std::shared_lock lock(mu_);
+  return search_locked(queries, k, params);
+}
+
+std::vector<std::vector<Hit>> FlatIndex::search_locked(std::span<const GaussianView> queries, size_t k,
+                                                       const SearchParams& params) const {
+  const size_t b = queries.size();
+  const size_t n = store_.size();
+  std::vector<std::vector<Hit>> out(b);
+  if (b == 0 || n == 0) return out;
+
+  const bool mc = params.score == Score::kMatchProb;
+  const size_t k_scan = mc ? (params.mc_candidates == 0 ? n : std::max<size_t>(k, params.mc_candidates)) : k;
+  const size_t dp = store_.padded_dim();
+  std::vector<QueryPlan> plans(b, QueryPlan::make(params.score, dp));
+  const size_t width = plans[0].width;
+  AlignedFloats q(b * width);
+  for (size_t j = 0; j < b; ++j) plans[j].fill(queries[j], dp, q.data() + j * width);
+
+  // Full 32-query tiles go through the micro-kernel; the remainder through the streaming kernel.
+  const size_t tiles = b >= kTileQueries ? b / kTileQueries : 0;
+  const size_t rest0 = tiles * kTileQueries;
+  AlignedFloats qt(tiles * width * kTileQueries);
+  for (size_t t = 0; t < tiles; ++t)
+    kernels::pack_tile32(q.data() + t * kTileQueries * width, kTileQueries, width, width,
+                         qt.data() + t * width * kTileQueries);
+
+  const int filter = params.modality ? static_cast<int>(*params.modality) : -1;
+  const int threads_req = params.threads > 0 ? params.threads : omp_get_max_threads();
+  const size_t blocks = (n + kBlockRows - 1) / kBlockRows;
+  const int threads = static_cast<int>(std::min<size_t>(threads_req, blocks));
+  std::vector<Collector> collectors;
+  collectors.reserve(threads);
+  for (int t = 0; t < threads; ++t) collectors.emplace_back(b, k_scan);
+
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    Collector& c = collectors[t];
+    AlignedFloats dots(kBlockRows * std::max<size_t>(b, kTileQueries));
+    // Contiguous block ranges per thread keep each thread's reads sequential.
+    const size_t blo = blocks * t / threads, bhi = blocks * (t + 1) / threads;
+    for (size_t blk = blo; blk < bhi; ++blk) {
+      const size_t r0 = blk * kBlockRows;
+      const size_t nr = std::min(kBlockRows, n - r0);
+      const float* rows = store_.row(r0);
+      if (b == 1) {
+        kernels::dots_1(q.data(), rows, nr, store_.stride(), width, dots.data());
+        epilogue(plans[0], store_, r0, nr, dots.data(), 1, 0, 1, filter, c);
+        continue;
+      }
+      for (size_t tile = 0; tile < tiles; ++tile) {
+        kernels::dots_tile32(qt.data() + tile * width * kTileQueries, rows, nr, store_.stride(), width,
+                             dots.data());
+        epilogue(plans[0], store_, r0, nr, dots.data(), kTileQueries, tile * kTileQueries, kTileQueries,
+                 filter, c);
+      }
+      if (rest0 < b) {
+        const size_t nb = b - rest0;
+        kernels::dots_multi(q.data() + rest0 * width, nb, width, rows, nr, store_.stride(), width, dots.data());
+        epilogue(plans[0], store_, r0, nr, dots.data(), nb, rest0, nb, filter, c);
+      }
+    }
+  }
+
+  for (size_t j = 0; j < b; ++j) {
+    TopK merged(k_scan);
+    for (const Collector& c : collectors) merged.merge(c.heaps[j]);
+    const auto best = merged.sorted();
+    if (mc) {
+      std::vector<uint32_t> rows;
+      rows.reserve(best.size());
+      for (const auto& e : best) rows.push_back(e.second);
+      out[j] = rescore_match_prob(store_, queries[j], rows, k, params.mc);
+      continue;
+    }
+    out[j].reserve(best.size());
+    for (const auto& e : best) out[j].push_back({store_.id(e.second), plans[j].score_of(e.first)});
+  }
+  return out;
+}
+
+}  // namespace clasp::index

@@ -1,0 +1,46 @@
+// The exact index and the oracle for every other one: a blocked scan over all rows with the
+// partial top-k fused into each block, split over OpenMP threads. Kernels by batch size b:
+//   b = 1       streaming dot products (memory-bound; the floor is 4*N*width bytes per query)
+//   b < 32      streaming multi-query kernel: each row is read once for all queries
+//   b >= 32     8x32-style register-blocked micro-kernel on transposed query tiles (compute-bound)
+// Every score is an inner product plus per-item constants (scoring.h), so distributional scores
+// cost the same scan. Locking: see index.h (shared_mutex; searches shared, add/remove exclusive).
+#pragma once
+
+#include <shared_mutex>
+
+#include "index/index.h"
+#include "index/vector_store.h"
+
+namespace clasp::index {
+
+class FlatIndex final : public Index {
+ public:
+  explicit FlatIndex(size_t dim);
+  /// Wraps a loaded store (index_io); the store may be memory-mapped.
+  explicit FlatIndex(VectorStore store);
+
+  size_t dim() const override { return store_.dim(); }
+  size_t size() const override;
+  std::string description() const override { return "Flat"; }
+  void add(const Item& item) override;
+  void add_batch(std::span<const Item> items) override;
+  bool remove(uint64_t id) override;
+  std::optional<Item> get(uint64_t id) const override;
+  std::vector<uint64_t> ids() const override;
+  std::vector<std::vector<Hit>> search(std::span<const GaussianView> queries, size_t k,
+                                       const SearchParams& params = {}) const override;
+
+  /// Exact top-k restricted to rows (used by diffusion and tests); caller holds no lock.
+  const VectorStore& store() const { return store_; }
+  /// Holds the shared lock for callers that read store() directly (index_io).
+  std::shared_lock<std::shared_mutex> read_lock() const { return std::shared_lock(mu_); }
+
+ private:
+  std::vector<std::vector<Hit>> search_locked(std::span<const GaussianView> queries, size_t k,
+                                              const SearchParams& params) const;
+  mutable std::shared_mutex mu_;
+  VectorStore store_;
+};
+
+}  // namespace clasp::index

@@ -1,0 +1,51 @@
+#include "index/index.h"
+
+#include <string>
+
+#include "common/error.h"
+
+namespace clasp::index {
+
+const char* modality_name(Modality m) { return m == Modality::kText ? "text" : "behaviour"; }
+
+Modality parse_modality(std::string_view name) {
+  if (name == "text") return Modality::kText;
+  if (name == "behaviour" || name == "behavior") return Modality::kBehaviour;
+  CLASP_CHECK(false, "unknown modality '", name, "' (expected text or behaviour)");
+  return Modality::kText;
+}
+
+void Index::add_batch(std::span<const Item> items) {
+  for (const Item& it : items) check_item(it, dim());
+  for (const Item& it : items) add(it);
+}
+
+bool Index::remove(uint64_t id) {
+  CLASP_CHECK_CODE(false, ErrorCode::kUnsupported, description(), ": remove is not supported");
+  return false;
+}
+
+std::vector<Hit> Index::search_one(const GaussianView& query, size_t k, const SearchParams& params) const {
+  auto r = search(std::span<const GaussianView>(&query, 1), k, params);
+  return std::move(r.front());
+}
+
+void check_item(const Item& item, size_t dim) {
+  const std::string what = "item " + std::to_string(item.id);
+  check_gaussian(item.view(), dim, /*allow_no_sigma=*/true, what.c_str());
+  CLASP_CHECK(item.modality == Modality::kText || item.modality == Modality::kBehaviour, what,
+              ": bad modality ", int(item.modality));
+}
+
+void check_queries(std::span<const GaussianView> queries, size_t dim, size_t k, const SearchParams& p) {
+  CLASP_CHECK(k > 0, "search: k must be > 0");
+  CLASP_CHECK(k <= (1u << 20), "search: k = ", k, " is too large");
+  CLASP_CHECK(p.threads >= 0 && p.ef_search >= 0 && p.mc_candidates >= 0, "search: negative parameter");
+  CLASP_CHECK(p.mc.samples >= 1 && p.mc.samples <= 64, "search: mc.samples must be in 1..64");
+  for (size_t i = 0; i < queries.size(); ++i) {
+    const std::string what = "query " + std::to_string(i);
+    check_gaussian(queries[i], dim, /*allow_no_sigma=*/true, what.c_str());  // empty = point query
+  }
+}
+
+}  // namespace clasp::index

@@ -1,0 +1,196 @@
+#include "index/kernels.h"
+
+#include <cstring>
+
+#if defined(__AVX512F__)
+// GCC 12 warns inside its own _mm512_reduce_add_ps (an undefined-vector idiom); not our code.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#endif
+
+namespace clasp::index::kernels {
+
+#if defined(__AVX512F__)
+
+bool have_avx512() { return true; }
+
+void dots_1(const float* q, const float* rows, size_t n, size_t stride, size_t width, float* out) {
+  // Four rows at a time, two accumulators each: eight independent FMA chains hide the 4-cycle
+  // latency, and the query (<= 8 KiB) stays in L1 while the rows stream from memory.
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const float* r0 = rows + i * stride;
+    const float* r1 = r0 + stride;
+    const float* r2 = r1 + stride;
+    const float* r3 = r2 + stride;
+    __m512 a0 = _mm512_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, b0 = a0, b1 = a0, b2 = a0, b3 = a0;
+    size_t k = 0;
+    for (; k + 32 <= width; k += 32) {
+      const __m512 qa = _mm512_loadu_ps(q + k), qb = _mm512_loadu_ps(q + k + 16);
+      a0 = _mm512_fmadd_ps(_mm512_loadu_ps(r0 + k), qa, a0);
+      a1 = _mm512_fmadd_ps(_mm512_loadu_ps(r1 + k), qa, a1);
+      a2 = _mm512_fmadd_ps(_mm512_loadu_ps(r2 + k), qa, a2);
+      a3 = _mm512_fmadd_ps(_mm512_loadu_ps(r3 + k), qa, a3);
+      b0 = _mm512_fmadd_ps(_mm512_loadu_ps(r0 + k + 16), qb, b0);
+      b1 = _mm512_fmadd_ps(_mm512_loadu_ps(r1 + k + 16), qb, b1);
+      b2 = _mm512_fmadd_ps(_mm512_loadu_ps(r2 + k + 16), qb, b2);
+      b3 = _mm512_fmadd_ps(_mm512_loadu_ps(r3 + k + 16), qb, b3);
+    }
+    for (; k < width; k += 16) {
+      const __m512 qa = _mm512_loadu_ps(q + k);
+      a0 = _mm512_fmadd_ps(_mm512_loadu_ps(r0 + k), qa, a0);
+      a1 = _mm512_fmadd_ps(_mm512_loadu_ps(r1 + k), qa, a1);
+      a2 = _mm512_fmadd_ps(_mm512_loadu_ps(r2 + k), qa, a2);
+      a3 = _mm512_fmadd_ps(_mm512_loadu_ps(r3 + k), qa, a3);
+    }
+    out[i] = _mm512_reduce_add_ps(_mm512_add_ps(a0, b0));
+    out[i + 1] = _mm512_reduce_add_ps(_mm512_add_ps(a1, b1));
+    out[i + 2] = _mm512_reduce_add_ps(_mm512_add_ps(a2, b2));
+    out[i + 3] = _mm512_reduce_add_ps(_mm512_add_ps(a3, b3));
+  }
+  for (; i < n; ++i) {
+    const float* r = rows + i * stride;
+    __m512 a = _mm512_setzero_ps();
+    for (size_t k = 0; k < width; k += 16) a = _mm512_fmadd_ps(_mm512_loadu_ps(r + k), _mm512_loadu_ps(q + k), a);
+    out[i] = _mm512_reduce_add_ps(a);
+  }
+}
+
+namespace {
+
+// Sums lanes of 16 accumulators into one vector: result lane j = sum of acc[j]'s lanes. A
+// transpose-add tree (15 adds of shuffled pairs) instead of 16 separate horizontal reductions.
+inline __m512 reduce16(__m512* acc) {
+  // Round 1: pairs (0,1),(2,3)...: interleave 128-bit halves... use a simple but correct scheme:
+  // add adjacent-lane pairs through unpack, then shuffle 128-bit lanes.
+  __m512 s1[8];
+  for (int p = 0; p < 8; ++p) {
+    const __m512 lo = _mm512_unpacklo_ps(acc[2 * p], acc[2 * p + 1]);  // a0 b0 a1 b1 | ...
+    const __m512 hi = _mm512_unpackhi_ps(acc[2 * p], acc[2 * p + 1]);  // a2 b2 a3 b3 | ...
+    s1[p] = _mm512_add_ps(lo, hi);  // per 128-bit lane: a01+a23 pattern: [a0+a2, b0+b2, a1+a3, b1+b3]
+  }
+  __m512 s2[4];
+  for (int p = 0; p < 4; ++p) {
+    const __m512 lo = _mm512_castpd_ps(_mm512_unpacklo_pd(_mm512_castps_pd(s1[2 * p]), _mm512_castps_pd(s1[2 * p + 1])));
+    const __m512 hi = _mm512_castpd_ps(_mm512_unpackhi_pd(_mm512_castps_pd(s1[2 * p]), _mm512_castps_pd(s1[2 * p + 1])));
+    s2[p] = _mm512_add_ps(lo, hi);  // per 128-bit lane: [A, B, C, D] partial sums of 4 accumulators
+  }
+  // Now s2[p] holds, in each of its four 128-bit lanes L, the lane-L partial sums of accumulators
+  // 4p..4p+3. Transpose 128-bit lanes across the four vectors and add.
+  const __m512 t0 = _mm512_shuffle_f32x4(s2[0], s2[1], 0x44);  // s2[0].L0 L1, s2[1].L0 L1
+  const __m512 t1 = _mm512_shuffle_f32x4(s2[0], s2[1], 0xEE);  // s2[0].L2 L3, s2[1].L2 L3
+  const __m512 t2 = _mm512_shuffle_f32x4(s2[2], s2[3], 0x44);
+  const __m512 t3 = _mm512_shuffle_f32x4(s2[2], s2[3], 0xEE);
+  const __m512 u0 = _mm512_add_ps(t0, t1);  // [s0.L0+L2, s0.L1+L3, s1.L0+L2, s1.L1+L3]
+  const __m512 u1 = _mm512_add_ps(t2, t3);
+  const __m512 v0 = _mm512_shuffle_f32x4(u0, u1, 0x88);  // lanes 0,2 of u0, lanes 0,2 of u1
+  const __m512 v1 = _mm512_shuffle_f32x4(u0, u1, 0xDD);  // lanes 1,3
+  return _mm512_add_ps(v0, v1);
+}
+
+}  // namespace
+
+void dots_multi(const float* q, size_t b, size_t q_stride, const float* rows, size_t n, size_t stride,
+                size_t width, float* out) {
+  // For each row, groups of up to 16 queries: 16 accumulators, one row load feeds 16 FMAs with
+  // queries read from L1; the row itself is read from memory once (later groups hit L1).
+  alignas(64) float tmp[16];
+  for (size_t i = 0; i < n; ++i) {
+    const float* r = rows + i * stride;
+    float* o = out + i * b;
+    for (size_t j0 = 0; j0 < b; j0 += 16) {
+      const size_t g = b - j0 < 16 ? b - j0 : 16;
+      __m512 acc[16];
+      for (int j = 0; j < 16; ++j) acc[j] = _mm512_setzero_ps();
+      const float* qg = q + j0 * q_stride;
+      if (g == 16) {
+        for (size_t k = 0; k < width; k += 16) {
+          const __m512 x = _mm512_loadu_ps(r + k);
+#pragma GCC unroll 16
+          for (int j = 0; j < 16; ++j) acc[j] = _mm512_fmadd_ps(x, _mm512_loadu_ps(qg + j * q_stride + k), acc[j]);
+        }
+        _mm512_storeu_ps(o + j0, reduce16(acc));
+      } else {
+        for (size_t k = 0; k < width; k += 16) {
+          const __m512 x = _mm512_loadu_ps(r + k);
+          for (size_t j = 0; j < g; ++j) acc[j] = _mm512_fmadd_ps(x, _mm512_loadu_ps(qg + j * q_stride + k), acc[j]);
+        }
+        _mm512_store_ps(tmp, reduce16(acc));
+        std::memcpy(o + j0, tmp, g * sizeof(float));
+      }
+    }
+  }
+}
+
+void pack_tile32(const float* q, size_t b, size_t q_stride, size_t width, float* qt) {
+  for (size_t k = 0; k < width; ++k)
+    for (size_t j = 0; j < 32; ++j) qt[k * 32 + j] = j < b ? q[j * q_stride + k] : 0.0f;
+}
+
+namespace {
+
+template <int R>
+inline void tile_rows(const float* qt, const float* rows, size_t stride, size_t width, float* out) {
+  __m512 lo[R], hi[R];
+  for (int r = 0; r < R; ++r) lo[r] = hi[r] = _mm512_setzero_ps();
+  const float* rp[R];
+  for (int r = 0; r < R; ++r) rp[r] = rows + r * stride;
+  for (size_t k = 0; k < width; ++k) {
+    const __m512 q0 = _mm512_loadu_ps(qt + k * 32), q1 = _mm512_loadu_ps(qt + k * 32 + 16);
+#pragma GCC unroll 8
+    for (int r = 0; r < R; ++r) {
+      const __m512 x = _mm512_set1_ps(rp[r][k]);
+      lo[r] = _mm512_fmadd_ps(x, q0, lo[r]);
+      hi[r] = _mm512_fmadd_ps(x, q1, hi[r]);
+    }
+  }
+  for (int r = 0; r < R; ++r) {
+    _mm512_storeu_ps(out + r * 32, lo[r]);
+    _mm512_storeu_ps(out + r * 32 + 16, hi[r]);
+  }
+}
+
+}  // namespace
+
+void dots_tile32(const float* qt, const float* rows, size_t n, size_t stride, size_t width, float* out) {
+  size_t i = 0;
+  for (; i + 12 <= n; i += 12) tile_rows<12>(qt, rows + i * stride, stride, width, out + i * 32);
+  for (; i < n; ++i) tile_rows<1>(qt, rows + i * stride, stride, width, out + i * 32);
+}
+
+#else  // portable fallback
+
+bool have_avx512() { return false; }
+
+void dots_1(const float* q, const float* rows, size_t n, size_t stride, size_t width, float* out) {
+  for (size_t i = 0; i < n; ++i) {
+    const float* r = rows + i * stride;
+    float s = 0;
+    for (size_t k = 0; k < width; ++k) s += q[k] * r[k];
+    out[i] = s;
+  }
+}
+
+void dots_multi(const float* q, size_t b, size_t q_stride, const float* rows, size_t n, size_t stride,
+                size_t width, float* out) {
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < b; ++j) dots_1(q + j * q_stride, rows + i * stride, 1, stride, width, out + i * b + j);
+}
+
+void pack_tile32(const float* q, size_t b, size_t q_stride, size_t width, float* qt) {
+  for (size_t k = 0; k < width; ++k)
+    for (size_t j = 0; j < 32; ++j) qt[k * 32 + j] = j < b ? q[j * q_stride + k] : 0.0f;
+}
+
+void dots_tile32(const float* qt, const float* rows, size_t n, size_t stride, size_t width, float* out) {
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < 32; ++j) {
+      float s = 0;
+      for (size_t k = 0; k < width; ++k) s += qt[k * 32 + j] * rows[i * stride + k];
+      out[i * 32 + j] = s;
+    }
+}
+
+#endif
+
+}  // namespace clasp::index::kernels

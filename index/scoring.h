@@ -1,0 +1,77 @@
+// How each Score reduces to an inner product over stored rows (vector_store.h), shared by the
+// exact and graph indexes. For a query q and row x:
+//   key(x) = dot(q', x') * scale(x) + bias(x)       (the ranking key, higher is better)
+//   score  = key * key_mul + key_add                (the reported score; a per-query affine map)
+//   ip      q' = mu_q,           x' = mu_x,          scale 1,          bias 0
+//   cosine  q' = mu_q,           x' = mu_x,          scale 1/|mu_x|,   bias 0,   key_mul 1/|mu_q|
+//   csd     q' = mu_q,           x' = mu_x,          scale 2,  bias -(|mu_x|^2+|s_x|^2),
+//           key_add -(|mu_q|^2+|s_q|^2)
+//   w2      q' = [mu_q | s_q],   x' = [mu_x | s_x],  same scale, bias and key_add as csd
+//   mc      ranked by csd, then the best candidates are re-scored by Monte Carlo.
+// The per-query terms never change the order, so the scan only computes keys.
+#pragma once
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "index/index.h"
+#include "index/vector_store.h"
+
+namespace clasp::index {
+
+struct QueryPlan {
+  enum class Key { kPlain, kInvNorm, kBiased };
+  Key key = Key::kPlain;
+  size_t width = 0;  // floats of q' and x' per row (padded_dim or 2*padded_dim)
+  float key_mul = 1.0f, key_add = 0.0f;
+
+  /// The plan for score s (kMatchProb plans its csd pre-ranking).
+  static QueryPlan make(Score s, size_t padded_dim) {
+    QueryPlan p;
+    switch (s) {
+      case Score::kInnerProduct: p.key = Key::kPlain; p.width = padded_dim; break;
+      case Score::kCosine: p.key = Key::kInvNorm; p.width = padded_dim; break;
+      case Score::kExpectedSqDist:
+      case Score::kMatchProb: p.key = Key::kBiased; p.width = padded_dim; break;
+      case Score::kWasserstein2: p.key = Key::kBiased; p.width = 2 * padded_dim; break;
+    }
+    return p;
+  }
+
+  /// Writes q' (zero-padded, `width` floats) to out and sets the per-query terms.
+  void fill(const GaussianView& q, size_t padded_dim, float* out) {
+    std::memset(out, 0, width * sizeof(float));
+    double mm = 0, ss = 0;
+    for (size_t i = 0; i < q.dim(); ++i) {
+      out[i] = q.mean[i];
+      mm += double(q.mean[i]) * q.mean[i];
+    }
+    if (!q.sigma.empty())
+      for (size_t i = 0; i < q.dim(); ++i) {
+        ss += double(q.sigma[i]) * q.sigma[i];
+        if (width > padded_dim) out[padded_dim + i] = q.sigma[i];
+      }
+    key_mul = 1.0f;
+    key_add = 0.0f;
+    if (key == Key::kInvNorm) key_mul = mm > 0 ? static_cast<float>(1.0 / std::sqrt(mm)) : 0.0f;
+    if (key == Key::kBiased) key_add = static_cast<float>(-(mm + ss));
+  }
+
+  /// Ranking key of a dot product against row r.
+  float key_of(float dot, const VectorStore& s, size_t r) const {
+    switch (key) {
+      case Key::kPlain: return dot;
+      case Key::kInvNorm: return dot * s.inv_norms()[r];
+      case Key::kBiased: return 2.0f * dot + s.biases()[r];
+    }
+    return dot;
+  }
+  float score_of(float k) const { return k * key_mul + key_add; }
+};
+
+/// Re-scores candidate rows by the Monte Carlo match probability; returns the best k, best first.
+std::vector<Hit> rescore_match_prob(const VectorStore& store, const GaussianView& q,
+                                    const std::vector<uint32_t>& rows, size_t k, const MatchProbParams& mc);
+
+}  // namespace clasp::index

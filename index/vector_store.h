@@ -1,0 +1,96 @@
+// Row storage shared by every index: one row per item laid out as [mean | pad | sigma | pad] with
+// each half padded with zeros to a multiple of 16 floats (one AVX-512 register), so kernels never
+// need a tail and W2 is one inner product over the whole 2*padded_dim row. Per row it also keeps
+// the id, modality, metadata and two precomputed constants:
+//   bias     = -(||mu||^2 + ||sigma||^2)   CSD and W2 rank as 2<q, x> + bias (see flat_index.cpp)
+//   inv_norm = 1 / ||mu||                  cosine
+// Rows can live in owned memory or in a memory-mapped snapshot (read-only; copied on first write).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "common/binary_io.h"
+#include "index/index.h"
+
+namespace clasp::index {
+
+/// 64-byte aligned float buffer (std::vector with an aligned allocator).
+template <typename T>
+struct AlignedAllocator {
+  using value_type = T;
+  AlignedAllocator() = default;
+  template <typename U>
+  AlignedAllocator(const AlignedAllocator<U>&) {}
+  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
+  void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t(64)); }
+  template <typename U>
+  bool operator==(const AlignedAllocator<U>&) const { return true; }
+};
+using AlignedFloats = std::vector<float, AlignedAllocator<float>>;
+
+inline size_t round_up16(size_t d) { return (d + 15) / 16 * 16; }
+
+class VectorStore {
+ public:
+  explicit VectorStore(size_t dim);
+  VectorStore(const VectorStore&) = delete;  // data_ points into owned_ or a mapping
+  VectorStore& operator=(const VectorStore&) = delete;
+  VectorStore(VectorStore&&) = default;      // moving a vector keeps its buffer, so data_ stays valid
+  VectorStore& operator=(VectorStore&&) = default;
+
+  size_t dim() const { return dim_; }
+  size_t padded_dim() const { return dp_; }
+  size_t stride() const { return 2 * dp_; }  // floats per row
+  size_t size() const { return ids_.size(); }
+
+  /// Row r: mean at [0, padded_dim), sigma at [padded_dim, 2*padded_dim).
+  const float* row(size_t r) const { return data_ + r * stride(); }
+  const float* rows() const { return data_; }
+  uint64_t id(size_t r) const { return ids_[r]; }
+  Modality modality(size_t r) const { return static_cast<Modality>(modality_[r]); }
+  const uint8_t* modalities() const { return modality_.data(); }
+  const float* biases() const { return bias_.data(); }
+  const float* inv_norms() const { return inv_norm_.data(); }
+  const ItemMeta& meta(size_t r) const { return meta_[r]; }
+  const std::vector<uint64_t>& ids() const { return ids_; }
+
+  /// Row of `id`, or nullopt.
+  std::optional<size_t> find(uint64_t id) const;
+  /// Appends a validated item (the caller checked it); throws on a duplicate id.
+  size_t append(const Item& item);
+  /// Removes row r by moving the last row into it (the caller's row numbers change).
+  void swap_remove(size_t r);
+  /// The item stored at row r.
+  Item item(size_t r) const;
+  void reserve(size_t n);
+
+  /// Serialises dim, rows, constants, ids, modalities and metadata.
+  void save(BinaryWriter& w) const;
+  /// Reads what save() wrote; the row matrix is viewed in place (memory-mapped) when `map_rows`.
+  static VectorStore load(BinaryReader& r, bool map_rows);
+
+  /// Bytes held per item (rows + constants + id + modality; metadata strings excluded).
+  size_t bytes_per_item() const { return stride() * 4 + 4 + 4 + 8 + 1; }
+
+ private:
+  void make_owned();  // copy a mapped row matrix into owned memory before the first write
+  void sync_data() { data_ = owned_.data(); }
+
+  size_t dim_, dp_;
+  AlignedFloats owned_;
+  const float* data_ = nullptr;
+  std::shared_ptr<const void> mapping_;  // set while rows are memory-mapped
+  std::vector<float> bias_, inv_norm_;
+  std::vector<uint64_t> ids_;
+  std::vector<uint8_t> modality_;
+  std::vector<ItemMeta> meta_;
+  std::unordered_map<uint64_t, uint32_t> row_of_;
+};
+
+}  // namespace clasp::index

@@ -1,0 +1,161 @@
+#include "index/flat_index.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/error.h"
+#include "tests/index/test_data.h"
+
+namespace clasp::index {
+namespace {
+
+using testing::make_items;
+using testing::views;
+
+// Naive double-precision top-k (ties by id), the reference for every score.
+std::vector<std::pair<double, uint64_t>> naive_topk(const std::vector<Item>& items, const GaussianView& q,
+                                                    size_t k, const SearchParams& p) {
+  std::vector<std::pair<double, uint64_t>> all;
+  for (const Item& it : items) {
+    if (p.modality && it.modality != *p.modality) continue;
+    all.emplace_back(score_reference(p.score, q, it.view(), it.id, p.mc), it.id);
+  }
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  if (all.size() > k) all.resize(k);
+  return all;
+}
+
+// Checks hits against the reference: the same number of hits, each hit's reported score equal to
+// its reference score, and rank by rank the same reference score (so only exact ties may swap ids).
+void expect_matches(const std::vector<Item>& items, const GaussianView& q, size_t k, const SearchParams& p,
+                    const std::vector<Hit>& hits, double tol) {
+  const auto ref = naive_topk(items, q, k, p);
+  ASSERT_EQ(hits.size(), ref.size());
+  for (size_t r = 0; r < hits.size(); ++r) {
+    const Item& it = items[hits[r].id];  // ids are row numbers in these tests
+    const double s = score_reference(p.score, q, it.view(), it.id, p.mc);
+    EXPECT_NEAR(hits[r].score, s, tol) << score_name(p.score) << " rank " << r;
+    EXPECT_NEAR(s, ref[r].first, tol) << score_name(p.score) << " rank " << r << " id " << hits[r].id
+                                      << " vs reference id " << ref[r].second;
+  }
+}
+
+TEST(FlatIndex, ExactForEveryScoreAndBatchSize) {
+  for (size_t d : {7, 32, 70}) {
+    const auto items = make_items(700, d, 11 + d);
+    const auto queries = make_items(70, d, 99 + d, 0, 1000);
+    FlatIndex index(d);
+    index.add_batch(items);
+    ASSERT_EQ(index.size(), items.size());
+    for (Score s : {Score::kInnerProduct, Score::kCosine, Score::kExpectedSqDist, Score::kWasserstein2}) {
+      for (size_t b : {1, 5, 16, 33, 70}) {
+        SearchParams p;
+        p.score = s;
+        const auto qv = views(queries);
+        const auto res = index.search(std::span(qv.data(), b), 10, p);
+        ASSERT_EQ(res.size(), b);
+        for (size_t j = 0; j < b; ++j) expect_matches(items, qv[j], 10, p, res[j], 2e-4);
+      }
+    }
+  }
+}
+
+TEST(FlatIndex, MatchProbabilityOverAllItemsMatchesReference) {
+  const size_t d = 16;
+  const auto items = make_items(120, d, 5);
+  const auto queries = make_items(3, d, 6, 0, 500);
+  FlatIndex index(d);
+  index.add_batch(items);
+  SearchParams p;
+  p.score = Score::kMatchProb;
+  p.mc_candidates = 0;  // score every item: exact against the reference
+  p.mc.scale = 2.0f;
+  p.mc.shift = 2.0f;
+  for (const auto& q : views(queries)) expect_matches(items, q, 5, p, index.search_one(q, 5, p), 1e-5);
+}
+
+TEST(FlatIndex, ModalityFilterAndSmallIndex) {
+  const auto items = make_items(9, 16, 3);
+  FlatIndex index(16);
+  index.add_batch(items);
+  SearchParams p;
+  p.modality = Modality::kText;
+  const auto hits = index.search_one(items[0].view(), 100, p);
+  EXPECT_EQ(hits.size(), 4u);  // odd ids are text
+  for (const Hit& h : hits) EXPECT_EQ(h.id % 2, 1u);
+  expect_matches(items, items[0].view(), 100, p, hits, 1e-4);
+}
+
+TEST(FlatIndex, AddRemoveGet) {
+  const auto items = make_items(50, 24, 8);
+  FlatIndex index(24);
+  for (const Item& it : items) index.add(it);
+  EXPECT_TRUE(index.remove(3));
+  EXPECT_FALSE(index.remove(3));
+  EXPECT_TRUE(index.remove(49));  // the last row
+  EXPECT_EQ(index.size(), 48u);
+  EXPECT_FALSE(index.get(3).has_value());
+  const auto got = index.get(10);
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->mean, items[10].mean);
+  EXPECT_EQ(got->sigma, items[10].sigma);
+  EXPECT_EQ(got->meta, items[10].meta);
+  // The removed item is never returned; its own query now finds something else first.
+  const auto hits = index.search_one(items[3].view(), 48);
+  EXPECT_EQ(hits.size(), 48u);
+  for (const Hit& h : hits) EXPECT_NE(h.id, 3u);
+  std::vector<Item> rest;
+  for (const Item& it : items)
+    if (it.id != 3 && it.id != 49) rest.push_back(it);
+  // expect_matches indexes items by id, so compare through the full list with removed ones filtered.
+  const auto ref = naive_topk(rest, items[3].view(), 48, {});
+  for (size_t r = 0; r < hits.size(); ++r) EXPECT_NEAR(hits[r].score, ref[r].first, 1e-4);
+  index.add(items[3]);
+  EXPECT_EQ(index.search_one(items[3].view(), 1).front().id, 3u);
+}
+
+TEST(FlatIndex, RefusesBadInput) {
+  FlatIndex index(8);
+  Item it = make_items(1, 8, 1).front();
+  index.add(it);
+  EXPECT_THROW(index.add(it), Error);  // duplicate id
+  Item wrong = it;
+  wrong.id = 7;
+  wrong.mean.resize(9);
+  EXPECT_THROW(index.add(wrong), Error);
+  Item nan = it;
+  nan.id = 8;
+  nan.mean[2] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(index.add(nan), Error);
+  Item inf = it;
+  inf.id = 9;
+  inf.sigma[0] = std::numeric_limits<float>::infinity();
+  EXPECT_THROW(index.add(inf), Error);
+  Item neg = it;
+  neg.id = 10;
+  neg.sigma[0] = -0.1f;
+  EXPECT_THROW(index.add(neg), Error);
+  EXPECT_EQ(index.size(), 1u);
+  std::vector<float> q(7, 0.1f);
+  EXPECT_THROW(index.search_one({q, {}}, 1), Error);
+  std::vector<float> qn(8, 0.1f);
+  qn[0] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(index.search_one({qn, {}}, 1), Error);
+  std::vector<float> ok(8, 0.1f);
+  EXPECT_THROW(index.search_one({ok, {}}, 0), Error);
+  EXPECT_THROW(FlatIndex(0), Error);
+  try {
+    index.add(wrong);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("dimension"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace clasp::index
