@@ -1,0 +1,417 @@
+#include "sim/render/frame_encoder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+#include "sim/render/footprint_raster.h"
+
+namespace clasp::sim::render {
+namespace {
+
+using cplx = std::complex<double>;
+constexpr double kPi = std::numbers::pi;
+
+// HSV thresholds (OpenCV: H in [0, 180), S and V in [0, 255]). Top faces have the block colour
+// exactly (S = 153, V = 255); side faces are at most kSideShadeMax (V <= 158), the board and
+// table are grey or near-black, so V >= 200 keeps only tops.
+constexpr int kMinSat = 100, kMinTopValue = 200;
+struct HueRange {
+  int lo, hi;
+};
+constexpr std::array<HueRange, 4> kHue{{{170, 10}, {110, 130}, {50, 70}, {20, 40}}};  // Color order
+// Effector top: grey (S ~ 0), V ~ 199.
+constexpr int kEffMaxSat = 40, kEffMinValue = 170, kEffMaxValue = 230;
+
+// A connected region of one colour: its pixels' indices and metric stats on the top plane.
+struct Blob {
+  std::vector<int> pixels;
+  double area = 0;  // m^2
+  Vec2 centroid;
+  bool touches_border = false;
+};
+
+struct Pose {
+  double x = 0, y = 0, yaw = 0;
+};
+
+double wrap_angle(double a, double period) {
+  a = std::fmod(a, period);
+  return a < 0 ? a + period : a;
+}
+
+}  // namespace
+
+struct FrameEncoder::Impl {
+  int W = 0, H = 0;
+  // Per pixel: the centre's point on the plane z = kBlockHeight (metres) and the pixel's area
+  // there (m^2). Rows of W, H rows.
+  std::vector<double> px, py, pa;
+  // Local metric size of a pixel (metres per pixel along u and v), for erosion kernels.
+  std::vector<float> du, dv;
+  cv::Mat hsv, mask, mask2, fill, roi;
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<Blob> blobs;
+  std::vector<uint8_t> member_a, member_b;  // scratch for split fitting
+
+  void blobs_of(const cv::Mat& m, double min_area) {
+    blobs.clear();
+    contours.clear();
+    cv::findContours(m, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    for (size_t c = 0; c < contours.size(); ++c) {
+      const cv::Rect r = cv::boundingRect(contours[c]);
+      if (r.area() < 4) continue;
+      cv::drawContours(fill, contours, static_cast<int>(c), cv::Scalar(255), cv::FILLED, cv::LINE_8);
+      Blob b;
+      double sx = 0, sy = 0;
+      for (int j = r.y; j < r.y + r.height; ++j) {
+        const uint8_t* f = fill.ptr<uint8_t>(j);
+        const uint8_t* mm = m.ptr<uint8_t>(j);
+        for (int i = r.x; i < r.x + r.width; ++i) {
+          if (!f[i] || !mm[i]) continue;
+          const int k = j * W + i;
+          b.pixels.push_back(k);
+          b.area += pa[k];
+          sx += pa[k] * px[k];
+          sy += pa[k] * py[k];
+        }
+      }
+      fill(r).setTo(0);
+      if (b.area < min_area) continue;
+      b.centroid = {sx / b.area, sy / b.area};
+      b.touches_border = r.x == 0 || r.y == 0 || r.x + r.width == W || r.y + r.height == H;
+      blobs.push_back(std::move(b));
+    }
+    std::sort(blobs.begin(), blobs.end(), [](const Blob& a, const Blob& b) { return a.area > b.area; });
+  }
+
+  // Pose of `shape` from the moments of a pixel set (indices), metres/radians.
+  Pose pose_from_moments(const std::vector<int>& pix, Shape shape) const {
+    const FootprintRaster& t = footprint_raster(shape);
+    double s = 0, sx = 0, sy = 0;
+    for (int k : pix) {
+      s += pa[k];
+      sx += pa[k] * px[k];
+      sy += pa[k] * py[k];
+    }
+    Pose p;
+    if (s <= 0) return p;
+    const cplx z0(sx / s, sy / s);
+    std::array<cplx, 6> c{};
+    for (int k : pix) {
+      const cplx z = cplx(px[k], py[k]) - z0;
+      cplx zn = z * z;
+      for (int n = 2; n < 6; ++n, zn *= z) c[n] += zn * pa[k];
+    }
+    const int order = symmetry_order(shape);
+    double yaw = 0;
+    if (order > 1) {
+      const cplx e = c[order] * std::conj(t.moment(order));
+      yaw = std::arg(e) / order;
+    } else {
+      // Order 2 gives the axis (mod pi); order 3 says which way the crescent opens.
+      const double base = std::arg(c[2] * std::conj(t.moment(2))) / 2;
+      double best = -1e300;
+      for (double cand : {base, base + kPi}) {
+        const double score = std::real(c[3] * std::conj(std::polar(1.0, 3 * cand) * t.moment(3)));
+        if (score > best) {
+          best = score;
+          yaw = cand;
+        }
+      }
+    }
+    // The body origin sits at -R(yaw) * template centroid from the shape's centroid.
+    const double cy = std::cos(yaw), sy2 = std::sin(yaw);
+    const Vec2 g = t.centroid();
+    p.x = z0.real() - (cy * g.x - sy2 * g.y);
+    p.y = z0.imag() - (sy2 * g.x + cy * g.y);
+    p.yaw = yaw;
+    return p;
+  }
+
+  // Mismatch (m^2) between a pixel set and the union of posed footprints: pixels covered by
+  // none, pixels covered twice, and template area that no pixel accounts for.
+  double cost(const std::vector<int>& pix, const Shape* shapes, const Pose* poses, int n) const {
+    double miss = 0, twice = 0;
+    std::array<double, 2> covered{0, 0};
+    std::array<double, 2> c{}, s{};
+    for (int q = 0; q < n; ++q) {
+      c[q] = std::cos(poses[q].yaw);
+      s[q] = std::sin(poses[q].yaw);
+    }
+    for (int k : pix) {
+      int hits = 0;
+      for (int q = 0; q < n; ++q)
+        if (footprint_raster(shapes[q]).contains_posed(px[k], py[k], poses[q].x, poses[q].y, c[q], s[q])) {
+          covered[q] += pa[k];
+          ++hits;
+        }
+      if (hits == 0) miss += pa[k];
+      if (hits > 1) twice += pa[k];
+    }
+    double excess = 0;
+    for (int q = 0; q < n; ++q) excess += std::max(0.0, footprint_raster(shapes[q]).area() - covered[q]);
+    return miss + twice + excess;
+  }
+
+  // Coordinate descent on the poses (3 parameters per shape) to minimise cost().
+  double refine(const std::vector<int>& pix, const Shape* shapes, Pose* poses, int n,
+                double pos_step, double yaw_step) const {
+    double best = cost(pix, shapes, poses, n);
+    while (pos_step > 0.0002) {
+      bool improved = false;
+      for (int q = 0; q < n; ++q)
+        for (int d = 0; d < 3; ++d)
+          for (double sign : {1.0, -1.0}) {
+            Pose trial[2] = {poses[0], n > 1 ? poses[1] : poses[0]};
+            double& v = d == 0 ? trial[q].x : d == 1 ? trial[q].y : trial[q].yaw;
+            v += sign * (d == 2 ? yaw_step : pos_step);
+            const double c = cost(pix, shapes, trial, n);
+            if (c < best) {
+              best = c;
+              poses[q] = trial[q];
+              improved = true;
+            }
+          }
+      if (!improved) {
+        pos_step *= 0.5;
+        yaw_step *= 0.5;
+      }
+    }
+    return best;
+  }
+
+  // Splits one blob holding both blocks of a colour: `convex` (cube/pentagon) and `concave`
+  // (moon/star). The convex block survives an erosion that removes the thin concave one, which
+  // seeds its position; its yaw is scanned; the rest of the blob seeds the other; then both are
+  // refined together.
+  void split(const Blob& blob, Shape convex, Shape concave, Pose& pc, Pose& pk) {
+    // Erode the blob's mask by a metric disc (~14 mm) drawn as an ellipse in pixels.
+    cv::Rect r;
+    {
+      int i0 = W, i1 = 0, j0 = H, j1 = 0;
+      for (int k : blob.pixels) {
+        i0 = std::min(i0, k % W), i1 = std::max(i1, k % W);
+        j0 = std::min(j0, k / W), j1 = std::max(j1, k / W);
+      }
+      r = cv::Rect(i0, j0, i1 - i0 + 1, j1 - j0 + 1);
+    }
+    const int pad = 2;
+    roi.create(r.height + 2 * pad, r.width + 2 * pad, CV_8U);
+    roi.setTo(0);
+    for (int k : blob.pixels) roi.at<uint8_t>(k / W - r.y + pad, k % W - r.x + pad) = 255;
+    const int ck = blob.pixels[blob.pixels.size() / 2];
+    std::vector<int> core;
+    for (double radius : {0.014, 0.012, 0.010, 0.007}) {
+      const int rx = std::max(1, static_cast<int>(std::lround(radius / du[ck])));
+      const int ry = std::max(1, static_cast<int>(std::lround(radius / dv[ck])));
+      cv::Mat eroded;
+      cv::erode(roi, eroded, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * rx + 1, 2 * ry + 1}));
+      cv::Mat labels, stats, cents;
+      const int nl = cv::connectedComponentsWithStats(eroded, labels, stats, cents, 8, CV_32S);
+      if (nl <= 1) continue;
+      int best = 1;
+      for (int l = 2; l < nl; ++l)
+        if (stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = l;
+      core.clear();
+      for (int j = 0; j < labels.rows; ++j)
+        for (int i = 0; i < labels.cols; ++i)
+          if (labels.at<int>(j, i) == best) core.push_back((j + r.y - pad) * W + (i + r.x - pad));
+      break;
+    }
+    Vec2 seed = blob.centroid;
+    if (!core.empty()) {
+      double s = 0, sx = 0, sy = 0;
+      for (int k : core) {
+        s += pa[k];
+        sx += pa[k] * px[k];
+        sy += pa[k] * py[k];
+      }
+      seed = {sx / s, sy / s};
+    }
+    const FootprintRaster& tc = footprint_raster(convex);
+    const double period = 2 * kPi / symmetry_order(convex);
+    // Scan the convex block's yaw at the seed: best three by coverage inside the blob.
+    struct Cand {
+      double yaw, covered;
+    };
+    std::vector<Cand> cands;
+    for (int a = 0; a < 24; ++a) {
+      const double yaw = period * a / 24;
+      const double c = std::cos(yaw), s = std::sin(yaw);
+      const Vec2 g = tc.centroid();
+      const double ox = seed.x - (c * g.x - s * g.y), oy = seed.y - (s * g.x + c * g.y);
+      double cov = 0;
+      for (int k : blob.pixels)
+        if (tc.contains_posed(px[k], py[k], ox, oy, c, s)) cov += pa[k];
+      cands.push_back({yaw, cov});
+    }
+    std::sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) { return a.covered > b.covered; });
+    const Shape shapes[2] = {convex, concave};
+    double best_cost = 1e300;
+    std::vector<int> rest;
+    for (int t = 0; t < 3; ++t) {
+      const double yaw = cands[t].yaw;
+      const double c = std::cos(yaw), s = std::sin(yaw);
+      const Vec2 g = tc.centroid();
+      Pose p[2];
+      p[0] = {seed.x - (c * g.x - s * g.y), seed.y - (s * g.x + c * g.y), yaw};
+      rest.clear();
+      for (int k : blob.pixels)
+        if (!tc.contains_posed(px[k], py[k], p[0].x, p[0].y, c, s)) rest.push_back(k);
+      p[1] = pose_from_moments(rest.empty() ? blob.pixels : rest, concave);
+      const double cst = refine(blob.pixels, shapes, p, 2, 0.002, 4 * kPi / 180);
+      if (cst < best_cost) {
+        best_cost = cst;
+        pc = p[0];
+        pk = p[1];
+      }
+    }
+  }
+};
+
+FrameEncoder::FrameEncoder(RenderConfig config)
+    : config_(config), camera_(config.width, config.height), impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.W = config.width;
+  m.H = config.height;
+  const size_t n = static_cast<size_t>(m.W) * m.H;
+  m.px.resize(n);
+  m.py.resize(n);
+  m.pa.resize(n);
+  m.du.resize(n);
+  m.dv.resize(n);
+  const double h = kBlockHeight;
+  for (int j = 0; j < m.H; ++j)
+    for (int i = 0; i < m.W; ++i) {
+      const size_t k = static_cast<size_t>(j) * m.W + i;
+      const Vec2 c = camera_.unproject(i + 0.5, j + 0.5, h);
+      const Vec2 p00 = camera_.unproject(i, j, h), p10 = camera_.unproject(i + 1, j, h),
+                 p11 = camera_.unproject(i + 1, j + 1, h), p01 = camera_.unproject(i, j + 1, h);
+      m.px[k] = c.x;
+      m.py[k] = c.y;
+      // Shoelace area of the pixel's footprint on the plane (a convex quad).
+      m.pa[k] = 0.5 * std::abs((p00.x * p10.y - p10.x * p00.y) + (p10.x * p11.y - p11.x * p10.y) +
+                               (p11.x * p01.y - p01.x * p11.y) + (p01.x * p00.y - p00.x * p01.y));
+      m.du[k] = static_cast<float>(std::hypot(p10.x - p00.x, p10.y - p00.y));
+      m.dv[k] = static_cast<float>(std::hypot(p01.x - p00.x, p01.y - p00.y));
+    }
+  m.fill = cv::Mat::zeros(m.H, m.W, CV_8U);
+}
+
+FrameEncoder::~FrameEncoder() = default;
+
+FrameEstimate FrameEncoder::estimate(const cv::Mat& bgr) {
+  CLASP_CHECK(!bgr.empty(), "FrameEncoder: empty frame");
+  CLASP_CHECK(bgr.type() == CV_8UC3, "FrameEncoder: frame must be CV_8UC3 (BGR), got type ", bgr.type());
+  CLASP_CHECK(bgr.cols == config_.width && bgr.rows == config_.height, "FrameEncoder: frame is ",
+              bgr.cols, "x", bgr.rows, ", encoder expects ", config_.width, "x", config_.height);
+  Impl& m = *impl_;
+  FrameEstimate out;
+  cv::cvtColor(bgr, m.hsv, cv::COLOR_BGR2HSV);
+
+  for (int col = 0; col < 4; ++col) {
+    const HueRange hr = kHue[col];
+    if (hr.lo <= hr.hi) {
+      cv::inRange(m.hsv, cv::Scalar(hr.lo, kMinSat, kMinTopValue), cv::Scalar(hr.hi, 255, 255), m.mask);
+    } else {  // red wraps around 180
+      cv::inRange(m.hsv, cv::Scalar(hr.lo, kMinSat, kMinTopValue), cv::Scalar(180, 255, 255), m.mask);
+      cv::inRange(m.hsv, cv::Scalar(0, kMinSat, kMinTopValue), cv::Scalar(hr.hi, 255, 255), m.mask2);
+      cv::bitwise_or(m.mask, m.mask2, m.mask);
+    }
+    // The colour's two blocks: one convex (cube/pentagon), one concave (moon/star).
+    int ia = -1, ib = -1;
+    for (int i = 0; i < kNumBlocks; ++i) {
+      if (static_cast<int>(kBlocks[i].color) != col) continue;
+      const Shape s = kBlocks[i].shape;
+      ((s == Shape::kCube || s == Shape::kPentagon) ? ia : ib) = i;
+    }
+    CLASP_ASSERT(ia >= 0 && ib >= 0, "BLOCK_8 has one convex and one concave block per colour");
+    const Shape sa = kBlocks[ia].shape, sb = kBlocks[ib].shape;
+    const double area_a = footprint_raster(sa).area(), area_b = footprint_raster(sb).area();
+    m.blobs_of(m.mask, 0.25 * std::min(area_a, area_b));
+    if (m.blobs.size() > 2) m.blobs.resize(2);
+
+    auto set = [&](int i, const Pose& p, bool split) {
+      BlockEstimate& b = out.blocks[i];
+      b.position = {p.x, p.y};
+      b.yaw = wrap_angle(p.yaw, 2 * kPi / symmetry_order(kBlocks[i].shape));
+      b.visible = on_board(b.position);
+      b.split = split;
+    };
+    if (m.blobs.size() == 1 && m.blobs[0].area > 1.3 * std::max(area_a, area_b)) {
+      Pose pa, pb;
+      m.split(m.blobs[0], sa, sb, pa, pb);
+      set(ia, pa, true);
+      set(ib, pb, true);
+      continue;
+    }
+    // Each blob is one block: pick the assignment whose fitted footprints explain the pixels best.
+    std::vector<std::array<Pose, 2>> fits;  // per blob: as shape a, as shape b
+    std::vector<std::array<double, 2>> costs;
+    for (const Blob& b : m.blobs) {
+      std::array<Pose, 2> f{m.pose_from_moments(b.pixels, sa), m.pose_from_moments(b.pixels, sb)};
+      std::array<double, 2> c{m.cost(b.pixels, &sa, &f[0], 1), m.cost(b.pixels, &sb, &f[1], 1)};
+      fits.push_back(f);
+      costs.push_back(c);
+    }
+    if (m.blobs.size() == 1) {
+      if (costs[0][0] <= costs[0][1]) set(ia, fits[0][0], false); else set(ib, fits[0][1], false);
+    } else if (m.blobs.size() == 2) {
+      if (costs[0][0] + costs[1][1] <= costs[0][1] + costs[1][0]) {
+        set(ia, fits[0][0], false);
+        set(ib, fits[1][1], false);
+      } else {
+        set(ia, fits[1][0], false);
+        set(ib, fits[0][1], false);
+      }
+    }
+  }
+
+  // The effector's grey top disc.
+  cv::inRange(m.hsv, cv::Scalar(0, 0, kEffMinValue), cv::Scalar(180, kEffMaxSat, kEffMaxValue), m.mask);
+  const double disc = kPi * kEffectorRadius * kEffectorRadius;
+  m.blobs_of(m.mask, 0.3 * disc);
+  out.effector = {0.5 * (kWorkspaceXMin + kWorkspaceXMax), 0.5 * (kWorkspaceYMin + kWorkspaceYMax)};
+  if (!m.blobs.empty() && m.blobs[0].area < 2.0 * disc) {
+    out.effector_found = true;
+    out.effector = m.blobs[0].centroid;
+  }
+  return out;
+}
+
+void FrameEncoder::to_state_vector(const FrameEstimate& e, std::span<float> out) {
+  CLASP_CHECK(out.size() == static_cast<size_t>(kStateDim), "FrameEncoder: output needs ", kStateDim,
+              " floats, got ", out.size());
+  for (int i = 0; i < kNumBlocks; ++i) {
+    float* o = out.data() + i * kPerBlockDim;
+    const BlockEstimate& b = e.blocks[i];
+    if (!b.visible) {
+      std::fill(o, o + kPerBlockDim, 0.0f);
+      continue;
+    }
+    const Vec2 n = normalise_position(b.position);
+    const double k = symmetry_order(kBlocks[i].shape);
+    o[0] = static_cast<float>(n.x);
+    o[1] = static_cast<float>(n.y);
+    o[2] = static_cast<float>(std::cos(k * b.yaw));
+    o[3] = static_cast<float>(std::sin(k * b.yaw));
+    o[4] = 1.0f;
+  }
+  const Vec2 n = normalise_position(e.effector);
+  out[kNumBlocks * kPerBlockDim] = static_cast<float>(n.x);
+  out[kNumBlocks * kPerBlockDim + 1] = static_cast<float>(n.y);
+}
+
+void FrameEncoder::encode(const cv::Mat& bgr, std::span<float> out) {
+  CLASP_CHECK(out.size() == static_cast<size_t>(kStateDim), "FrameEncoder: output needs ", kStateDim,
+              " floats, got ", out.size());
+  to_state_vector(estimate(bgr), out);
+}
+
+}  // namespace clasp::sim::render
