@@ -1,4 +1,5 @@
 # clasp_index: the distribution index (exact, graph, diffusion re-ranking, persistence) and its tool.
 add_library(clasp_index STATIC
-  gaussian.cpp index.cpp vector_store.cpp kernels.cpp scoring.cpp flat_index.cpp)
+  gaussian.cpp index.cpp vector_store.cpp kernels.cpp scoring.cpp flat_index.cpp hnsw_index.cpp
+  factory.cpp index_io.cpp wal.cpp durable_index.cpp)
 target_link_libraries(clasp_index PUBLIC clasp_common OpenMP::OpenMP_CXX)

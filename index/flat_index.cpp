@@ -12,6 +12,8 @@
 #include "index/topk.h"
 
 #if defined(__AVX512F__)
+#pragma GCC diagnostic ignored "-Wuninitialized"  // GCC 12 inside _mm512 intrinsics, not our code
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
 #endif
 

@@ -14,6 +14,17 @@ namespace clasp::index::kernels {
 
 bool have_avx512() { return true; }
 
+float dot(const float* a, const float* b, size_t width) {
+  __m512 s0 = _mm512_setzero_ps(), s1 = s0;
+  size_t k = 0;
+  for (; k + 32 <= width; k += 32) {
+    s0 = _mm512_fmadd_ps(_mm512_loadu_ps(a + k), _mm512_loadu_ps(b + k), s0);
+    s1 = _mm512_fmadd_ps(_mm512_loadu_ps(a + k + 16), _mm512_loadu_ps(b + k + 16), s1);
+  }
+  if (k < width) s0 = _mm512_fmadd_ps(_mm512_loadu_ps(a + k), _mm512_loadu_ps(b + k), s0);
+  return _mm512_reduce_add_ps(_mm512_add_ps(s0, s1));
+}
+
 void dots_1(const float* q, const float* rows, size_t n, size_t stride, size_t width, float* out) {
   // Four rows at a time, two accumulators each: eight independent FMA chains hide the 4-cycle
   // latency, and the query (<= 8 KiB) stays in L1 while the rows stream from memory.
@@ -161,6 +172,12 @@ void dots_tile32(const float* qt, const float* rows, size_t n, size_t stride, si
 #else  // portable fallback
 
 bool have_avx512() { return false; }
+
+float dot(const float* a, const float* b, size_t width) {
+  float s = 0;
+  for (size_t k = 0; k < width; ++k) s += a[k] * b[k];
+  return s;
+}
 
 void dots_1(const float* q, const float* rows, size_t n, size_t stride, size_t width, float* out) {
   for (size_t i = 0; i < n; ++i) {

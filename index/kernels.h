@@ -25,6 +25,9 @@ void pack_tile32(const float* q, size_t b, size_t q_stride, size_t width, float*
 /// out[i*32 + j] = <query j of the packed tile, rows + i*stride>, for i in [0, n).
 void dots_tile32(const float* qt, const float* rows, size_t n, size_t stride, size_t width, float* out);
 
+/// <a, b> over `width` floats (a multiple of 16): the graph index's distance.
+float dot(const float* a, const float* b, size_t width);
+
 /// True when the AVX-512 kernels were compiled in.
 bool have_avx512();
 

@@ -43,6 +43,7 @@ void VectorStore::reserve(size_t n) {
 }
 
 size_t VectorStore::append(const Item& item) {
+  CLASP_CHECK(item.id != kDeadId, "item id ", item.id, " is reserved");
   CLASP_CHECK(!row_of_.count(item.id), "item id ", item.id, " is already in the index");
   CLASP_CHECK(size() < kMaxItems, "index is full (", kMaxItems, " items)");
   make_owned();
@@ -90,6 +91,12 @@ void VectorStore::swap_remove(size_t r) {
   ids_.pop_back();
   modality_.pop_back();
   meta_.pop_back();
+}
+
+void VectorStore::mark_dead(size_t r) {
+  CLASP_ASSERT(r < size() && !dead(r));
+  row_of_.erase(ids_[r]);
+  ids_[r] = kDeadId;
 }
 
 Item VectorStore::item(size_t r) const {
@@ -149,6 +156,7 @@ VectorStore VectorStore::load(BinaryReader& r, bool map_rows) {
     s.meta_[i].text = r.get_string("text");
     s.meta_[i].episode = r.get_string("episode");
     CLASP_CHECK_CODE(s.modality_[i] <= 1, ErrorCode::kCorrupt, r.path(), ": bad modality at item ", i);
+    if (s.ids_[i] == kDeadId) continue;  // tombstoned row of a graph index
     CLASP_CHECK_CODE(s.row_of_.emplace(s.ids_[i], static_cast<uint32_t>(i)).second, ErrorCode::kCorrupt,
                      r.path(), ": duplicate id ", s.ids_[i]);
   }

@@ -47,7 +47,8 @@ class VectorStore {
   size_t dim() const { return dim_; }
   size_t padded_dim() const { return dp_; }
   size_t stride() const { return 2 * dp_; }  // floats per row
-  size_t size() const { return ids_.size(); }
+  size_t size() const { return ids_.size(); }  // rows, tombstoned ones included
+  size_t live() const { return row_of_.size(); }
 
   /// Row r: mean at [0, padded_dim), sigma at [padded_dim, 2*padded_dim).
   const float* row(size_t r) const { return data_ + r * stride(); }
@@ -66,6 +67,11 @@ class VectorStore {
   size_t append(const Item& item);
   /// Removes row r by moving the last row into it (the caller's row numbers change).
   void swap_remove(size_t r);
+  /// Tombstones row r in place (graph indexes keep row numbers): its id becomes kDeadId and is
+  /// forgotten, so the id can be added again as a new row.
+  void mark_dead(size_t r);
+  bool dead(size_t r) const { return ids_[r] == kDeadId; }
+  static constexpr uint64_t kDeadId = ~0ull;  // reserved; refused as an item id
   /// The item stored at row r.
   Item item(size_t r) const;
   void reserve(size_t n);

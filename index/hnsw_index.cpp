@@ -1,0 +1,186 @@
+#include "index/hnsw_index.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <mutex>
+
+#include "common/error.h"
+#include "index/factory.h"
+#include "index/kernels.h"
+#include "index/scoring.h"
+
+namespace clasp::index {
+
+namespace {
+HnswGraph::Params graph_params(const HnswParams& p) {
+  CLASP_CHECK(p.ef_search >= 1, "HNSW: ef must be >= 1");
+  return {p.M, p.ef_construction, p.seed};
+}
+}  // namespace
+
+HnswIndex::HnswIndex(size_t dim, HnswParams params)
+    : params_(params), store_(dim), graph_(graph_params(params)) {}
+
+HnswIndex::HnswIndex(VectorStore store, HnswGraph graph, HnswParams params)
+    : params_(params), store_(std::move(store)), graph_(std::move(graph)) {
+  norm2_.resize(store_.size());
+  for (size_t r = 0; r < store_.size(); ++r)
+    norm2_[r] = kernels::dot(store_.row(r), store_.row(r), store_.padded_dim());
+}
+
+std::string HnswIndex::description() const {
+  return "HNSW" + std::to_string(params_.M) + ",ef=" + std::to_string(params_.ef_search) +
+         ",efC=" + std::to_string(params_.ef_construction);
+}
+
+size_t HnswIndex::size() const {
+  std::shared_lock lock(mu_);
+  return store_.live();
+}
+
+void HnswIndex::insert_rows(size_t first, size_t count) {
+  const size_t dp = store_.padded_dim();
+  auto sim = [&](uint32_t a, uint32_t b) {
+    // -||mu_a - mu_b||^2 via norms and one dot product
+    return 2.0f * kernels::dot(store_.row(a), store_.row(b), dp) - norm2_[a] - norm2_[b];
+  };
+  graph_.reserve(first + count);
+  size_t start = first;
+  if (first == 0 && count > 0) {
+    graph_.insert(0, sim);  // the entry point, before the parallel part
+    start = 1;
+  }
+  const int64_t end = static_cast<int64_t>(first + count);
+#pragma omp parallel for schedule(dynamic, 16) if (count > 256)
+  for (int64_t r = static_cast<int64_t>(start); r < end; ++r) graph_.insert(static_cast<uint32_t>(r), sim);
+}
+
+void HnswIndex::add(const Item& item) {
+  check_item(item, store_.dim());
+  std::unique_lock lock(mu_);
+  const size_t r = store_.append(item);
+  norm2_.push_back(kernels::dot(store_.row(r), store_.row(r), store_.padded_dim()));
+  insert_rows(r, 1);
+}
+
+void HnswIndex::add_batch(std::span<const Item> items) {
+  for (const Item& it : items) check_item(it, store_.dim());
+  std::unique_lock lock(mu_);
+  for (const Item& it : items)
+    CLASP_CHECK(!store_.find(it.id), "add_batch: item id ", it.id, " is already in the index");
+  const size_t first = store_.size();
+  store_.reserve(first + items.size());
+  size_t added = 0;
+  try {
+    for (const Item& it : items) {
+      const size_t r = store_.append(it);
+      norm2_.push_back(kernels::dot(store_.row(r), store_.row(r), store_.padded_dim()));
+      ++added;
+    }
+  } catch (...) {
+    insert_rows(first, added);  // keep store and graph consistent before rethrowing
+    throw;
+  }
+  insert_rows(first, added);
+}
+
+bool HnswIndex::remove(uint64_t id) {
+  std::unique_lock lock(mu_);
+  auto r = store_.find(id);
+  if (!r) return false;
+  store_.mark_dead(*r);
+  return true;
+}
+
+std::optional<Item> HnswIndex::get(uint64_t id) const {
+  std::shared_lock lock(mu_);
+  auto r = store_.find(id);
+  if (!r) return std::nullopt;
+  return store_.item(*r);
+}
+
+std::vector<uint64_t> HnswIndex::ids() const {
+  std::shared_lock lock(mu_);
+  std::vector<uint64_t> out;
+  out.reserve(store_.live());
+  for (size_t r = 0; r < store_.size(); ++r)
+    if (!store_.dead(r)) out.push_back(store_.id(r));
+  return out;
+}
+
+std::vector<std::vector<Hit>> HnswIndex::search(std::span<const GaussianView> queries, size_t k,
+                                                const SearchParams& params) const {
+  check_queries(queries, store_.dim(), k, params);
+  std::shared_lock lock(mu_);
+  const size_t b = queries.size();
+  std::vector<std::vector<Hit>> out(b);
+  const size_t rows = store_.size();
+  if (b == 0 || store_.live() == 0) return out;
+  const bool mc = params.score == Score::kMatchProb;
+  const size_t k_scan = mc ? std::max<size_t>(k, params.mc_candidates ? params.mc_candidates : k) : k;
+  const size_t ef0 = std::max<size_t>(k_scan, params.ef_search > 0 ? params.ef_search : params_.ef_search);
+  const int filter = params.modality ? static_cast<int>(*params.modality) : -1;
+  const size_t dp = store_.padded_dim();
+  const int threads = params.threads > 0 ? params.threads : omp_get_max_threads();
+
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (b > 1)
+  for (int64_t j = 0; j < static_cast<int64_t>(b); ++j) {
+    QueryPlan plan = QueryPlan::make(params.score, dp);
+    AlignedFloats q(plan.width);
+    plan.fill(queries[j], dp, q.data());
+    const size_t width = plan.width;
+    auto sim = [&](uint32_t node) {
+      return plan.key_of(kernels::dot(q.data(), store_.row(node), width), store_, node);
+    };
+    std::vector<std::pair<float, uint32_t>> kept;
+    // Tombstones and the modality filter can leave fewer than k hits in the beam: widen it.
+    for (size_t ef = ef0;; ef = std::min(rows, ef * 2)) {
+      const auto cands = graph_.search(sim, ef);
+      kept.clear();
+      for (const auto& c : cands) {
+        if (store_.dead(c.second) || (filter >= 0 && int(store_.modality(c.second)) != filter)) continue;
+        kept.push_back(c);
+        if (kept.size() == k_scan) break;
+      }
+      if (kept.size() == k_scan || ef >= rows) break;
+    }
+    if (mc) {
+      std::vector<uint32_t> cand_rows;
+      for (const auto& c : kept) cand_rows.push_back(c.second);
+      out[j] = rescore_match_prob(store_, queries[j], cand_rows, k, params.mc);
+      continue;
+    }
+    out[j].reserve(kept.size());
+    for (const auto& c : kept) out[j].push_back({store_.id(c.second), plan.score_of(c.first)});
+  }
+  return out;
+}
+
+double HnswIndex::bytes_per_item() const {
+  std::shared_lock lock(mu_);
+  return double(store_.bytes_per_item()) + 4 /* norm2 */ + graph_.bytes_per_node();
+}
+
+void HnswIndex::save(BinaryWriter& w) const {
+  std::shared_lock lock(mu_);
+  store_.save(w);
+  graph_.save(w);
+}
+
+std::unique_ptr<HnswIndex> HnswIndex::load(BinaryReader& r, const std::string& description, bool map) {
+  HnswParams p;
+  try {
+    p = parse_hnsw_description(description);
+  } catch (const Error& e) {
+    throw Error(ErrorCode::kCorrupt, r.path() + ": " + e.what());
+  }
+  VectorStore store = VectorStore::load(r, map);
+  HnswGraph graph = HnswGraph::load(r, store.size());
+  CLASP_CHECK_CODE(graph.params().M == p.M && graph.params().ef_construction == p.ef_construction,
+                   ErrorCode::kCorrupt, r.path(), ": graph parameters disagree with '", description, "'");
+  p.seed = graph.params().seed;
+  return std::unique_ptr<HnswIndex>(new HnswIndex(std::move(store), std::move(graph), p));
+}
+
+}  // namespace clasp::index
