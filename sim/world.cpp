@@ -144,6 +144,7 @@ bool World::placement_overlaps(int block, Vec2 p, double yaw, int placed) const 
 }
 
 void World::reset(Rng& rng) {
+  build();  // a fresh b2World: contact and broad-phase order must not depend on past episodes
   const double x0 = kWorkspaceXMin + kWorkspaceBuffer, x1 = kWorkspaceXMax - kWorkspaceBuffer;
   const double y0 = kWorkspaceYMin + kWorkspaceBuffer, y1 = kWorkspaceYMax - kWorkspaceBuffer;
   for (int attempt = 0; attempt < kMaxLayoutAttempts; ++attempt) {
@@ -172,7 +173,7 @@ void World::reset(Rng& rng) {
       ok = placed;
     }
     if (!ok) continue;
-    set_state(s);
+    place(s);
     // Settle as LT does; footprints never overlap, so this only lets the solver come to rest.
     for (int k = 0; k < config_.substeps; ++k)
       world_->Step(static_cast<float>(kControlDt / config_.substeps), config_.velocity_iterations,
@@ -191,6 +192,11 @@ void World::set_state(const BoardState& s) {
   }
   CLASP_CHECK(finite(s.effector) && finite(s.effector_target),
               "World::set_state: effector is not finite");
+  build();
+  place(s);
+}
+
+void World::place(const BoardState& s) {
   for (int i = 0; i < kNumBlocks; ++i) {
     b2Body* body = blocks_[i];
     body->SetTransform(to_b2(s.blocks[i].position), static_cast<float>(s.blocks[i].yaw));

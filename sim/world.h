@@ -43,7 +43,8 @@ class World {
   /// Samples a Language-Table layout: effector start and block poses in the buffered box, centres
   /// >= block_spacing apart with non-overlapping footprints, >= effector_clearance from the effector.
   void reset(Rng& rng);
-  /// Places blocks and effector exactly as in `s` (velocities zero); throws on non-finite values.
+  /// Places blocks and effector exactly as in `s` (velocities zero) in a freshly built Box2D world,
+  /// so the outcome depends only on `s` and later actions; throws on non-finite values.
   void set_state(const BoardState& s);
   /// One 0.1 s control step: clips each axis of `action` (m) to +-0.1, adds it to the previous
   /// target, clips the target to the workspace and runs the substeps. NaN/Inf -> clasp::Error.
@@ -57,6 +58,7 @@ class World {
 
  private:
   void build();
+  void place(const BoardState& s);
   void substep_effector(int remaining);
   bool placement_overlaps(int block, Vec2 p, double yaw, int placed) const;
 

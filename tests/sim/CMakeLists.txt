@@ -1,5 +1,11 @@
 clasp_test(sim_board_test SOURCES board_test.cpp LIBS clasp_sim)
-clasp_test(sim_demonstrator_test SOURCES demonstrator_test.cpp LIBS clasp_sim LABEL slow)
+clasp_test(sim_world_test SOURCES world_test.cpp LIBS clasp_sim)
+clasp_test(sim_tasks_test SOURCES tasks_test.cpp LIBS clasp_sim)
+clasp_test(sim_instructions_test SOURCES instructions_test.cpp LIBS clasp_sim)
+clasp_test(sim_split_test SOURCES split_test.cpp LIBS clasp_sim)
+clasp_test(sim_episode_io_test SOURCES episode_io_test.cpp LIBS clasp_sim)
+clasp_test(sim_generate_test SOURCES generate_test.cpp LIBS clasp_sim)
+clasp_test(sim_demonstrator_test SOURCES demonstrator_test.cpp LIBS clasp_sim)
 # Renderer and frame-encoder tests (tests/sim/render mirrors sim/render).
 if(TARGET clasp_render AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)

@@ -11,13 +11,13 @@
 namespace clasp::sim {
 namespace {
 
-// Per-family success of the scripted oracle over 300 seeded train episodes (60 per family, 200
+// Per-family success of the scripted oracle over 500 seeded train episodes (100 per family, 200
 // steps each, LT's eval horizon). The floor, 80% per family, is the "large majority" the issue
 // asks for, set below every measured rate (docs/simulator.md) so that a regression in physics,
-// tasks or oracle geometry shows up while seed-to-seed noise (+-5% at n = 60) does not.
+// tasks or oracle geometry shows up while seed-to-seed noise (+-4% at n = 100) does not.
 TEST(Demonstrator, SuccessRatePerFamilyAboveFloor) {
   GenerateConfig cfg;
-  cfg.episodes = 300;
+  cfg.episodes = 500;
   cfg.seed = 1234;
   cfg.threads = 2;
   const Dataset d = generate_dataset(cfg, make_true_state_features);
