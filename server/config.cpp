@@ -1,0 +1,142 @@
+#include "server/config.h"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "common/error.h"
+
+namespace clasp::server {
+
+using nlohmann::json;
+
+namespace {
+
+std::string resolve(const std::string& p, const std::string& base) {
+  if (p.empty() || base.empty() || p.rfind("standin:", 0) == 0 || std::filesystem::path(p).is_absolute()) return p;
+  return (std::filesystem::path(base) / p).lexically_normal().string();
+}
+
+void check_keys(const json& j, const std::set<std::string>& allowed, const char* where) {
+  CLASP_CHECK(j.is_object(), where, " must be a JSON object");
+  for (const auto& [k, v] : j.items())
+    CLASP_CHECK(allowed.count(k), "unknown config key '", k, "' in ", where);
+}
+
+template <typename T>
+void get(const json& j, const char* key, T& out) {
+  if (!j.contains(key)) return;
+  try {
+    out = j.at(key).get<T>();
+  } catch (const json::exception& e) {
+    throw Error(ErrorCode::kInvalidArgument, std::string("config key '") + key + "': " + e.what());
+  }
+}
+
+}  // namespace
+
+ServerConfig config_from_json(const json& j, const std::string& base_dir) {
+  ServerConfig c;
+  check_keys(j, {"server_id", "model", "index", "shard", "num_shards", "dds", "limits", "log_level"}, "config");
+  get(j, "server_id", c.server_id);
+  get(j, "model", c.model);
+  get(j, "shard", c.shard);
+  get(j, "num_shards", c.num_shards);
+  get(j, "log_level", c.log_level);
+  if (j.contains("index")) {
+    const json& ix = j["index"];
+    check_keys(ix, {"type", "dir", "score"}, "index");
+    get(ix, "type", c.index_type);
+    get(ix, "dir", c.index_dir);
+    get(ix, "score", c.score);
+  }
+  if (j.contains("dds")) {
+    const json& d = j["dds"];
+    check_keys(d, {"domain", "profile", "workers", "queue_capacity", "health_period_s"}, "dds");
+    get(d, "domain", c.dds.domain);
+    get(d, "profile", c.dds.profile);
+    get(d, "workers", c.dds.workers);
+    get(d, "queue_capacity", c.dds.queue_capacity);
+    get(d, "health_period_s", c.dds.health_period_s);
+  }
+  if (j.contains("limits")) {
+    const json& l = j["limits"];
+    check_keys(l, {"max_text_bytes", "max_k", "max_steps", "max_frame_bytes", "max_total_frame_bytes", "max_beam",
+                   "max_n_best", "max_caption_length", "max_label_bytes"},
+               "limits");
+    get(l, "max_text_bytes", c.limits.max_text_bytes);
+    get(l, "max_k", c.limits.max_k);
+    get(l, "max_steps", c.limits.max_steps);
+    get(l, "max_frame_bytes", c.limits.max_frame_bytes);
+    get(l, "max_total_frame_bytes", c.limits.max_total_frame_bytes);
+    get(l, "max_beam", c.limits.max_beam);
+    get(l, "max_n_best", c.limits.max_n_best);
+    get(l, "max_caption_length", c.limits.max_caption_length);
+    get(l, "max_label_bytes", c.limits.max_label_bytes);
+  }
+  c.model = resolve(c.model, base_dir);
+  c.index_dir = resolve(c.index_dir, base_dir);
+  c.dds.profile = resolve(c.dds.profile, base_dir);
+  validate_config(c);
+  return c;
+}
+
+ServerConfig load_config(const std::string& path) {
+  std::ifstream in(path);
+  CLASP_CHECK_CODE(in.good(), ErrorCode::kNotFound, "cannot open config file '", path, "'");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw Error(ErrorCode::kInvalidArgument, "config file '" + path + "' is not valid JSON: " + e.what());
+  }
+  try {
+    return config_from_json(j, std::filesystem::absolute(path).parent_path().string());
+  } catch (const Error& e) {
+    throw Error(e.code(), path + ": " + e.what());
+  }
+}
+
+json config_to_json(const ServerConfig& c) {
+  return json{{"server_id", c.server_id},
+              {"model", c.model},
+              {"index", {{"type", c.index_type}, {"dir", c.index_dir}, {"score", c.score}}},
+              {"shard", c.shard},
+              {"num_shards", c.num_shards},
+              {"dds",
+               {{"domain", c.dds.domain},
+                {"profile", c.dds.profile},
+                {"workers", c.dds.workers},
+                {"queue_capacity", c.dds.queue_capacity},
+                {"health_period_s", c.dds.health_period_s}}},
+              {"limits",
+               {{"max_text_bytes", c.limits.max_text_bytes},
+                {"max_k", c.limits.max_k},
+                {"max_steps", c.limits.max_steps},
+                {"max_frame_bytes", c.limits.max_frame_bytes},
+                {"max_total_frame_bytes", c.limits.max_total_frame_bytes},
+                {"max_beam", c.limits.max_beam},
+                {"max_n_best", c.limits.max_n_best},
+                {"max_caption_length", c.limits.max_caption_length},
+                {"max_label_bytes", c.limits.max_label_bytes}}},
+              {"log_level", c.log_level}};
+}
+
+void validate_config(const ServerConfig& c) {
+  CLASP_CHECK(!c.server_id.empty(), "server_id is empty");
+  CLASP_CHECK(!c.model.empty(), "model is empty");
+  CLASP_CHECK(c.num_shards >= 1 && c.num_shards <= 1024, "num_shards = ", c.num_shards, " is outside 1..1024");
+  CLASP_CHECK(c.shard < c.num_shards, "shard ", c.shard, " is not below num_shards ", c.num_shards);
+  CLASP_CHECK(c.dds.domain >= -1 && c.dds.domain <= 230, "dds.domain = ", c.dds.domain, " is outside -1..230");
+  CLASP_CHECK(c.dds.workers >= 1 && c.dds.workers <= 256, "dds.workers = ", c.dds.workers, " is outside 1..256");
+  CLASP_CHECK(c.dds.queue_capacity >= 1 && c.dds.queue_capacity <= 100000, "dds.queue_capacity = ",
+              c.dds.queue_capacity, " is outside 1..100000");
+  CLASP_CHECK(c.dds.health_period_s >= 0 && c.dds.health_period_s <= 3600, "dds.health_period_s out of range");
+  CLASP_CHECK(c.limits.max_k >= 1 && c.limits.max_text_bytes >= 1 && c.limits.max_steps >= 1, "limits must be >= 1");
+  static const std::set<std::string> levels = {"trace", "debug", "info", "warn", "error", "critical", "off"};
+  CLASP_CHECK(levels.count(c.log_level), "log_level '", c.log_level, "' is not a spdlog level");
+}
+
+}  // namespace clasp::server
