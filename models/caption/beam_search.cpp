@@ -1,0 +1,123 @@
+#include "models/caption/beam_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace clasp::caption {
+namespace {
+
+// Best score first; equal scores break on the token sequence so the output is deterministic.
+bool better(const Hypothesis& a, const Hypothesis& b) {
+  if (a.score != b.score) return a.score > b.score;
+  return a.tokens < b.tokens;
+}
+
+void check_rows(const models::MatF& lp, size_t prefixes) {
+  CLASP_CHECK(lp.rows() == static_cast<Eigen::Index>(prefixes) && lp.cols() > 0,
+              "beam search: step returned ", lp.rows(), "x", lp.cols(), " log-probs for ",
+              prefixes, " prefixes");
+}
+
+}  // namespace
+
+double length_normalised(double log_prob, int length, double length_penalty) {
+  if (length_penalty == 0.0 || length <= 0) return log_prob;
+  return log_prob / std::pow(static_cast<double>(length), length_penalty);
+}
+
+std::vector<Hypothesis> beam_search(const StepFn& step, const BeamOptions& o) {
+  CLASP_CHECK(o.beam_width >= 1, "beam search: beam width must be >= 1, got ", o.beam_width);
+  CLASP_CHECK(o.max_length >= 1, "beam search: max length must be >= 1, got ", o.max_length);
+  CLASP_CHECK(o.n_best >= 0, "beam search: n_best must be >= 0, got ", o.n_best);
+  CLASP_CHECK(std::isfinite(o.length_penalty) && o.length_penalty >= 0,
+              "beam search: length penalty must be finite and >= 0");
+  const size_t width = static_cast<size_t>(o.beam_width);
+  const size_t n_best = o.n_best ? static_cast<size_t>(o.n_best) : width;
+
+  std::vector<Hypothesis> live(1), finished;  // start: one empty hypothesis
+  std::vector<std::vector<int>> prefixes;
+  models::MatF lp;
+  std::vector<Hypothesis> candidates;
+  for (int len = 1; len <= o.max_length && !live.empty(); ++len) {
+    prefixes.clear();
+    for (const auto& h : live) prefixes.push_back(h.tokens);
+    step(prefixes, lp);
+    check_rows(lp, prefixes.size());
+    if (o.end_token >= 0)
+      CLASP_CHECK(o.end_token < lp.cols(), "beam search: end token ", o.end_token,
+                  " outside a vocabulary of ", lp.cols());
+
+    // Every one-token extension of every live hypothesis, scored at its new length.
+    candidates.clear();
+    for (size_t b = 0; b < live.size(); ++b) {
+      for (Eigen::Index v = 0; v < lp.cols(); ++v) {
+        const double l = lp(static_cast<Eigen::Index>(b), v);
+        CLASP_CHECK(!std::isnan(l) && l <= 1e-3, "beam search: step returned log-prob ", l,
+                    " (NaN or positive) for token ", v);
+        if (l == -std::numeric_limits<double>::infinity() || !std::isfinite(l)) continue;
+        Hypothesis c;
+        c.log_prob = live[b].log_prob + l;
+        c.score = length_normalised(c.log_prob, len, o.length_penalty);
+        c.finished = static_cast<int>(v) == o.end_token;
+        c.tokens.reserve(static_cast<size_t>(len));
+        c.tokens = live[b].tokens;
+        c.tokens.push_back(static_cast<int>(v));
+        candidates.push_back(std::move(c));
+      }
+    }
+    std::sort(candidates.begin(), candidates.end(), better);
+
+    // Top-`width` candidates by rank: finished ones retire to the pool; live ones are kept until
+    // `width` live hypotheses exist (the next-ranked live candidates replace retired ones, so the
+    // beam stays full while there is anything to extend).
+    std::vector<Hypothesis> next;
+    for (size_t r = 0; r < candidates.size() && next.size() < width; ++r) {
+      if (candidates[r].finished) {
+        if (r < width) finished.push_back(std::move(candidates[r]));
+      } else {
+        next.push_back(std::move(candidates[r]));
+      }
+    }
+    live = std::move(next);
+
+    // With alpha = 0 scores only fall as hypotheses grow, so once n_best finished ones beat the
+    // best live hypothesis nothing can overtake them.
+    if (o.length_penalty == 0.0 && finished.size() >= n_best && !live.empty()) {
+      std::sort(finished.begin(), finished.end(), better);
+      if (finished[n_best - 1].score >= live.front().score) live.clear();
+    }
+  }
+  // Hypotheses cut at max_length compete with the finished ones.
+  for (auto& h : live) finished.push_back(std::move(h));
+  std::sort(finished.begin(), finished.end(), better);
+  if (finished.size() > n_best) finished.resize(n_best);
+  return finished;
+}
+
+Hypothesis greedy_decode(const StepFn& step, int max_length, int end_token) {
+  CLASP_CHECK(max_length >= 1, "greedy decode: max length must be >= 1, got ", max_length);
+  Hypothesis h;
+  std::vector<std::vector<int>> prefixes(1);
+  models::MatF lp;
+  for (int len = 1; len <= max_length; ++len) {
+    prefixes[0] = h.tokens;
+    step(prefixes, lp);
+    check_rows(lp, 1);
+    CLASP_CHECK(!lp.array().isNaN().any(), "greedy decode: step returned NaN log-probs");
+    Eigen::Index best = 0;
+    lp.row(0).maxCoeff(&best);
+    const double l = lp(0, best);
+    CLASP_CHECK(std::isfinite(l), "greedy decode: every next token has probability 0");
+    h.tokens.push_back(static_cast<int>(best));
+    h.log_prob += l;
+    if (static_cast<int>(best) == end_token) {
+      h.finished = true;
+      break;
+    }
+  }
+  h.score = h.log_prob / static_cast<double>(h.tokens.size());
+  return h;
+}
+
+}  // namespace clasp::caption
