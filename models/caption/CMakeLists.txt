@@ -5,5 +5,7 @@ if(TARGET clasp_caption)
 endif()
 add_library(clasp_caption STATIC
   beam_search.cpp
+  causal_lm.cpp
+  mapper.cpp
 )
 target_link_libraries(clasp_caption PUBLIC clasp_models)

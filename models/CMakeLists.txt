@@ -1,0 +1,19 @@
+# clasp_models: the neural-network core (layers, losses, optimiser, checkpoints), the CLASP
+# encoders, training and retrieval evaluation. Layers are templated on the scalar (float, double).
+add_library(clasp_models STATIC
+  layers/activations.cpp
+  layers/attention.cpp
+  layers/dropout.cpp
+  layers/embedding.cpp
+  layers/l2_normalize.cpp
+  layers/layer_norm.cpp
+  layers/linear.cpp
+  layers/positional_encoding.cpp
+  layers/transformer_block.cpp
+  losses/clip_loss.cpp
+  losses/cross_entropy.cpp
+  losses/gaussian.cpp
+  losses/mse.cpp
+)
+target_link_libraries(clasp_models PUBLIC clasp_common Eigen3::Eigen OpenMP::OpenMP_CXX
+                                          nlohmann_json::nlohmann_json spdlog::spdlog)

@@ -1,0 +1,82 @@
+#include "models/layers/attention.h"
+
+#include <cmath>
+#include <limits>
+
+namespace clasp::models {
+
+template <typename S>
+MultiHeadAttentionT<S>::MultiHeadAttentionT(const std::string& name, int dim, int heads, Rng& rng)
+    : qkv_(name + ".qkv", dim, 3 * dim, rng), out_(name + ".out", dim, dim, rng), dim_(dim),
+      heads_(heads) {
+  CLASP_CHECK(heads > 0 && dim % heads == 0, "attention ", name, ": dim ", dim,
+              " is not divisible by heads ", heads);
+}
+
+template <typename S>
+void MultiHeadAttentionT<S>::forward(const Mat<S>& x, const SeqLayout& layout, bool causal,
+                                     Mat<S>& y, Cache& cache) const {
+  CLASP_ASSERT(x.rows() == layout.rows() && x.cols() == dim_);
+  const int B = layout.batch, T = layout.max_len, H = heads_, dh = dim_ / heads_;
+  const S scale = static_cast<S>(1.0 / std::sqrt(static_cast<double>(dh)));
+  cache.layout = layout;
+  cache.causal = causal;
+  qkv_.forward(x, cache.qkv, cache.qkv_cache);
+  cache.p.assign(static_cast<size_t>(B * H), Mat<S>());
+  Mat<S> att(x.rows(), dim_);
+  // One (b, h) pair per iteration: independent, so the split is fixed and results deterministic.
+#pragma omp parallel for schedule(static) if (B * H >= 4)
+  for (int bh = 0; bh < B * H; ++bh) {
+    const int b = bh / H, h = bh % H, len = layout.lengths[static_cast<size_t>(b)];
+    const auto q = cache.qkv.block(b * T, h * dh, T, dh);
+    const auto k = cache.qkv.block(b * T, dim_ + h * dh, T, dh);
+    const auto v = cache.qkv.block(b * T, 2 * dim_ + h * dh, T, dh);
+    Mat<S>& p = cache.p[static_cast<size_t>(bh)];
+    p.resize(T, T);
+    p.noalias() = (q * k.transpose()) * scale;
+    for (int i = 0; i < T; ++i) {
+      const int last = causal ? std::min(i + 1, len) : len;  // keys [0, last) are visible
+      const int visible = std::max(last, 1);
+      const S mx = p.row(i).head(visible).maxCoeff();
+      S sum = 0;
+      for (int j = 0; j < visible; ++j) sum += (p(i, j) = std::exp(p(i, j) - mx));
+      p.row(i).head(visible) /= sum;
+      p.row(i).tail(T - visible).setZero();
+    }
+    att.block(b * T, h * dh, T, dh).noalias() = p * v;
+  }
+  out_.forward(att, y, cache.out_cache);
+}
+
+template <typename S>
+void MultiHeadAttentionT<S>::backward(const Cache& cache, const Mat<S>& dy, Mat<S>& dx) {
+  const SeqLayout& layout = cache.layout;
+  const int B = layout.batch, T = layout.max_len, H = heads_, dh = dim_ / heads_;
+  const S scale = static_cast<S>(1.0 / std::sqrt(static_cast<double>(dh)));
+  Mat<S> datt;
+  out_.backward(cache.out_cache, dy, datt);
+  Mat<S> dqkv(cache.qkv.rows(), cache.qkv.cols());
+#pragma omp parallel for schedule(static) if (B * H >= 4)
+  for (int bh = 0; bh < B * H; ++bh) {
+    const int b = bh / H, h = bh % H;
+    const auto q = cache.qkv.block(b * T, h * dh, T, dh);
+    const auto k = cache.qkv.block(b * T, dim_ + h * dh, T, dh);
+    const auto v = cache.qkv.block(b * T, 2 * dim_ + h * dh, T, dh);
+    const Mat<S>& p = cache.p[static_cast<size_t>(bh)];
+    const Mat<S> dout = datt.block(b * T, h * dh, T, dh);
+    Mat<S> dp(T, T);
+    dp.noalias() = dout * v.transpose();
+    dqkv.block(b * T, 2 * dim_ + h * dh, T, dh).noalias() = p.transpose() * dout;
+    // Softmax backward per row: ds = p * (dp - sum_j p_j dp_j); masked entries have p = 0.
+    const Eigen::Matrix<S, Eigen::Dynamic, 1> rowdot = p.cwiseProduct(dp).rowwise().sum();
+    Mat<S> ds = p.cwiseProduct(dp - rowdot.replicate(1, T)) * scale;
+    dqkv.block(b * T, h * dh, T, dh).noalias() = ds * k;
+    dqkv.block(b * T, dim_ + h * dh, T, dh).noalias() = ds.transpose() * q;
+  }
+  qkv_.backward(cache.qkv_cache, dqkv, dx);
+}
+
+template class MultiHeadAttentionT<float>;
+template class MultiHeadAttentionT<double>;
+
+}  // namespace clasp::models

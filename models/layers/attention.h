@@ -1,0 +1,52 @@
+// Multi-head self-attention over a padded batch. x, y (B*T, C) in the batch layout of
+// core/tensor.h; H heads of width C/H. Keys beyond a sequence's length are masked out (padding
+// mask); with `causal`, query t also ignores keys > t (decoders). Padded query rows still attend
+// to the real keys, so they stay finite; callers ignore them.
+//   qkv = x Wqkv + bqkv            (B*T, 3C): [Q | K | V], head h in columns h*dh .. h*dh+dh-1
+//   P_bh = softmax(Q K^T / sqrt(dh) + mask)   (T, T) per sequence b and head h
+//   O_bh = P_bh V                  (T, dh), written into att (B*T, C)
+//   y = att Wo + bo
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "models/layers/linear.h"
+
+namespace clasp::models {
+
+template <typename S>
+class MultiHeadAttentionT {
+ public:
+  struct Cache {
+    typename LinearT<S>::Cache qkv_cache, out_cache;
+    Mat<S> qkv;              // (B*T, 3C)
+    std::vector<Mat<S>> p;   // B*H matrices (T, T): attention weights
+    SeqLayout layout;
+    bool causal = false;
+  };
+
+  MultiHeadAttentionT() = default;
+  MultiHeadAttentionT(const std::string& name, int dim, int heads, Rng& rng);
+
+  void forward(const Mat<S>& x, const SeqLayout& layout, bool causal, Mat<S>& y,
+               Cache& cache) const;
+  /// dy (B*T, C) -> dx (B*T, C); accumulates into Wqkv, bqkv, Wo, bo.
+  void backward(const Cache& cache, const Mat<S>& dy, Mat<S>& dx);
+
+  void collect(ParamList<S>& out) {
+    qkv_.collect(out);
+    out_.collect(out);
+  }
+  int dim() const { return dim_; }
+  int heads() const { return heads_; }
+
+ private:
+  LinearT<S> qkv_, out_;
+  int dim_ = 0, heads_ = 0;
+};
+
+extern template class MultiHeadAttentionT<float>;
+extern template class MultiHeadAttentionT<double>;
+
+}  // namespace clasp::models

@@ -1,0 +1,13 @@
+# Tests mirror models/: one gtest binary per source folder. Every layer, loss and network has a
+# gradient check through tests/support/gradcheck.
+if(NOT TARGET clasp_gradcheck)
+  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../support ${CMAKE_CURRENT_BINARY_DIR}/support)
+endif()
+clasp_test(models_layers_test LIBS clasp_gradcheck SOURCES
+  layers/linear_test.cpp layers/embedding_test.cpp layers/layer_norm_test.cpp
+  layers/activations_test.cpp layers/dropout_test.cpp layers/positional_encoding_test.cpp
+  layers/l2_normalize_test.cpp layers/attention_test.cpp layers/transformer_block_test.cpp)
+clasp_test(models_losses_test LIBS clasp_gradcheck SOURCES
+  losses/clip_loss_test.cpp losses/cross_entropy_test.cpp losses/mse_test.cpp
+  losses/gaussian_test.cpp)
+clasp_test(models_gradcheck_test LIBS clasp_gradcheck SOURCES support/gradcheck_test.cpp)
