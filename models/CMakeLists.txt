@@ -17,3 +17,9 @@ add_library(clasp_models STATIC
 )
 target_link_libraries(clasp_models PUBLIC clasp_common Eigen3::Eigen OpenMP::OpenMP_CXX
                                           nlohmann_json::nlohmann_json spdlog::spdlog)
+
+# The auxiliary heads (captioner, policy, prior; issue 4) build on clasp_models from aux.cmake.
+option(CLASP_MODELS_AUX "Build models/caption, models/policy, models/prior (aux.cmake)" ON)
+if(CLASP_MODELS_AUX AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/aux.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/aux.cmake)
+endif()
