@@ -52,7 +52,14 @@ EncoderAccuracy evaluate_encoder(const RenderConfig& config, const std::vector<B
   double sv_abs = 0;
   cv::Mat frame;
   std::array<float, kStateDim> truth{}, enc{};
+  int frame_index = -1;
+  auto note = [&](int i, const std::string& what) {
+    if (a.failures.size() < 30)
+      a.failures.push_back("frame " + std::to_string(frame_index) + " block " +
+                           std::string(kBlocks[i].id) + ": " + what);
+  };
   for (const BoardState& s : states) {
+    ++frame_index;
     renderer.render(s, frame);
     const FrameEstimate e = encoder.estimate(frame);
     state_vector(s, truth);
@@ -62,6 +69,7 @@ EncoderAccuracy evaluate_encoder(const RenderConfig& config, const std::vector<B
       const bool vis = on_board(s.blocks[i].position);
       const BlockEstimate& b = e.blocks[i];
       vis_right += (vis == b.visible);
+      if (vis != b.visible) note(i, vis ? "visible, reported invisible" : "invisible, reported visible");
       if (!vis) {
         ++a.blocks_invisible;
         continue;
@@ -71,11 +79,16 @@ EncoderAccuracy evaluate_encoder(const RenderConfig& config, const std::vector<B
                                     b.position.y - s.blocks[i].position.y);
       const bool ok = b.visible && err < kIdentityRadius;
       if (b.split) ++split_total;
-      if (!ok) continue;
+      if (!ok) {
+        if (b.visible) note(i, "off by " + std::to_string(1000 * err) + " mm" + (b.split ? " (split)" : ""));
+        continue;
+      }
       ++identified;
       pos_mm.push_back(1000 * err);
       yaw_deg.push_back(yaw_error(b.yaw, s.blocks[i].yaw, symmetry_order(kBlocks[i].shape)) * 180 /
                         std::numbers::pi);
+      if (yaw_deg.back() > 10)
+        note(i, "yaw off by " + std::to_string(yaw_deg.back()) + " deg" + (b.split ? " (split)" : ""));
       if (b.split) {
         ++split_identified;
         split_mm.push_back(1000 * err);
@@ -117,7 +130,8 @@ nlohmann::json to_json(const EncoderAccuracy& a) {
           {"split_position_mean_mm", a.split_position_mean_mm},
           {"effector_mean_mm", a.effector_mean_mm},
           {"effector_max_mm", a.effector_max_mm},
-          {"state_vector_mae", a.state_vector_mae}};
+          {"state_vector_mae", a.state_vector_mae},
+          {"failures", a.failures}};
 }
 
 }  // namespace clasp::sim::render

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -29,6 +30,8 @@ struct EncoderAccuracy {
   double effector_mean_mm = 0;
   double effector_max_mm = 0;
   double state_vector_mae = 0;     // mean |encoded - true| over all kStateDim entries
+  /// The first few misses ("frame 12 block blue_moon: ..."), for inspection.
+  std::vector<std::string> failures;
 };
 
 /// n layouts from independent streams of `seed` (Rng::stream(seed, i)).

@@ -31,10 +31,16 @@ constexpr int kEffMaxSat = 40, kEffMinValue = 170, kEffMaxValue = 230;
 // A connected region of one colour: its pixels' indices and metric stats on the top plane.
 struct Blob {
   std::vector<int> pixels;
+  // The blob's bounding box grown by kRoiPad pixels, and which of its pixels are the blob's:
+  // the window where fitted footprints are compared with what was seen.
+  std::vector<int> roi;
+  std::vector<uint8_t> inside;
   double area = 0;  // m^2
   Vec2 centroid;
   bool touches_border = false;
 };
+
+constexpr int kRoiPad = 3;
 
 struct Pose {
   double x = 0, y = 0, yaw = 0;
@@ -57,7 +63,8 @@ struct FrameEncoder::Impl {
   cv::Mat hsv, mask, mask2, fill, roi;
   std::vector<std::vector<cv::Point>> contours;
   std::vector<Blob> blobs;
-  std::vector<uint8_t> member_a, member_b;  // scratch for split fitting
+  std::array<std::vector<uint8_t>, 2> hit_cache;  // scratch for refine()
+  std::vector<uint8_t> hit_trial;
 
   void blobs_of(const cv::Mat& m, double min_area) {
     blobs.clear();
@@ -69,12 +76,17 @@ struct FrameEncoder::Impl {
       cv::drawContours(fill, contours, static_cast<int>(c), cv::Scalar(255), cv::FILLED, cv::LINE_8);
       Blob b;
       double sx = 0, sy = 0;
-      for (int j = r.y; j < r.y + r.height; ++j) {
+      const int j0 = std::max(0, r.y - kRoiPad), j1 = std::min(H, r.y + r.height + kRoiPad);
+      const int i0 = std::max(0, r.x - kRoiPad), i1 = std::min(W, r.x + r.width + kRoiPad);
+      for (int j = j0; j < j1; ++j) {
         const uint8_t* f = fill.ptr<uint8_t>(j);
         const uint8_t* mm = m.ptr<uint8_t>(j);
-        for (int i = r.x; i < r.x + r.width; ++i) {
-          if (!f[i] || !mm[i]) continue;
+        for (int i = i0; i < i1; ++i) {
           const int k = j * W + i;
+          const bool in = f[i] && mm[i];
+          b.roi.push_back(k);
+          b.inside.push_back(in);
+          if (!in) continue;
           b.pixels.push_back(k);
           b.area += pa[k];
           sx += pa[k] * px[k];
@@ -134,48 +146,89 @@ struct FrameEncoder::Impl {
     return p;
   }
 
-  // Mismatch (m^2) between a pixel set and the union of posed footprints: pixels covered by
-  // none, pixels covered twice, and template area that no pixel accounts for.
-  double cost(const std::vector<int>& pix, const Shape* shapes, const Pose* poses, int n) const {
-    double miss = 0, twice = 0;
-    std::array<double, 2> covered{0, 0};
+  // Mismatch (m^2) between a blob and the union of posed footprints over the blob's window:
+  // pixels seen but not predicted, predicted but not seen, and predicted twice (overlap). The
+  // renderer colours a pixel when its centre lies in a top face, and this tests pixel centres
+  // against the same footprints, so the true poses score ~0.
+  double cost(const Blob& blob, const Shape* shapes, const Pose* poses, int n) const {
+    double bad = 0;
     std::array<double, 2> c{}, s{};
     for (int q = 0; q < n; ++q) {
       c[q] = std::cos(poses[q].yaw);
       s[q] = std::sin(poses[q].yaw);
     }
-    for (int k : pix) {
+    for (size_t t = 0; t < blob.roi.size(); ++t) {
+      const int k = blob.roi[t];
       int hits = 0;
       for (int q = 0; q < n; ++q)
-        if (footprint_raster(shapes[q]).contains_posed(px[k], py[k], poses[q].x, poses[q].y, c[q], s[q])) {
-          covered[q] += pa[k];
-          ++hits;
-        }
-      if (hits == 0) miss += pa[k];
-      if (hits > 1) twice += pa[k];
+        hits += footprint_raster(shapes[q]).contains_posed(px[k], py[k], poses[q].x, poses[q].y, c[q], s[q]);
+      if ((hits > 0) != (blob.inside[t] != 0) || hits > 1) bad += pa[k];
     }
-    double excess = 0;
-    for (int q = 0; q < n; ++q) excess += std::max(0.0, footprint_raster(shapes[q]).area() - covered[q]);
-    return miss + twice + excess;
+    return bad;
   }
 
-  // Coordinate descent on the poses (3 parameters per shape) to minimise cost().
-  double refine(const std::vector<int>& pix, const Shape* shapes, Pose* poses, int n,
-                double pos_step, double yaw_step) const {
-    double best = cost(pix, shapes, poses, n);
-    while (pos_step > 0.0002) {
+  // Body origin from the footprint's centroid position and yaw, and back. Searching over the
+  // centroid decouples rotation from translation (the moon's origin is ~8 mm off its centroid).
+  static Pose origin_from_centroid(Shape shape, const Pose& c) {
+    const Vec2 g = footprint_raster(shape).centroid();
+    const double cs = std::cos(c.yaw), sn = std::sin(c.yaw);
+    return {c.x - (cs * g.x - sn * g.y), c.y - (sn * g.x + cs * g.y), c.yaw};
+  }
+  static Pose centroid_from_origin(Shape shape, const Pose& o) {
+    const Vec2 g = footprint_raster(shape).centroid();
+    const double cs = std::cos(o.yaw), sn = std::sin(o.yaw);
+    return {o.x + (cs * g.x - sn * g.y), o.y + (sn * g.x + cs * g.y), o.yaw};
+  }
+
+  // Which window pixels' centres fall inside one posed footprint (1/0 per blob.roi entry).
+  void hits_of(const Blob& blob, Shape shape, const Pose& pose, std::vector<uint8_t>& out) const {
+    const FootprintRaster& t = footprint_raster(shape);
+    const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+    out.resize(blob.roi.size());
+    for (size_t i = 0; i < blob.roi.size(); ++i) {
+      const int k = blob.roi[i];
+      out[i] = t.contains_posed(px[k], py[k], pose.x, pose.y, c, s);
+    }
+  }
+
+  // cost() for shapes whose per-pixel hits are already known.
+  double cost_of_hits(const Blob& blob, const std::vector<uint8_t>* hits, int n) const {
+    double bad = 0;
+    for (size_t i = 0; i < blob.roi.size(); ++i) {
+      const int h = n == 1 ? hits[0][i] : hits[0][i] + hits[1][i];
+      if ((h > 0) != (blob.inside[i] != 0) || h > 1) bad += pa[blob.roi[i]];
+    }
+    return bad;
+  }
+
+  // Coordinate descent on the poses (centroid x, y and yaw per shape) to minimise cost(), from
+  // steps pos_step (m) and yaw_step (rad), halving them until pos_step < min_pos_step. The other
+  // shape's pixel hits are cached while one shape moves.
+  double refine(const Blob& blob, const Shape* shapes, Pose* poses, int n, double pos_step,
+                double yaw_step, double min_pos_step = 0.0002) {
+    Pose cen[2];
+    for (int q = 0; q < n; ++q) {
+      cen[q] = centroid_from_origin(shapes[q], poses[q]);
+      hits_of(blob, shapes[q], poses[q], hit_cache[q]);
+    }
+    double best = cost_of_hits(blob, hit_cache.data(), n);
+    while (pos_step >= min_pos_step) {
       bool improved = false;
       for (int q = 0; q < n; ++q)
         for (int d = 0; d < 3; ++d)
           for (double sign : {1.0, -1.0}) {
-            Pose trial[2] = {poses[0], n > 1 ? poses[1] : poses[0]};
-            double& v = d == 0 ? trial[q].x : d == 1 ? trial[q].y : trial[q].yaw;
+            Pose c = cen[q];
+            double& v = d == 0 ? c.x : d == 1 ? c.y : c.yaw;
             v += sign * (d == 2 ? yaw_step : pos_step);
-            const double c = cost(pix, shapes, trial, n);
-            if (c < best) {
-              best = c;
-              poses[q] = trial[q];
+            hits_of(blob, shapes[q], origin_from_centroid(shapes[q], c), hit_trial);
+            std::swap(hit_cache[q], hit_trial);
+            const double e = cost_of_hits(blob, hit_cache.data(), n);
+            if (e < best) {
+              best = e;
+              cen[q] = c;
               improved = true;
+            } else {
+              std::swap(hit_cache[q], hit_trial);  // keep the current pose's hits
             }
           }
       if (!improved) {
@@ -183,6 +236,7 @@ struct FrameEncoder::Impl {
         yaw_step *= 0.5;
       }
     }
+    for (int q = 0; q < n; ++q) poses[q] = origin_from_centroid(shapes[q], cen[q]);
     return best;
   }
 
@@ -265,13 +319,49 @@ struct FrameEncoder::Impl {
       for (int k : blob.pixels)
         if (!tc.contains_posed(px[k], py[k], p[0].x, p[0].y, c, s)) rest.push_back(k);
       p[1] = pose_from_moments(rest.empty() ? blob.pixels : rest, concave);
-      const double cst = refine(blob.pixels, shapes, p, 2, 0.002, 4 * kPi / 180);
-      if (cst < best_cost) {
-        best_cost = cst;
-        pc = p[0];
-        pk = p[1];
+      // The remainder still holds slivers of the convex block, which can flip the moon's
+      // direction or turn the star by up to half its period: refine from both readings.
+      const double flip = concave == Shape::kMoon ? kPi : kPi / 5;
+      for (int f = 0; f < 2; ++f) {
+        Pose q[2] = {p[0], p[1]};
+        if (f == 1) {
+          // Rotate about the concave block's centroid, not its origin.
+          const FootprintRaster& tk = footprint_raster(concave);
+          const Vec2 g = tk.centroid();
+          const double c0 = std::cos(p[1].yaw), s0 = std::sin(p[1].yaw);
+          const Vec2 cen{p[1].x + c0 * g.x - s0 * g.y, p[1].y + s0 * g.x + c0 * g.y};
+          q[1].yaw = p[1].yaw + flip;
+          const double c1 = std::cos(q[1].yaw), s1 = std::sin(q[1].yaw);
+          q[1].x = cen.x - (c1 * g.x - s1 * g.y);
+          q[1].y = cen.y - (s1 * g.x + c1 * g.y);
+        }
+        // Coarse descent for every start; only the best one is polished below.
+        const double cst = refine(blob, shapes, q, 2, 0.002, 4 * kPi / 180, 0.001);
+        if (cst < best_cost) {
+          best_cost = cst;
+          pc = q[0];
+          pk = q[1];
+        }
       }
     }
+    // A concave block hugging the convex one can sit in a local minimum turned by 10-25 deg:
+    // try turning it about its centroid and keep any start that descends lower.
+    const Pose base = pk;
+    for (double turn : {-0.4, -0.2, 0.2, 0.4}) {
+      Pose c = centroid_from_origin(concave, base);
+      c.yaw += turn;
+      Pose q[2] = {pc, origin_from_centroid(concave, c)};
+      const double cst = refine(blob, shapes, q, 2, 0.002, 4 * kPi / 180, 0.001);
+      if (cst < best_cost) {
+        best_cost = cst;
+        pc = q[0];
+        pk = q[1];
+      }
+    }
+    Pose fin[2] = {pc, pk};
+    refine(blob, shapes, fin, 2, 0.0005, 1 * kPi / 180);
+    pc = fin[0];
+    pk = fin[1];
   }
 };
 
@@ -356,14 +446,22 @@ FrameEstimate FrameEncoder::estimate(const cv::Mat& bgr) {
     std::vector<std::array<double, 2>> costs;
     for (const Blob& b : m.blobs) {
       std::array<Pose, 2> f{m.pose_from_moments(b.pixels, sa), m.pose_from_moments(b.pixels, sb)};
-      std::array<double, 2> c{m.cost(b.pixels, &sa, &f[0], 1), m.cost(b.pixels, &sb, &f[1], 1)};
+      std::array<double, 2> c{m.cost(b, &sa, &f[0], 1), m.cost(b, &sb, &f[1], 1)};
       fits.push_back(f);
       costs.push_back(c);
     }
     if (m.blobs.size() == 1) {
       if (costs[0][0] <= costs[0][1]) set(ia, fits[0][0], false); else set(ib, fits[0][1], false);
     } else if (m.blobs.size() == 2) {
-      if (costs[0][0] + costs[1][1] <= costs[0][1] + costs[1][0]) {
+      // A blob cut by the image border fits neither shape well: let the whole one decide.
+      bool straight;
+      if (m.blobs[0].touches_border != m.blobs[1].touches_border) {
+        const int w = m.blobs[0].touches_border ? 1 : 0;
+        straight = (costs[w][0] <= costs[w][1]) == (w == 0);
+      } else {
+        straight = costs[0][0] + costs[1][1] <= costs[0][1] + costs[1][0];
+      }
+      if (straight) {
         set(ia, fits[0][0], false);
         set(ib, fits[1][1], false);
       } else {
