@@ -136,17 +136,19 @@ std::vector<std::vector<Hit>> FlatIndex::search_locked(std::span<const GaussianV
   const size_t k_scan = mc ? (params.mc_candidates == 0 ? n : std::max<size_t>(k, params.mc_candidates)) : k;
   const size_t dp = store_.padded_dim();
   std::vector<QueryPlan> plans(b, QueryPlan::make(params.score, dp));
-  const size_t width = plans[0].width;
-  AlignedFloats q(b * width);
-  for (size_t j = 0; j < b; ++j) plans[j].fill(queries[j], dp, q.data() + j * width);
+  const bool two = plans[0].with_sigma;  // W2: a second pass over the sigma matrix, summed
+  AlignedFloats qm(b * dp), qs(two ? b * dp : 0);
+  for (size_t j = 0; j < b; ++j) plans[j].fill(queries[j], dp, qm.data() + j * dp, two ? qs.data() + j * dp : nullptr);
 
   // Full 32-query tiles go through the micro-kernel; the remainder through the streaming kernel.
   const size_t tiles = b >= kTileQueries ? b / kTileQueries : 0;
   const size_t rest0 = tiles * kTileQueries;
-  AlignedFloats qt(tiles * width * kTileQueries);
-  for (size_t t = 0; t < tiles; ++t)
-    kernels::pack_tile32(q.data() + t * kTileQueries * width, kTileQueries, width, width,
-                         qt.data() + t * width * kTileQueries);
+  AlignedFloats qtm(tiles * dp * kTileQueries), qts(two ? tiles * dp * kTileQueries : 0);
+  for (size_t t = 0; t < tiles; ++t) {
+    kernels::pack_tile32(qm.data() + t * kTileQueries * dp, kTileQueries, dp, dp, qtm.data() + t * dp * kTileQueries);
+    if (two)
+      kernels::pack_tile32(qs.data() + t * kTileQueries * dp, kTileQueries, dp, dp, qts.data() + t * dp * kTileQueries);
+  }
 
   const int filter = params.modality ? static_cast<int>(*params.modality) : -1;
   const int threads_req = params.threads > 0 ? params.threads : omp_get_max_threads();
@@ -155,32 +157,43 @@ std::vector<std::vector<Hit>> FlatIndex::search_locked(std::span<const GaussianV
   std::vector<Collector> collectors;
   collectors.reserve(threads);
   for (int t = 0; t < threads; ++t) collectors.emplace_back(b, k_scan);
+  const size_t dp_stride = store_.stride();
 
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     Collector& c = collectors[t];
-    AlignedFloats dots(kBlockRows * std::max<size_t>(b, kTileQueries));
+    const size_t pitch_max = std::max<size_t>(b, kTileQueries);
+    AlignedFloats dots(kBlockRows * pitch_max), dots2(two ? kBlockRows * pitch_max : 0);
+    auto add2 = [&](size_t count) {
+      for (size_t i = 0; i < count; ++i) dots[i] += dots2[i];
+    };
     // Contiguous block ranges per thread keep each thread's reads sequential.
     const size_t blo = blocks * t / threads, bhi = blocks * (t + 1) / threads;
     for (size_t blk = blo; blk < bhi; ++blk) {
       const size_t r0 = blk * kBlockRows;
       const size_t nr = std::min(kBlockRows, n - r0);
-      const float* rows = store_.row(r0);
+      const float* mrows = store_.mean(r0);
+      const float* srows = store_.sigma(r0);
       if (b == 1) {
-        kernels::dots_1(q.data(), rows, nr, store_.stride(), width, dots.data());
+        kernels::dots_1(qm.data(), mrows, nr, dp_stride, dp, dots.data());
+        if (two) kernels::dots_1(qs.data(), srows, nr, dp_stride, dp, dots2.data()), add2(nr);
         epilogue(plans[0], store_, r0, nr, dots.data(), 1, 0, 1, filter, c);
         continue;
       }
       for (size_t tile = 0; tile < tiles; ++tile) {
-        kernels::dots_tile32(qt.data() + tile * width * kTileQueries, rows, nr, store_.stride(), width,
-                             dots.data());
+        kernels::dots_tile32(qtm.data() + tile * dp * kTileQueries, mrows, nr, dp_stride, dp, dots.data());
+        if (two)
+          kernels::dots_tile32(qts.data() + tile * dp * kTileQueries, srows, nr, dp_stride, dp, dots2.data()),
+              add2(nr * kTileQueries);
         epilogue(plans[0], store_, r0, nr, dots.data(), kTileQueries, tile * kTileQueries, kTileQueries,
                  filter, c);
       }
       if (rest0 < b) {
         const size_t nb = b - rest0;
-        kernels::dots_multi(q.data() + rest0 * width, nb, width, rows, nr, store_.stride(), width, dots.data());
+        kernels::dots_multi(qm.data() + rest0 * dp, nb, dp, mrows, nr, dp_stride, dp, dots.data());
+        if (two)
+          kernels::dots_multi(qs.data() + rest0 * dp, nb, dp, srows, nr, dp_stride, dp, dots2.data()), add2(nr * nb);
         epilogue(plans[0], store_, r0, nr, dots.data(), nb, rest0, nb, filter, c);
       }
     }

@@ -26,7 +26,7 @@ HnswIndex::HnswIndex(VectorStore store, HnswGraph graph, HnswParams params)
     : params_(params), store_(std::move(store)), graph_(std::move(graph)) {
   norm2_.resize(store_.size());
   for (size_t r = 0; r < store_.size(); ++r)
-    norm2_[r] = kernels::dot(store_.row(r), store_.row(r), store_.padded_dim());
+    norm2_[r] = kernels::dot(store_.mean(r), store_.mean(r), store_.padded_dim());
 }
 
 std::string HnswIndex::description() const {
@@ -43,7 +43,7 @@ void HnswIndex::insert_rows(size_t first, size_t count) {
   const size_t dp = store_.padded_dim();
   auto sim = [&](uint32_t a, uint32_t b) {
     // -||mu_a - mu_b||^2 via norms and one dot product
-    return 2.0f * kernels::dot(store_.row(a), store_.row(b), dp) - norm2_[a] - norm2_[b];
+    return 2.0f * kernels::dot(store_.mean(a), store_.mean(b), dp) - norm2_[a] - norm2_[b];
   };
   graph_.reserve(first + count);
   size_t start = first;
@@ -60,7 +60,7 @@ void HnswIndex::add(const Item& item) {
   check_item(item, store_.dim());
   std::unique_lock lock(mu_);
   const size_t r = store_.append(item);
-  norm2_.push_back(kernels::dot(store_.row(r), store_.row(r), store_.padded_dim()));
+  norm2_.push_back(kernels::dot(store_.mean(r), store_.mean(r), store_.padded_dim()));
   insert_rows(r, 1);
 }
 
@@ -75,7 +75,7 @@ void HnswIndex::add_batch(std::span<const Item> items) {
   try {
     for (const Item& it : items) {
       const size_t r = store_.append(it);
-      norm2_.push_back(kernels::dot(store_.row(r), store_.row(r), store_.padded_dim()));
+      norm2_.push_back(kernels::dot(store_.mean(r), store_.mean(r), store_.padded_dim()));
       ++added;
     }
   } catch (...) {
@@ -127,11 +127,12 @@ std::vector<std::vector<Hit>> HnswIndex::search(std::span<const GaussianView> qu
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (b > 1)
   for (int64_t j = 0; j < static_cast<int64_t>(b); ++j) {
     QueryPlan plan = QueryPlan::make(params.score, dp);
-    AlignedFloats q(plan.width);
-    plan.fill(queries[j], dp, q.data());
-    const size_t width = plan.width;
+    AlignedFloats q(2 * dp);
+    plan.fill(queries[j], dp, q.data(), q.data() + dp);
     auto sim = [&](uint32_t node) {
-      return plan.key_of(kernels::dot(q.data(), store_.row(node), width), store_, node);
+      float dot = kernels::dot(q.data(), store_.mean(node), dp);
+      if (plan.with_sigma) dot += kernels::dot(q.data() + dp, store_.sigma(node), dp);
+      return plan.key_of(dot, store_, node);
     };
     std::vector<std::pair<float, uint32_t>> kept;
     // Tombstones and the modality filter can leave fewer than k hits in the beam: widen it.

@@ -11,8 +11,7 @@ std::vector<Hit> rescore_match_prob(const VectorStore& store, const GaussianView
   std::vector<Hit> hits(rows.size());
 #pragma omp parallel for schedule(dynamic, 8) if (rows.size() > 64)
   for (size_t c = 0; c < rows.size(); ++c) {
-    const float* row = store.row(rows[c]);
-    const GaussianView x{{row, d}, {row + store.padded_dim(), d}};
+    const GaussianView x{{store.mean(rows[c]), d}, {store.sigma(rows[c]), d}};
     const std::vector<float> zx = draw_samples(x, store.id(rows[c]), mc);
     hits[c] = {store.id(rows[c]), static_cast<float>(match_prob_from_samples(zq.data(), zx.data(), d, mc))};
   }

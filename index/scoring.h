@@ -7,6 +7,7 @@
 //   csd     q' = mu_q,           x' = mu_x,          scale 2,  bias -(|mu_x|^2+|s_x|^2),
 //           key_add -(|mu_q|^2+|s_q|^2)
 //   w2      q' = [mu_q | s_q],   x' = [mu_x | s_x],  same scale, bias and key_add as csd
+//           (the dot is taken over the mean and the sigma matrices and summed)
 //   mc      ranked by csd, then the best candidates are re-scored by Monte Carlo.
 // The per-query terms never change the order, so the scan only computes keys.
 #pragma once
@@ -23,25 +24,27 @@ namespace clasp::index {
 struct QueryPlan {
   enum class Key { kPlain, kInvNorm, kBiased };
   Key key = Key::kPlain;
-  size_t width = 0;  // floats of q' and x' per row (padded_dim or 2*padded_dim)
+  bool with_sigma = false;  // W2: the dot also covers the sigma halves
   float key_mul = 1.0f, key_add = 0.0f;
 
   /// The plan for score s (kMatchProb plans its csd pre-ranking).
   static QueryPlan make(Score s, size_t padded_dim) {
     QueryPlan p;
     switch (s) {
-      case Score::kInnerProduct: p.key = Key::kPlain; p.width = padded_dim; break;
-      case Score::kCosine: p.key = Key::kInvNorm; p.width = padded_dim; break;
+      case Score::kInnerProduct: p.key = Key::kPlain; break;
+      case Score::kCosine: p.key = Key::kInvNorm; break;
       case Score::kExpectedSqDist:
-      case Score::kMatchProb: p.key = Key::kBiased; p.width = padded_dim; break;
-      case Score::kWasserstein2: p.key = Key::kBiased; p.width = 2 * padded_dim; break;
+      case Score::kMatchProb: p.key = Key::kBiased; break;
+      case Score::kWasserstein2: p.key = Key::kBiased; p.with_sigma = true; break;
     }
     return p;
   }
 
-  /// Writes q' (zero-padded, `width` floats) to out and sets the per-query terms.
-  void fill(const GaussianView& q, size_t padded_dim, float* out) {
-    std::memset(out, 0, width * sizeof(float));
+  /// Writes q' (zero-padded: padded_dim floats of mean into out, and of sigma into out_sigma when
+  /// with_sigma) and sets the per-query terms.
+  void fill(const GaussianView& q, size_t padded_dim, float* out, float* out_sigma) {
+    std::memset(out, 0, padded_dim * sizeof(float));
+    if (with_sigma) std::memset(out_sigma, 0, padded_dim * sizeof(float));
     double mm = 0, ss = 0;
     for (size_t i = 0; i < q.dim(); ++i) {
       out[i] = q.mean[i];
@@ -50,7 +53,7 @@ struct QueryPlan {
     if (!q.sigma.empty())
       for (size_t i = 0; i < q.dim(); ++i) {
         ss += double(q.sigma[i]) * q.sigma[i];
-        if (width > padded_dim) out[padded_dim + i] = q.sigma[i];
+        if (with_sigma) out_sigma[i] = q.sigma[i];
       }
     key_mul = 1.0f;
     key_add = 0.0f;

@@ -24,15 +24,17 @@ std::optional<size_t> VectorStore::find(uint64_t id) const {
 
 void VectorStore::make_owned() {
   if (!mapping_) return;
-  AlignedFloats copy(data_, data_ + size() * stride());
-  owned_ = std::move(copy);
+  AlignedFloats m(mean_, mean_ + size() * dp_), sg(sigma_, sigma_ + size() * dp_);
+  owned_mean_ = std::move(m);
+  owned_sigma_ = std::move(sg);
   mapping_.reset();
   sync_data();
 }
 
 void VectorStore::reserve(size_t n) {
   make_owned();
-  owned_.reserve(n * stride());
+  owned_mean_.reserve(n * dp_);
+  owned_sigma_.reserve(n * dp_);
   sync_data();
   bias_.reserve(n);
   inv_norm_.reserve(n);
@@ -48,17 +50,19 @@ size_t VectorStore::append(const Item& item) {
   CLASP_CHECK(size() < kMaxItems, "index is full (", kMaxItems, " items)");
   make_owned();
   const size_t r = size();
-  owned_.resize(owned_.size() + stride(), 0.0f);
+  owned_mean_.resize(owned_mean_.size() + dp_, 0.0f);
+  owned_sigma_.resize(owned_sigma_.size() + dp_, 0.0f);
   sync_data();
-  float* row = owned_.data() + r * stride();
+  float* mrow = owned_mean_.data() + r * dp_;
+  float* srow = owned_sigma_.data() + r * dp_;
   double mm = 0, ss = 0;
   for (size_t i = 0; i < dim_; ++i) {
-    row[i] = item.mean[i];
+    mrow[i] = item.mean[i];
     mm += double(item.mean[i]) * item.mean[i];
   }
   if (!item.sigma.empty())
     for (size_t i = 0; i < dim_; ++i) {
-      row[dp_ + i] = item.sigma[i];
+      srow[i] = item.sigma[i];
       ss += double(item.sigma[i]) * item.sigma[i];
     }
   bias_.push_back(static_cast<float>(-(mm + ss)));
@@ -76,7 +80,8 @@ void VectorStore::swap_remove(size_t r) {
   const size_t last = size() - 1;
   row_of_.erase(ids_[r]);
   if (r != last) {
-    std::memcpy(owned_.data() + r * stride(), owned_.data() + last * stride(), stride() * sizeof(float));
+    std::memcpy(owned_mean_.data() + r * dp_, owned_mean_.data() + last * dp_, dp_ * sizeof(float));
+    std::memcpy(owned_sigma_.data() + r * dp_, owned_sigma_.data() + last * dp_, dp_ * sizeof(float));
     bias_[r] = bias_[last];
     inv_norm_[r] = inv_norm_[last];
     ids_[r] = ids_[last];
@@ -84,7 +89,8 @@ void VectorStore::swap_remove(size_t r) {
     meta_[r] = std::move(meta_[last]);
     row_of_[ids_[r]] = static_cast<uint32_t>(r);
   }
-  owned_.resize(last * stride());
+  owned_mean_.resize(last * dp_);
+  owned_sigma_.resize(last * dp_);
   sync_data();
   bias_.pop_back();
   inv_norm_.pop_back();
@@ -104,8 +110,8 @@ Item VectorStore::item(size_t r) const {
   Item it;
   it.id = ids_[r];
   it.modality = modality(r);
-  it.mean.assign(row(r), row(r) + dim_);
-  it.sigma.assign(row(r) + dp_, row(r) + dp_ + dim_);
+  it.mean.assign(mean(r), mean(r) + dim_);
+  it.sigma.assign(sigma(r), sigma(r) + dim_);
   it.meta = meta_[r];
   return it;
 }
@@ -113,7 +119,8 @@ Item VectorStore::item(size_t r) const {
 void VectorStore::save(BinaryWriter& w) const {
   w.put<uint64_t>(dim_);
   w.put<uint64_t>(size());
-  w.put_array(std::span<const float>(data_, size() * stride()));
+  w.put_array(std::span<const float>(mean_, size() * dp_));
+  w.put_array(std::span<const float>(sigma_, size() * dp_));
   w.put_vector(bias_);
   w.put_vector(inv_norm_);
   w.put_vector(ids_);
@@ -132,14 +139,17 @@ VectorStore VectorStore::load(BinaryReader& r, bool map_rows) {
   CLASP_CHECK_CODE(n <= kMaxItems, ErrorCode::kCorrupt, r.path(), ": bad item count ", n);
   VectorStore s(dim);
   const uint64_t floats = n * s.stride();
-  auto rows = r.view_array<float>("rows", floats);
-  CLASP_CHECK_CODE(rows.size() == floats, ErrorCode::kCorrupt, r.path(), ": row matrix has ",
-                   rows.size(), " floats, expected ", floats);
+  auto means = r.view_array<float>("means", floats);
+  auto sigmas = r.view_array<float>("sigmas", floats);
+  CLASP_CHECK_CODE(means.size() == floats && sigmas.size() == floats, ErrorCode::kCorrupt, r.path(),
+                   ": mean/sigma matrices have ", means.size(), "/", sigmas.size(), " floats, expected ", floats);
   if (map_rows) {
     s.mapping_ = r.keep_alive();
-    s.data_ = rows.data();
+    s.mean_ = means.data();
+    s.sigma_ = sigmas.data();
   } else {
-    s.owned_.assign(rows.begin(), rows.end());
+    s.owned_mean_.assign(means.begin(), means.end());
+    s.owned_sigma_.assign(sigmas.begin(), sigmas.end());
     s.sync_data();
   }
   s.bias_ = r.get_vector<float>("bias", n);

@@ -1,7 +1,8 @@
-// Row storage shared by every index: one row per item laid out as [mean | pad | sigma | pad] with
-// each half padded with zeros to a multiple of 16 floats (one AVX-512 register), so kernels never
-// need a tail and W2 is one inner product over the whole 2*padded_dim row. Per row it also keeps
-// the id, modality, metadata and two precomputed constants:
+// Row storage shared by every index: two row-major matrices, means (N, padded_dim) and sigmas
+// (N, padded_dim), each row zero-padded to a multiple of 16 floats (one AVX-512 register) so
+// kernels never need a tail. Separate matrices keep mean-only scans (ip, cosine, csd) reading
+// 4*N*padded_dim contiguous bytes; W2 adds the sigma matrix. Per row it also keeps the id,
+// modality, metadata and two precomputed constants:
 //   bias     = -(||mu||^2 + ||sigma||^2)   CSD and W2 rank as 2<q, x> + bias (see flat_index.cpp)
 //   inv_norm = 1 / ||mu||                  cosine
 // Rows can live in owned memory or in a memory-mapped snapshot (read-only; copied on first write).
@@ -39,20 +40,22 @@ inline size_t round_up16(size_t d) { return (d + 15) / 16 * 16; }
 class VectorStore {
  public:
   explicit VectorStore(size_t dim);
-  VectorStore(const VectorStore&) = delete;  // data_ points into owned_ or a mapping
+  VectorStore(const VectorStore&) = delete;  // mean_/sigma_ point into owned_* or a mapping
   VectorStore& operator=(const VectorStore&) = delete;
-  VectorStore(VectorStore&&) = default;      // moving a vector keeps its buffer, so data_ stays valid
+  VectorStore(VectorStore&&) = default;      // moving a vector keeps its buffer: pointers stay valid
   VectorStore& operator=(VectorStore&&) = default;
 
   size_t dim() const { return dim_; }
   size_t padded_dim() const { return dp_; }
-  size_t stride() const { return 2 * dp_; }  // floats per row
+  size_t stride() const { return dp_; }  // floats from one row to the next, in both matrices
   size_t size() const { return ids_.size(); }  // rows, tombstoned ones included
   size_t live() const { return row_of_.size(); }
 
-  /// Row r: mean at [0, padded_dim), sigma at [padded_dim, 2*padded_dim).
-  const float* row(size_t r) const { return data_ + r * stride(); }
-  const float* rows() const { return data_; }
+  /// Mean / sigma of row r (padded_dim floats each).
+  const float* mean(size_t r) const { return mean_ + r * dp_; }
+  const float* sigma(size_t r) const { return sigma_ + r * dp_; }
+  const float* means() const { return mean_; }
+  const float* sigmas() const { return sigma_; }
   uint64_t id(size_t r) const { return ids_[r]; }
   Modality modality(size_t r) const { return static_cast<Modality>(modality_[r]); }
   const uint8_t* modalities() const { return modality_.data(); }
@@ -78,19 +81,20 @@ class VectorStore {
 
   /// Serialises dim, rows, constants, ids, modalities and metadata.
   void save(BinaryWriter& w) const;
-  /// Reads what save() wrote; the row matrix is viewed in place (memory-mapped) when `map_rows`.
+  /// Reads what save() wrote; the matrices are viewed in place (memory-mapped) when `map_rows`.
   static VectorStore load(BinaryReader& r, bool map_rows);
 
   /// Bytes held per item (rows + constants + id + modality; metadata strings excluded).
-  size_t bytes_per_item() const { return stride() * 4 + 4 + 4 + 8 + 1; }
+  size_t bytes_per_item() const { return 2 * dp_ * 4 + 4 + 4 + 8 + 1; }
 
  private:
-  void make_owned();  // copy a mapped row matrix into owned memory before the first write
-  void sync_data() { data_ = owned_.data(); }
+  void make_owned();  // copy mapped matrices into owned memory before the first write
+  void sync_data() { mean_ = owned_mean_.data(), sigma_ = owned_sigma_.data(); }
 
   size_t dim_, dp_;
-  AlignedFloats owned_;
-  const float* data_ = nullptr;
+  AlignedFloats owned_mean_, owned_sigma_;
+  const float* mean_ = nullptr;
+  const float* sigma_ = nullptr;
   std::shared_ptr<const void> mapping_;  // set while rows are memory-mapped
   std::vector<float> bias_, inv_norm_;
   std::vector<uint64_t> ids_;
