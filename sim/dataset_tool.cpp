@@ -1,6 +1,7 @@
 #include "sim/dataset_tool.h"
 
 #include <algorithm>
+#include <cmath>
 #include <array>
 #include <filesystem>
 #include <iomanip>
@@ -58,6 +59,10 @@ void run_generate(const GenerateCommand& cmd, std::ostream& log) {
   cfg.threads = cmd.threads;
   cfg.max_steps = cmd.max_steps;
   cfg.frames = cmd.frames;
+  CLASP_CHECK(cmd.effector == "kinematic" || cmd.effector == "motor", "generate: --effector must be kinematic or motor, got '",
+              cmd.effector, "'");
+  cfg.world.effector = cmd.effector == "motor" ? EffectorMode::kMotor : EffectorMode::kKinematic;
+  cfg.world.substeps = cmd.substeps;
   FeatureSourceFactory factory = make_true_state_features;
   if (cmd.frames) {
     CLASP_CHECK_CODE(have_renderer(), ErrorCode::kUnsupported,
@@ -130,8 +135,15 @@ void run_render(const RenderCommand& cmd, std::ostream& log) {
 void run_stats(const std::string& dir, std::ostream& log) {
   const Dataset d = load_dataset(dir);
   std::set<std::string> labels, instructions;
-  size_t phrasings = 0, frames = 0, steps = 0;
+  size_t phrasings = 0, frames = 0, steps = 0, off_board = 0;
+  double max_jump = 0;  // metres a block moved in one control step
   for (const auto& e : d.episodes) {
+    for (size_t t = 1; t < e.states.size(); ++t)
+      for (int b = 0; b < kNumBlocks; ++b) {
+        const Vec2 p = e.states[t].blocks[b].position, q = e.states[t - 1].blocks[b].position;
+        max_jump = std::max(max_jump, std::hypot(p.x - q.x, p.y - q.y));
+      }
+    for (const auto& b : e.states.back().blocks) off_board += !on_board(b.position);
     labels.insert(e.label.key());
     instructions.insert(e.instruction);
     phrasings += e.phrasings.size();
@@ -143,6 +155,8 @@ void run_stats(const std::string& dir, std::ostream& log) {
       << std::fixed << std::setprecision(1) << (d.episodes.empty() ? 0.0 : double(phrasings) / d.episodes.size())
       << " phrasings per episode, feature dim " << (d.episodes.empty() ? 0 : d.episodes[0].feature_dim) << ", "
       << frames << " stored frames\n";
+  log << "largest block displacement in one step: " << std::setprecision(4) << max_jump << " m; blocks off the board at "
+      << "episode end: " << off_board << " of " << d.episodes.size() * kNumBlocks << "\n";
   print_family_table(d, log);
 }
 

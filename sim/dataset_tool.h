@@ -18,6 +18,8 @@ struct GenerateCommand {
   bool frames = false;  // render frames, encode features from pixels, store PNGs
   int threads = 2;
   int max_steps = 200;
+  std::string effector = "kinematic";  // or "motor" (see docs/simulator.md for the comparison)
+  int substeps = 10;                   // physics substeps per 0.1 s control step
 };
 /// Generates and saves a dataset, drawing a progress bar and printing success per family to `log`.
 void run_generate(const GenerateCommand& cmd, std::ostream& log);
@@ -31,7 +33,8 @@ struct RenderCommand {
 /// Writes PREFIX.mp4 and PREFIX.png (contact sheet titled with the instruction).
 void run_render(const RenderCommand& cmd, std::ostream& log);
 
-/// Prints counts, steps, success per family, labels and phrasings of the dataset in `dir`.
+/// Prints counts, steps, success per family, labels and phrasings of the dataset in `dir`, and
+/// physical sanity figures (largest block displacement in one step, blocks off the board at the end).
 void run_stats(const std::string& dir, std::ostream& log);
 
 }  // namespace clasp::sim

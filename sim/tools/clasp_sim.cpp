@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   g->add_flag("--frames", gen.frames, "render frames: features from the frame encoder, PNGs stored");
   g->add_option("--threads", gen.threads, "worker threads")->check(CLI::Range(1, 256));
   g->add_option("--max-steps", gen.max_steps, "episode horizon")->check(CLI::Range(1, 10000));
+  g->add_option("--effector", gen.effector, "kinematic or motor")->check(CLI::IsMember({"kinematic", "motor"}));
+  g->add_option("--substeps", gen.substeps, "physics substeps per control step")->check(CLI::Range(1, 1000));
 
   clasp::sim::RenderCommand ren;
   auto* r = app.add_subcommand("render", "render one episode to PREFIX.mp4 and a PREFIX.png contact sheet");
