@@ -27,6 +27,21 @@ struct HueRange {
 constexpr std::array<HueRange, 4> kHue{{{170, 10}, {110, 130}, {50, 70}, {20, 40}}};  // Color order
 // Effector top: grey (S ~ 0), V ~ 199.
 constexpr int kEffMaxSat = 40, kEffMinValue = 170, kEffMaxValue = 230;
+constexpr uint8_t kEffectorClass = 5;
+
+// The HSV rules above for one colour (OpenCV HSV of an 8-bit BGR pixel).
+uint8_t classify_hsv(int h, int s, int v) {
+  if (s >= kMinSat && v >= kMinTopValue) {
+    for (int c = 0; c < 4; ++c) {
+      const HueRange r = kHue[c];
+      const bool in = r.lo <= r.hi ? (h >= r.lo && h <= r.hi) : (h >= r.lo || h <= r.hi);
+      if (in) return static_cast<uint8_t>(1 + c);
+    }
+    return 0;
+  }
+  if (s <= kEffMaxSat && v >= kEffMinValue && v <= kEffMaxValue) return kEffectorClass;
+  return 0;
+}
 
 // A connected region of one colour: its pixels' indices and metric stats on the top plane.
 struct Blob {
@@ -35,12 +50,15 @@ struct Blob {
   // the window where fitted footprints are compared with what was seen.
   std::vector<int> roi;
   std::vector<uint8_t> inside;
+  std::vector<double> rx, ry, ra;  // roi pixels' plane points and areas, contiguous for fitting
   double area = 0;  // m^2
   Vec2 centroid;
   bool touches_border = false;
 };
 
 constexpr int kRoiPad = 3;
+// Splitting stops trying starts once a coarse fit mismatches less than this fraction of the blob.
+constexpr double kGoodFit = 0.04;
 
 struct Pose {
   double x = 0, y = 0, yaw = 0;
@@ -60,7 +78,10 @@ struct FrameEncoder::Impl {
   std::vector<double> px, py, pa;
   // Local metric size of a pixel (metres per pixel along u and v), for erosion kernels.
   std::vector<float> du, dv;
-  cv::Mat hsv, mask, mask2, fill, roi;
+  cv::Mat labels, mask, fill, roi;
+  // Pixel class by colour, indexed by BGR quantised to 5 bits per channel: 0 = nothing,
+  // 1 + Color for a block top, kEffectorClass for the effector's top. Built from the HSV rules.
+  std::vector<uint8_t> lut;
   std::vector<std::vector<cv::Point>> contours;
   std::vector<Blob> blobs;
   std::array<std::vector<uint8_t>, 2> hit_cache;  // scratch for refine()
@@ -86,6 +107,9 @@ struct FrameEncoder::Impl {
           const bool in = f[i] && mm[i];
           b.roi.push_back(k);
           b.inside.push_back(in);
+          b.rx.push_back(px[k]);
+          b.ry.push_back(py[k]);
+          b.ra.push_back(pa[k]);
           if (!in) continue;
           b.pixels.push_back(k);
           b.area += pa[k];
@@ -184,11 +208,11 @@ struct FrameEncoder::Impl {
   void hits_of(const Blob& blob, Shape shape, const Pose& pose, std::vector<uint8_t>& out) const {
     const FootprintRaster& t = footprint_raster(shape);
     const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-    out.resize(blob.roi.size());
-    for (size_t i = 0; i < blob.roi.size(); ++i) {
-      const int k = blob.roi[i];
-      out[i] = t.contains_posed(px[k], py[k], pose.x, pose.y, c, s);
-    }
+    const size_t n = blob.roi.size();
+    out.resize(n);
+    const double* x = blob.rx.data();
+    const double* y = blob.ry.data();
+    for (size_t i = 0; i < n; ++i) out[i] = t.contains_posed(x[i], y[i], pose.x, pose.y, c, s);
   }
 
   // cost() for shapes whose per-pixel hits are already known.
@@ -196,7 +220,7 @@ struct FrameEncoder::Impl {
     double bad = 0;
     for (size_t i = 0; i < blob.roi.size(); ++i) {
       const int h = n == 1 ? hits[0][i] : hits[0][i] + hits[1][i];
-      if ((h > 0) != (blob.inside[i] != 0) || h > 1) bad += pa[blob.roi[i]];
+      if ((h > 0) != (blob.inside[i] != 0) || h > 1) bad += blob.ra[i];
     }
     return bad;
   }
@@ -309,7 +333,9 @@ struct FrameEncoder::Impl {
     const Shape shapes[2] = {convex, concave};
     double best_cost = 1e300;
     std::vector<int> rest;
-    for (int t = 0; t < 3; ++t) {
+    // A coarse fit within kGoodFit of the blob's area is the right basin: stop searching.
+    const double good = kGoodFit * blob.area;
+    for (int t = 0; t < 3 && best_cost > good; ++t) {
       const double yaw = cands[t].yaw;
       const double c = std::cos(yaw), s = std::sin(yaw);
       const Vec2 g = tc.centroid();
@@ -322,7 +348,7 @@ struct FrameEncoder::Impl {
       // The remainder still holds slivers of the convex block, which can flip the moon's
       // direction or turn the star by up to half its period: refine from both readings.
       const double flip = concave == Shape::kMoon ? kPi : kPi / 5;
-      for (int f = 0; f < 2; ++f) {
+      for (int f = 0; f < 2 && best_cost > good; ++f) {
         Pose q[2] = {p[0], p[1]};
         if (f == 1) {
           // Rotate about the concave block's centroid, not its origin.
@@ -348,6 +374,7 @@ struct FrameEncoder::Impl {
     // try turning it about its centroid and keep any start that descends lower.
     const Pose base = pk;
     for (double turn : {-0.4, -0.2, 0.2, 0.4}) {
+      if (best_cost <= good) break;
       Pose c = centroid_from_origin(concave, base);
       c.yaw += turn;
       Pose q[2] = {pc, origin_from_centroid(concave, c)};
@@ -392,6 +419,19 @@ FrameEncoder::FrameEncoder(RenderConfig config)
       m.dv[k] = static_cast<float>(std::hypot(p01.x - p00.x, p01.y - p00.y));
     }
   m.fill = cv::Mat::zeros(m.H, m.W, CV_8U);
+  m.labels.create(m.H, m.W, CV_8U);
+  // The LUT: each 5-bit cell is classified by its centre colour.
+  cv::Mat cells(1, 32768, CV_8UC3), cells_hsv;
+  for (int k = 0; k < 32768; ++k)
+    cells.at<cv::Vec3b>(0, k) = {static_cast<uint8_t>(((k >> 10) & 31) * 8 + 4),
+                                 static_cast<uint8_t>(((k >> 5) & 31) * 8 + 4),
+                                 static_cast<uint8_t>((k & 31) * 8 + 4)};
+  cv::cvtColor(cells, cells_hsv, cv::COLOR_BGR2HSV);
+  m.lut.resize(32768);
+  for (int k = 0; k < 32768; ++k) {
+    const cv::Vec3b hsv = cells_hsv.at<cv::Vec3b>(0, k);
+    m.lut[k] = classify_hsv(hsv[0], hsv[1], hsv[2]);
+  }
 }
 
 FrameEncoder::~FrameEncoder() = default;
@@ -403,17 +443,16 @@ FrameEstimate FrameEncoder::estimate(const cv::Mat& bgr) {
               bgr.cols, "x", bgr.rows, ", encoder expects ", config_.width, "x", config_.height);
   Impl& m = *impl_;
   FrameEstimate out;
-  cv::cvtColor(bgr, m.hsv, cv::COLOR_BGR2HSV);
+  // One pass classifies every pixel through the LUT (cheaper than HSV + six inRange calls).
+  for (int j = 0; j < m.H; ++j) {
+    const uint8_t* src = bgr.ptr<uint8_t>(j);
+    uint8_t* dst = m.labels.ptr<uint8_t>(j);
+    for (int i = 0; i < m.W; ++i, src += 3)
+      dst[i] = m.lut[((src[0] >> 3) << 10) | ((src[1] >> 3) << 5) | (src[2] >> 3)];
+  }
 
   for (int col = 0; col < 4; ++col) {
-    const HueRange hr = kHue[col];
-    if (hr.lo <= hr.hi) {
-      cv::inRange(m.hsv, cv::Scalar(hr.lo, kMinSat, kMinTopValue), cv::Scalar(hr.hi, 255, 255), m.mask);
-    } else {  // red wraps around 180
-      cv::inRange(m.hsv, cv::Scalar(hr.lo, kMinSat, kMinTopValue), cv::Scalar(180, 255, 255), m.mask);
-      cv::inRange(m.hsv, cv::Scalar(0, kMinSat, kMinTopValue), cv::Scalar(hr.hi, 255, 255), m.mask2);
-      cv::bitwise_or(m.mask, m.mask2, m.mask);
-    }
+    cv::compare(m.labels, cv::Scalar(1 + col), m.mask, cv::CMP_EQ);
     // The colour's two blocks: one convex (cube/pentagon), one concave (moon/star).
     int ia = -1, ib = -1;
     for (int i = 0; i < kNumBlocks; ++i) {
@@ -472,7 +511,7 @@ FrameEstimate FrameEncoder::estimate(const cv::Mat& bgr) {
   }
 
   // The effector's grey top disc.
-  cv::inRange(m.hsv, cv::Scalar(0, 0, kEffMinValue), cv::Scalar(180, kEffMaxSat, kEffMaxValue), m.mask);
+  cv::compare(m.labels, cv::Scalar(kEffectorClass), m.mask, cv::CMP_EQ);
   const double disc = kPi * kEffectorRadius * kEffectorRadius;
   m.blobs_of(m.mask, 0.3 * disc);
   out.effector = {0.5 * (kWorkspaceXMin + kWorkspaceXMax), 0.5 * (kWorkspaceYMin + kWorkspaceYMax)};
