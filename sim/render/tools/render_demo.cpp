@@ -2,6 +2,7 @@
 // measures the frame encoder against the true state on held-out random layouts.
 //   clasp-render-demo picture --seed 3 --scale 2 --out docs/images/board.png
 //   clasp-render-demo eval --frames 500 --seed 1000 [--touching 0.3] [--json out.json]
+//   clasp-render-demo eval-sim --episodes 40 --seed 9   (every state of simulated demonstrations)
 #include <cstdio>
 #include <fstream>
 
@@ -14,6 +15,7 @@
 #include "sim/render/encoder_eval.h"
 #include "sim/render/layout.h"
 #include "sim/render/media.h"
+#include "sim/generate.h"
 #include "sim/render/renderer.h"
 
 using namespace clasp::sim::render;
@@ -35,7 +37,12 @@ int main(int argc, char** argv) {
   ev->add_option("--touching", touching, "P(a colour's blocks touch)")->check(CLI::Range(0.0, 1.0));
   ev->add_option("--off-board", off_board, "P(a block is off the board)")->check(CLI::Range(0.0, 1.0));
   ev->add_option("--json", json_path, "also write the figures as JSON here");
-  for (auto* sub : {pic, ev}) {
+  int episodes = 40;
+  auto* es = app.add_subcommand("eval-sim", "frame-encoder accuracy on simulated demonstrations (train split)");
+  es->add_option("--episodes", episodes, "number of episodes")->check(CLI::Range(1, 100000));
+  es->add_option("--seed", seed, "generation seed");
+  es->add_option("--json", json_path, "also write the figures as JSON here");
+  for (auto* sub : {pic, ev, es}) {
     sub->add_option("--width", width, "image width")->check(CLI::Range(64, 4096));
     sub->add_option("--height", height, "image height")->check(CLI::Range(36, 4096));
   }
@@ -52,8 +59,23 @@ int main(int argc, char** argv) {
       spdlog::info("wrote {} ({}x{})", out, big.cols, big.rows);
       return 0;
     }
-    const EncoderAccuracy acc =
-        evaluate_encoder(config, held_out_layouts(seed, frames, {touching, off_board}));
+    std::vector<clasp::sim::BoardState> states;
+    if (es->parsed()) {
+      // Every state of seeded demonstrations: pushes, contacts, blocks leaving the board.
+      clasp::sim::GenerateConfig gen;
+      gen.seed = seed;
+      gen.episodes = static_cast<uint64_t>(episodes);
+      clasp::sim::World world(gen.world);
+      auto truth = clasp::sim::make_true_state_features();
+      for (int i = 0; i < episodes; ++i) {
+        const auto ep = clasp::sim::generate_episode(gen, static_cast<uint64_t>(i), world, *truth);
+        states.insert(states.end(), ep.states.begin(), ep.states.end());
+      }
+      spdlog::info("{} episodes, {} states", episodes, states.size());
+    } else {
+      states = held_out_layouts(seed, frames, {touching, off_board});
+    }
+    const EncoderAccuracy acc = evaluate_encoder(config, states);
     const nlohmann::json j = to_json(acc);
     std::printf("%s\n", j.dump(2).c_str());
     if (!json_path.empty()) std::ofstream(json_path) << j.dump(2) << "\n";
