@@ -12,6 +12,10 @@ namespace {
 Vec2 sub(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
 Vec2 mul(Vec2 a, double s) { return {a.x * s, a.y * s}; }
 double norm(Vec2 a) { return std::hypot(a.x, a.y); }
+Vec2 rotate(Vec2 a, double t) {
+  const double c = std::cos(t), s = std::sin(t);
+  return {c * a.x - s * a.y, s * a.x + c * a.y};
+}
 Vec2 unit(Vec2 a, Vec2 fallback = {1, 0}) {
   const double n = norm(a);
   return n > 1e-9 ? mul(a, 1.0 / n) : fallback;
@@ -34,6 +38,9 @@ double slowdown(double dist) {
 // Blocks may be pushed 4 cm past the three non-robot sides, like LT's RRT area.
 constexpr PlanArea kBlockArea{kWorkspaceXMin, kWorkspaceXMax + 0.04, kWorkspaceYMin - 0.04,
                               kWorkspaceYMax + 0.04, 0.01};
+// Where the demonstrator aims absolute-location pushes: the corner targets clamped into this box
+// are 0.06-0.09 m from the true target, inside every success radius (>= 0.10 m).
+constexpr PlanArea kAbsoluteAim{0.19, 0.56, -0.245, 0.245, 0.0};
 constexpr PlanArea kEffectorArea{kWorkspaceXMin, kWorkspaceXMax, kWorkspaceYMin, kWorkspaceYMax, 0.01};
 
 }  // namespace
@@ -73,10 +80,31 @@ Vec2 Demonstrator::effector_waypoint(const BoardState& s, Vec2 from, Vec2 to) co
   return to;
 }
 
+double Demonstrator::choose_rotation(const BoardState& s, Vec2 block, Vec2 d) const {
+  static constexpr double kTurns[] = {0.0, 0.5, -0.5, 0.9, -0.9, 1.3, -1.3};  // rad, smallest first
+  for (double t : kTurns) {
+    const Vec2 pre = sub(block, mul(rotate(d, t), config_.pre_block));
+    if (norm(sub(clip_to_workspace(pre), pre)) > 1e-9) continue;  // unreachable behind the block
+    bool free = true;
+    for (int j = 0; j < kNumBlocks && free; ++j)
+      if (j != task_.block()) free = norm(sub(s.blocks[j].position, pre)) >= config_.pre_block_free;
+    if (free) return t;
+  }
+  return 0.0;
+}
+
 Vec2 Demonstrator::act(const BoardState& s) {
   const Vec2 block = s.blocks[task_.block()].position;
-  const Vec2 goal = task_.live_target(s);
-  const Vec2 d = block_direction(s, goal);
+  Vec2 goal = task_.live_target(s);
+  if (task_.label().family == TaskFamily::kBlockToAbsoluteLocation) {
+    // The absolute targets sit on the board edge, where the effector (clipped to the workspace)
+    // cannot get behind a block. Aim 6-9 cm inside instead: still within the 0.10/0.115 m radius.
+    goal.x = std::clamp(goal.x, kAbsoluteAim.x_min, kAbsoluteAim.x_max);
+    goal.y = std::clamp(goal.y, kAbsoluteAim.y_min, kAbsoluteAim.y_max);
+  }
+  const Vec2 path_dir = block_direction(s, goal);
+  if (!pushing_) rotation_ = choose_rotation(s, block, path_dir);
+  const Vec2 d = rotate(path_dir, rotation_);
   const Vec2 ee = s.effector_target;  // the oracle steers its own setpoint, as LT's does
   const Vec2 pre = clip_to_workspace(sub(block, mul(d, config_.pre_block)));
 

@@ -1,6 +1,9 @@
 // The scripted oracle: Language-Table's push geometry (approach a pre-block point behind the block,
 // then push from 1 cm behind its centre) with grid-A* paths around the other blocks, for both the
 // pushed block and the effector's approach. Reads the privileged state, like LT's oracle.
+// When another block sits on the pre-block point (typically the one a separate-blocks task moves
+// away from), the push direction is turned by up to 75 degrees so the effector never wedges
+// itself between two blocks and drags both along.
 #pragma once
 
 #include "sim/planner.h"
@@ -18,6 +21,7 @@ struct DemonstratorConfig {
   double effector_clearance = 0.04;  // blocks as discs of this radius for the effector path
   double realign_angle = 0.5;        // rad: re-approach when the push direction drifts past this
   double grid = 0.01;                // planning grid, m
+  double pre_block_free = 0.036;     // the pre-block point counts as blocked this close to another block
 };
 
 /// Closed-loop oracle for one task; call act() once per control step.
@@ -31,10 +35,12 @@ class Demonstrator {
  private:
   Vec2 block_direction(const BoardState& s, Vec2 goal) const;
   Vec2 effector_waypoint(const BoardState& s, Vec2 from, Vec2 to) const;
+  double choose_rotation(const BoardState& s, Vec2 block, Vec2 d) const;
 
   Task task_;
   DemonstratorConfig config_;
   bool pushing_ = false;
+  double rotation_ = 0.0;  // rad: push direction turned away from the path when the spot behind is taken
 };
 
 /// Runs the demonstrator on `world` (already holding the task's start state) until success plus
