@@ -7,5 +7,6 @@ add_library(clasp_caption STATIC
   beam_search.cpp
   causal_lm.cpp
   mapper.cpp
+  captioner.cpp
 )
-target_link_libraries(clasp_caption PUBLIC clasp_models)
+target_link_libraries(clasp_caption PUBLIC clasp_models clasp_sim)

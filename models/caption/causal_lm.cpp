@@ -12,7 +12,7 @@ CausalLmT<S>::CausalLmT(const std::string& name, const CausalLmConfig& c, Rng& r
       tokens_(name + ".tokens", std::max(c.vocab, 1), std::max(c.dim, 1), rng, 0.1),
       positions_(name + ".positions", std::max(c.max_len, 1), std::max(c.dim, 1), rng, 0.1),
       ln_f_(name + ".ln_f", std::max(c.dim, 1)) {
-  CLASP_CHECK(c.vocab > kUnkToken, "causal LM: vocabulary of ", c.vocab,
+  CLASP_CHECK(c.vocab > kEosToken, "causal LM: vocabulary of ", c.vocab,
               " cannot hold the special tokens");
   CLASP_CHECK(c.dim > 0 && c.layers >= 1 && c.heads >= 1 && c.ffn_dim > 0 && c.max_len > 1,
               "causal LM: bad config (dim ", c.dim, ", layers ", c.layers, ", heads ", c.heads,

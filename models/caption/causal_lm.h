@@ -18,17 +18,18 @@
 #include "models/layers/layer_norm.h"
 #include "models/layers/linear.h"
 #include "models/layers/transformer_block.h"
+#include "models/text/tokenizer.h"
 
 namespace clasp::caption {
 
 template <typename S>
 using Mat = models::Mat<S>;
 
-/// Special token ids every caption vocabulary reserves (see caption/vocab.h).
-inline constexpr int kPadToken = 0;
-inline constexpr int kBosToken = 1;
-inline constexpr int kEosToken = 2;
-inline constexpr int kUnkToken = 3;
+/// Special token ids: the models core's Tokenizer (models/text/tokenizer.h) is the vocabulary.
+inline constexpr int kPadToken = models::Tokenizer::kPad;
+inline constexpr int kUnkToken = models::Tokenizer::kUnk;
+inline constexpr int kBosToken = models::Tokenizer::kBos;
+inline constexpr int kEosToken = models::Tokenizer::kEos;
 
 struct CausalLmConfig {
   int vocab = 0;      // V, including the special tokens

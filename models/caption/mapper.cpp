@@ -76,7 +76,7 @@ void MapperT<S>::collect(models::ParamList<S>& out) {
 
 template <typename S>
 S caption_loss(CausalLmT<S>& lm, MapperT<S>& mapper, const Mat<S>& z,
-               const std::vector<std::vector<int>>& captions, Mat<S>* dz) {
+               const std::vector<std::vector<int>>& captions, std::type_identity_t<Mat<S>>* dz) {
   const int K = mapper.config().prefix_len, C = lm.config().dim;
   CLASP_CHECK(mapper.config().dim == C, "caption loss: mapper width ", mapper.config().dim,
               " != decoder width ", C);

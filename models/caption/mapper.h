@@ -10,6 +10,7 @@
 #pragma once
 
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "models/caption/causal_lm.h"
@@ -65,6 +66,6 @@ using Mapper = MapperT<float>;
 /// gradients accumulate too but a frozen decoder never applies them.
 template <typename S>
 S caption_loss(CausalLmT<S>& lm, MapperT<S>& mapper, const Mat<S>& z,
-               const std::vector<std::vector<int>>& captions, Mat<S>* dz);
+               const std::vector<std::vector<int>>& captions, std::type_identity_t<Mat<S>>* dz);
 
 }  // namespace clasp::caption

@@ -4,10 +4,18 @@
 
 #include <cmath>
 
+#include "models/optim/adamw.h"
 #include "tests/support/gradcheck.h"
 
 namespace clasp::caption {
 namespace {
+
+// A few coordinates per tensor keep the whole-network checks fast; every tensor is still probed.
+test::GradCheckOptions fast_check() {
+  test::GradCheckOptions o;
+  o.max_coords = 12;
+  return o;
+}
 
 CausalLmConfig tiny_config() {
   CausalLmConfig c;
@@ -20,22 +28,6 @@ CausalLmConfig tiny_config() {
   return c;
 }
 
-// Plain Adam on a parameter list (the models core's AdamW replaces this once it lands).
-template <typename S>
-void adam_step(const models::ParamList<S>& params, int step, double lr) {
-  const double b1 = 0.9, b2 = 0.999, eps = 1e-8;
-  for (auto* p : params) {
-    if (p->m.size() != p->value.size()) {
-      p->m = models::Mat<S>::Zero(p->value.rows(), p->value.cols());
-      p->v = p->m;
-    }
-    p->m = b1 * p->m + (1 - b1) * p->grad;
-    p->v = b2 * p->v + (1 - b2) * p->grad.cwiseProduct(p->grad);
-    const double c1 = 1 - std::pow(b1, step), c2 = 1 - std::pow(b2, step);
-    p->value.array() -= lr * (p->m.array() / c1) / ((p->v.array() / c2).sqrt() + eps);
-  }
-}
-
 TEST(CausalLm, GradCheckLmLoss) {
   Rng rng(3);
   CausalLmT<double> lm("lm", tiny_config(), rng);
@@ -45,7 +37,7 @@ TEST(CausalLm, GradCheckLmLoss) {
   models::zero_grads(params);
   lm_loss(lm, batch, true, nullptr);
   auto loss = [&] { return static_cast<double>(lm_loss(lm, batch, false, nullptr)); };
-  const auto res = test::gradcheck(loss, test::param_targets(params));
+  const auto res = test::gradcheck(loss, test::param_targets(params), fast_check());
   EXPECT_TRUE(res.ok) << res.worst;
   EXPECT_GT(res.checked, 100u);
 }
@@ -117,10 +109,11 @@ TEST(CausalLm, LanguageModellingLossFalls) {
   lm.collect(params);
   const float first = lm_loss(lm, batch, false, nullptr);
   float last = first;
+  models::AdamW opt({.lr = 1e-2, .weight_decay = 0.0, .clip_norm = 0.0});
   for (int step = 1; step <= 150; ++step) {
     models::zero_grads(params);
     last = lm_loss(lm, batch, true, nullptr);
-    adam_step(params, step, 1e-2);
+    opt.step(params, 1e-2);
   }
   EXPECT_GT(first, 1.5f);
   // Irreducible: after BOS, "4" vs "7" (2/3, 1/3) and after "4", "5" vs "8": about 0.45 nats mean.

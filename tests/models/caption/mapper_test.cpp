@@ -1,13 +1,22 @@
 #include "models/caption/mapper.h"
+#include "models/caption/captioner.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "models/optim/adamw.h"
 #include "tests/support/gradcheck.h"
 
 namespace clasp::caption {
 namespace {
+
+// A few coordinates per tensor keep the whole-network checks fast; every tensor is still probed.
+test::GradCheckOptions fast_check() {
+  test::GradCheckOptions o;
+  o.max_coords = 12;
+  return o;
+}
 
 CausalLmConfig lm_config() {
   CausalLmConfig c;
@@ -50,7 +59,7 @@ TEST(Mapper, GradCheckForward) {
   };
   auto targets = test::param_targets(params);
   targets.push_back(test::target("z", z, dz));
-  const auto res = test::gradcheck(loss, targets);
+  const auto res = test::gradcheck(loss, targets, fast_check());
   EXPECT_TRUE(res.ok) << res.worst;
 }
 
@@ -88,42 +97,58 @@ TEST(Mapper, GradCheckCaptionLoss) {
   const models::MatD dz_saved = dz;
   for (size_t i = 0; i < mp.size(); ++i) targets[i].grad = grads[i].data();
   targets.push_back(test::target("z", z, dz_saved));
-  const auto res = test::gradcheck(loss, targets);
+  const auto res = test::gradcheck(loss, targets, fast_check());
   EXPECT_TRUE(res.ok) << res.worst;
 }
 
 TEST(Mapper, PrefixTuningLearnsToCaptionThroughAFrozenDecoder) {
-  // Two behaviour embeddings, two captions; the decoder stays at its random init (frozen) and
-  // only the mapper trains. Loss must fall well below its start and decoding must separate them.
+  // The CLIPCap recipe on a toy: pre-train the LM on the captions (it cannot know which one to
+  // start, so it keeps ~ln 2 of uncertainty on the first word), freeze it, then train only the
+  // mapper so that the prefix of z picks the caption. Loss must fall well below the LM's own and
+  // greedy decoding from each z must give its caption.
   Rng rng(10);
   CausalLm lm("lm", lm_config(), rng);
   Mapper m("map", mapper_config(), rng);
-  models::MatF z(2, 5);
-  z << 1, 0, 0, 1, 0, 0, 1, 1, 0, -1;
   const std::vector<std::vector<int>> caps = {{4, 5, 6}, {7, 6}};
   models::ParamList<float> mp, lp;
   m.collect(mp);
   lm.collect(lp);
+  models::AdamW lm_opt({.lr = 1e-2, .weight_decay = 0.0, .clip_norm = 0.0});
+  const LmBatch batch = make_lm_batch(caps, 0);
+  float lm_only = 0;
+  for (int step = 1; step <= 150; ++step) {
+    models::zero_grads(lp);
+    lm_only = lm_loss(lm, batch, true, nullptr);
+    lm_opt.step(lp, 1e-2);
+  }
+  EXPECT_GT(lm_only, 0.05f);  // the first word stays ambiguous without the prefix
   std::vector<models::MatF> frozen;
   for (auto* p : lp) frozen.push_back(p->value);
-  float first = 0, last = 0;
-  for (int step = 1; step <= 200; ++step) {
+
+  models::MatF z(2, 5);
+  z << 1, 0, 0, 1, 0, 0, 1, 1, 0, -1;
+  float last = 0;
+  models::AdamW opt({.lr = 3e-3, .weight_decay = 0.0, .clip_norm = 0.0});
+  for (int step = 1; step <= 150; ++step) {
     models::zero_grads(mp);
     last = caption_loss(lm, m, z, caps, nullptr);
-    if (step == 1) first = last;
-    for (auto* p : mp) {  // Adam
-      if (p->m.size() != p->value.size()) {
-        p->m = models::MatF::Zero(p->value.rows(), p->value.cols());
-        p->v = p->m;
-      }
-      p->m = 0.9f * p->m + 0.1f * p->grad;
-      p->v = 0.999f * p->v + 0.001f * p->grad.cwiseProduct(p->grad);
-      const float c1 = 1 - std::pow(0.9f, step), c2 = 1 - std::pow(0.999f, step);
-      p->value.array() -= 3e-3f * (p->m.array() / c1) / ((p->v.array() / c2).sqrt() + 1e-8f);
-    }
+    opt.step(mp, 3e-3);
   }
-  EXPECT_LT(last, 0.25f * first);
+  EXPECT_LT(last, 0.5f * lm_only);
   for (size_t i = 0; i < lp.size(); ++i) EXPECT_EQ(lp[i]->value, frozen[i]) << lp[i]->name;
+  for (int b = 0; b < 2; ++b) {
+    const models::MatF zb = z.row(b);
+    const auto greedy = caption_greedy(lm, m, zb, 6);
+    std::vector<int> want = caps[static_cast<size_t>(b)];
+    want.push_back(kEosToken);
+    EXPECT_EQ(greedy.tokens, want) << "sample " << b;
+    BeamOptions o;
+    o.beam_width = 3;
+    o.max_length = 6;
+    const auto beam = caption_beam(lm, m, zb, o);
+    ASSERT_FALSE(beam.empty());
+    EXPECT_EQ(beam[0].tokens, want) << "sample " << b;
+  }
 }
 
 TEST(Mapper, RejectsBadInput) {

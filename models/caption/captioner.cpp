@@ -1,0 +1,82 @@
+#include "models/caption/captioner.h"
+
+#include <cmath>
+
+#include "sim/instructions.h"
+
+namespace clasp::caption {
+
+StepFn prefix_step(const CausalLm& lm, const models::MatF& prefix) {
+  CLASP_CHECK(prefix.rows() > 0 && prefix.cols() == lm.config().dim, "prefix step: prefix is ",
+              prefix.rows(), "x", prefix.cols(), ", decoder width ", lm.config().dim);
+  return [&lm, &prefix](const std::vector<std::vector<int>>& prefixes, models::MatF& out) {
+    const int K = static_cast<int>(prefix.rows()), C = lm.config().dim;
+    std::vector<int> lengths;
+    for (const auto& p : prefixes) lengths.push_back(K + 1 + static_cast<int>(p.size()));
+    const auto layout = models::SeqLayout::from_lengths(lengths);
+    const int T = layout.max_len;
+    std::vector<int> ids(static_cast<size_t>(layout.rows()), kPadToken);
+    for (size_t b = 0; b < prefixes.size(); ++b) {
+      const size_t row0 = b * static_cast<size_t>(T) + static_cast<size_t>(K);
+      ids[row0] = kBosToken;
+      for (size_t i = 0; i < prefixes[b].size(); ++i) ids[row0 + 1 + i] = prefixes[b][i];
+    }
+    models::MatF x, logits;
+    lm.embed(ids, x);
+    for (size_t b = 0; b < prefixes.size(); ++b)
+      x.middleRows(static_cast<Eigen::Index>(b) * T, K) = prefix;
+    typename CausalLm::Cache cache;
+    lm.forward(x, layout, logits, cache, nullptr);
+    out.resize(static_cast<Eigen::Index>(prefixes.size()), C > 0 ? logits.cols() : 0);
+    for (size_t b = 0; b < prefixes.size(); ++b) {
+      const auto row = logits.row(static_cast<Eigen::Index>(b) * T + lengths[b] - 1);
+      const float mx = row.maxCoeff();
+      const float lse = mx + std::log((row.array() - mx).exp().sum());
+      out.row(static_cast<Eigen::Index>(b)) = row.array() - lse;
+    }
+  };
+}
+
+namespace {
+models::MatF prefix_of(const Mapper& mapper, const models::MatF& z) {
+  CLASP_CHECK(z.rows() == 1, "captioner: one embedding at a time, got ", z.rows(), " rows");
+  models::MatF prefix;
+  typename Mapper::Cache c;
+  mapper.forward(z, prefix, c);
+  return prefix;
+}
+}  // namespace
+
+std::vector<Hypothesis> caption_beam(const CausalLm& lm, const Mapper& mapper,
+                                     const models::MatF& z, const BeamOptions& options) {
+  const models::MatF prefix = prefix_of(mapper, z);
+  BeamOptions o = options;
+  o.end_token = kEosToken;
+  return beam_search(prefix_step(lm, prefix), o);
+}
+
+Hypothesis caption_greedy(const CausalLm& lm, const Mapper& mapper, const models::MatF& z,
+                          int max_length) {
+  const models::MatF prefix = prefix_of(mapper, z);
+  return greedy_decode(prefix_step(lm, prefix), max_length, kEosToken);
+}
+
+CaptionJudgement judge_caption(const models::Tokenizer& tokenizer, const std::vector<int>& tokens,
+                               const std::string& true_instruction) {
+  const auto truth = sim::parse_instruction(true_instruction);
+  CLASP_CHECK(truth.has_value(), "judge caption: true instruction '", true_instruction,
+              "' is not in the instruction grammar");
+  CaptionJudgement j;
+  std::vector<int> words;
+  for (int t : tokens) {
+    if (t == kEosToken) break;
+    words.push_back(t);
+  }
+  j.text = tokenizer.decode(words);
+  const auto label = sim::parse_instruction(j.text);
+  j.well_formed = label.has_value();
+  j.correct = j.well_formed && *label == *truth;
+  return j;
+}
+
+}  // namespace clasp::caption

@@ -1,0 +1,40 @@
+// The captioner: a frozen causal LM prefixed by the mapper, decoded with beam search or greedily.
+// Also the automatic caption accuracy of the issue: a generated caption is parsed back to a
+// semantic label with the instruction grammar (sim::parse_instruction) and compared with the
+// episode's true label (the paper judged captions by hand).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "models/caption/beam_search.h"
+#include "models/caption/mapper.h"
+#include "models/text/tokenizer.h"
+
+namespace clasp::caption {
+
+/// The next-token step of the decoder after a fixed prefix (K, C): prefixes of generated tokens
+/// t_1..t_n (no BOS) become inputs [prefix; BOS, t_1..t_n] and the last row's log-softmax is
+/// returned. The LM and prefix must outlive the callback.
+StepFn prefix_step(const CausalLm& lm, const models::MatF& prefix);
+
+/// Beam-search captions (token ids, EOS included when finished) for one embedding z (1, Dz).
+std::vector<Hypothesis> caption_beam(const CausalLm& lm, const Mapper& mapper,
+                                     const models::MatF& z, const BeamOptions& options);
+/// Greedy caption for one embedding z (1, Dz).
+Hypothesis caption_greedy(const CausalLm& lm, const Mapper& mapper, const models::MatF& z,
+                          int max_length);
+
+/// Outcome of judging one generated caption against a true instruction.
+struct CaptionJudgement {
+  std::string text;     // decoded caption
+  bool well_formed = false;  // parses to a label under the instruction grammar
+  bool correct = false;      // ... and that label equals the true one
+};
+/// Decodes `tokens` with `tokenizer` and parses both it and `true_instruction` with the
+/// instruction grammar; an unparseable true instruction is a caller error.
+CaptionJudgement judge_caption(const models::Tokenizer& tokenizer, const std::vector<int>& tokens,
+                               const std::string& true_instruction);
+
+}  // namespace clasp::caption

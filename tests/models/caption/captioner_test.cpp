@@ -1,0 +1,68 @@
+#include "models/caption/captioner.h"
+
+#include <gtest/gtest.h>
+
+#include "sim/instructions.h"
+
+namespace clasp::caption {
+namespace {
+
+models::Tokenizer instruction_tokenizer() {
+  std::vector<std::string> texts;
+  for (const auto& label : sim::all_labels())
+    for (const auto& p : sim::all_phrasings(label)) texts.push_back(p);
+  return models::Tokenizer::build(texts);
+}
+
+TEST(Captioner, JudgesCaptionsWithTheInstructionGrammar) {
+  const auto tok = instruction_tokenizer();
+  const auto& labels = sim::all_labels();
+  ASSERT_GE(labels.size(), 2u);
+  const auto a = sim::all_phrasings(labels[0]), b = sim::all_phrasings(labels[1]);
+  ASSERT_GE(a.size(), 2u);
+  // Another phrasing of the same label is correct; EOS ends the caption.
+  auto ids = tok.encode(a[1], false, true);
+  ids.push_back(tok.id("red"));  // after EOS: ignored
+  auto j = judge_caption(tok, ids, a[0]);
+  EXPECT_TRUE(j.well_formed);
+  EXPECT_TRUE(j.correct) << j.text;
+  EXPECT_EQ(j.text, sim::normalise_text(a[1]));
+  // A phrasing of a different label is well formed but wrong.
+  j = judge_caption(tok, tok.encode(b[0], false, false), a[0]);
+  EXPECT_TRUE(j.well_formed);
+  EXPECT_FALSE(j.correct);
+  // A truncated phrasing is not an instruction.
+  auto cut = tok.encode(a[0], false, false);
+  cut.resize(cut.size() / 2);
+  j = judge_caption(tok, cut, a[0]);
+  EXPECT_FALSE(j.well_formed);
+  EXPECT_FALSE(j.correct);
+  EXPECT_THROW(judge_caption(tok, cut, "dance a little jig"), Error);
+}
+
+TEST(Captioner, RejectsBadEmbeddings) {
+  Rng rng(1);
+  CausalLmConfig lc;
+  lc.vocab = 10;
+  lc.dim = 8;
+  lc.heads = 2;
+  lc.ffn_dim = 8;
+  lc.max_len = 12;
+  CausalLm lm("lm", lc, rng);
+  MapperConfig mc;
+  mc.z_dim = 4;
+  mc.dim = 8;
+  mc.prefix_len = 3;
+  mc.heads = 2;
+  mc.ffn_dim = 8;
+  Mapper m("map", mc, rng);
+  EXPECT_THROW(caption_greedy(lm, m, models::MatF::Zero(2, 4), 5), Error);
+  EXPECT_THROW(caption_greedy(lm, m, models::MatF::Zero(1, 3), 5), Error);
+  // max_length beyond the position table: a clear error, not a crash.
+  EXPECT_THROW(caption_greedy(lm, m, models::MatF::Zero(1, 4), 20), Error);
+  const auto h = caption_greedy(lm, m, models::MatF::Zero(1, 4), 5);
+  EXPECT_LE(h.tokens.size(), 5u);
+}
+
+}  // namespace
+}  // namespace clasp::caption
