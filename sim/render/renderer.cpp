@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
 #include <numbers>
 #include <vector>
 
@@ -75,7 +76,10 @@ Renderer::Renderer(RenderConfig config)
     : config_(config), camera_(config.width, config.height), impl_(std::make_unique<Impl>()) {
   // llvmpipe reads LP_NUM_THREADS when the first context is created; rasterising in the calling
   // thread is the fastest setting when each process or thread runs its own renderer.
-  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
+  // Once per process, before any context exists: setenv must not race Mesa's getenv in threads
+  // that build their own renderers.
+  static std::once_flag env_once;
+  std::call_once(env_once, [] { setenv("LP_NUM_THREADS", "0", /*overwrite=*/0); });
   impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   CLASP_CHECK_CODE(impl_->ctx != nullptr, ErrorCode::kInternal,
                    "Renderer: OSMesaCreateContextExt failed");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -80,6 +81,21 @@ TEST(Renderer, SameStateSameBytes) {
   cv::Mat again;
   r1.render(a, again);
   EXPECT_EQ(cv::norm(f1, again, cv::NORM_INF), 0.0);
+}
+
+TEST(Renderer, RenderersInThreadsAgree) {
+  // One renderer per thread (each with its own OSMesa context), as parallel generation does.
+  Rng rng(77);
+  const BoardState s = random_layout(rng);
+  cv::Mat a, b, ref;
+  std::thread ta([&] { Renderer r; for (int k = 0; k < 20; ++k) r.render(s, a); });
+  std::thread tb([&] { Renderer r; for (int k = 0; k < 20; ++k) r.render(s, b); });
+  ta.join();
+  tb.join();
+  Renderer r;
+  r.render(s, ref);
+  EXPECT_EQ(cv::norm(a, ref, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(b, ref, cv::NORM_INF), 0.0);
 }
 
 TEST(Renderer, BlockTopsHaveTheirColourAtProjectedPositions) {
