@@ -1,6 +1,7 @@
 # clasp_models: the neural-network core (layers, losses, optimiser, checkpoints), the CLASP
 # encoders, training and retrieval evaluation. Layers are templated on the scalar (float, double).
 add_library(clasp_models STATIC
+  core/checkpoint.cpp
   layers/activations.cpp
   layers/attention.cpp
   layers/dropout.cpp
@@ -14,6 +15,14 @@ add_library(clasp_models STATIC
   losses/cross_entropy.cpp
   losses/gaussian.cpp
   losses/mse.cpp
+  nets/behaviour_encoder.cpp
+  nets/clasp_net.cpp
+  nets/gaussian_head.cpp
+  nets/mlp.cpp
+  nets/text_encoder.cpp
+  nets/transformer_stack.cpp
+  optim/adamw.cpp
+  text/tokenizer.cpp
 )
 target_link_libraries(clasp_models PUBLIC clasp_common Eigen3::Eigen OpenMP::OpenMP_CXX
                                           nlohmann_json::nlohmann_json spdlog::spdlog)

@@ -5,6 +5,10 @@
 
 namespace clasp::models {
 
+namespace {
+constexpr double kParallelWork = 1 << 16;  // multiply-adds below which OpenMP costs more
+}  // namespace
+
 template <typename S>
 MultiHeadAttentionT<S>::MultiHeadAttentionT(const std::string& name, int dim, int heads, Rng& rng)
     : qkv_(name + ".qkv", dim, 3 * dim, rng), out_(name + ".out", dim, dim, rng), dim_(dim),
@@ -25,7 +29,9 @@ void MultiHeadAttentionT<S>::forward(const Mat<S>& x, const SeqLayout& layout, b
   cache.p.assign(static_cast<size_t>(B * H), Mat<S>());
   Mat<S> att(x.rows(), dim_);
   // One (b, h) pair per iteration: independent, so the split is fixed and results deterministic.
-#pragma omp parallel for schedule(static) if (B * H >= 4)
+  // Threads only pay off once a pair has real work (tiny batches stay serial).
+  const bool parallel = static_cast<double>(B) * H * T * T * dh > kParallelWork;
+#pragma omp parallel for schedule(static) if (parallel)
   for (int bh = 0; bh < B * H; ++bh) {
     const int b = bh / H, h = bh % H, len = layout.lengths[static_cast<size_t>(b)];
     const auto q = cache.qkv.block(b * T, h * dh, T, dh);
@@ -56,7 +62,8 @@ void MultiHeadAttentionT<S>::backward(const Cache& cache, const Mat<S>& dy, Mat<
   Mat<S> datt;
   out_.backward(cache.out_cache, dy, datt);
   Mat<S> dqkv(cache.qkv.rows(), cache.qkv.cols());
-#pragma omp parallel for schedule(static) if (B * H >= 4)
+  const bool parallel = static_cast<double>(B) * H * T * T * dh > kParallelWork;
+#pragma omp parallel for schedule(static) if (parallel)
   for (int bh = 0; bh < B * H; ++bh) {
     const int b = bh / H, h = bh % H;
     const auto q = cache.qkv.block(b * T, h * dh, T, dh);

@@ -17,3 +17,6 @@ foreach(aux_dir caption prior policy)
     add_subdirectory(${aux_dir})
   endif()
 endforeach()
+clasp_test(models_nets_test LIBS clasp_gradcheck SOURCES nets/nets_test.cpp)
+clasp_test(models_core_test LIBS clasp_models SOURCES core/checkpoint_test.cpp
+  optim/adamw_test.cpp text/tokenizer_test.cpp)

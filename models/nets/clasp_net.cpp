@@ -1,0 +1,88 @@
+#include "models/nets/clasp_net.h"
+
+#include <cmath>
+
+#include "models/losses/clip_loss.h"
+#include "models/losses/gaussian.h"
+
+namespace clasp::models {
+
+template <typename S>
+ClaspNetT<S>::ClaspNetT(const ClaspNetConfig& c, Rng& rng)
+    : config_(c), text_("text", c.text, rng), behaviour_("behaviour", c.behaviour, rng),
+      log_scale_("log_scale", 1, 1, false) {
+  CLASP_CHECK(c.text.head.embed_dim == c.behaviour.head.embed_dim,
+              "text and behaviour embeddings must have the same width (", c.text.head.embed_dim,
+              " vs ", c.behaviour.head.embed_dim, ")");
+  CLASP_CHECK(c.init_temperature > 0, "temperature must be positive");
+  log_scale_.value(0, 0) = static_cast<S>(-std::log(c.init_temperature));
+}
+
+template <typename S>
+ClaspLosses ClaspNetT<S>::compute(const ClaspBatch<S>& batch, uint64_t seed, bool train,
+                                  bool backward) {
+  CLASP_CHECK(static_cast<int>(batch.tokens.size()) == batch.layout.batch,
+              "CLASP batch: ", batch.tokens.size(), " texts for ", batch.layout.batch,
+              " behaviours");
+  Rng drop_rng = Rng::stream(seed, 1);
+  Rng eps_rng = Rng::stream(seed, 2);
+  Rng* drop = train ? &drop_rng : nullptr;
+  GaussianOut<S> gt, gb;
+  typename TextEncoderT<S>::Cache ct;
+  typename BehaviourEncoderT<S>::Cache cb;
+  text_.forward(batch.tokens, gt, ct, drop);
+  behaviour_.forward(batch.steps, batch.layout, gb, cb, drop);
+  Mat<S> zt, zb, et, eb;
+  if (config_.distributional) {
+    et = standard_normal<S>(gt.mu.rows(), gt.mu.cols(), eps_rng);
+    eb = standard_normal<S>(gb.mu.rows(), gb.mu.cols(), eps_rng);
+    reparam_forward(gt.mu, gt.sigma, et, zt);
+    reparam_forward(gb.mu, gb.sigma, eb, zb);
+  } else {
+    zt = gt.mu;
+    zb = gb.mu;
+  }
+  ClipLossCache<S> cc;
+  ClaspLosses l;
+  l.clip = clip_loss_forward(zt, zb, log_scale_.value(0, 0), cc);
+  const S w = static_cast<S>(config_.kl_weight);
+  Mat<S> dmt = Mat<S>::Zero(gt.mu.rows(), gt.mu.cols()), dst = dmt;
+  Mat<S> dmb = Mat<S>::Zero(gb.mu.rows(), gb.mu.cols()), dsb = dmb;
+  l.kl_text = kl_standard_normal<S>(gt.mu, gt.sigma, backward ? w : S(0), &dmt, &dst);
+  l.kl_behaviour = kl_standard_normal<S>(gb.mu, gb.sigma, backward ? w : S(0), &dmb, &dsb);
+  l.total = l.clip + config_.kl_weight * (l.kl_text + l.kl_behaviour);
+  l.temperature = std::exp(-static_cast<double>(log_scale_.value(0, 0)));
+  if (!backward) return l;
+  Mat<S> dzt, dzb;
+  S dls = 0;
+  clip_loss_backward(cc, dzt, dzb, dls);
+  if (config_.learn_temperature) log_scale_.grad(0, 0) += dls;
+  if (config_.distributional) {
+    reparam_backward(et, dzt, dmt, dst);
+    reparam_backward(eb, dzb, dmb, dsb);
+  } else {
+    dmt += dzt;
+    dmb += dzb;
+  }
+  text_.backward(ct, dmt, dst);
+  behaviour_.backward(cb, dmb, dsb);
+  return l;
+}
+
+template <typename S>
+void ClaspNetT<S>::collect(ParamList<S>& out) {
+  text_.collect(out);
+  behaviour_.collect(out);
+  out.push_back(&log_scale_);  // always listed (checkpoints); never gets a gradient when fixed
+}
+
+template <typename S>
+void ClaspNetT<S>::clamp_scale() {
+  const S mx = static_cast<S>(std::log(config_.max_scale));
+  if (log_scale_.value(0, 0) > mx) log_scale_.value(0, 0) = mx;
+}
+
+template class ClaspNetT<float>;
+template class ClaspNetT<double>;
+
+}  // namespace clasp::models

@@ -1,0 +1,73 @@
+// The CLASP alignment network: text encoder + behaviour encoder + a (learnable) CLIP temperature,
+// and the alignment objective of one batch, forward and backward, for both variants:
+//   distributional: z = mu + eps * sigma on each side (one reparameterised sample, the paper)
+//   deterministic:  z = mu (the paper's "CLASP" baseline)
+//   loss = CLIP(z_text, z_behaviour; exp(log_scale)) + kl_weight * (KL_text + KL_behaviour)
+// Row i of the text batch and row i of the behaviour batch are a positive pair.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "models/nets/behaviour_encoder.h"
+#include "models/nets/text_encoder.h"
+
+namespace clasp::models {
+
+struct ClaspNetConfig {
+  TextEncoderConfig text;
+  BehaviourEncoderConfig behaviour;
+  bool distributional = true;
+  double init_temperature = 0.07;  // CLIP's initial tau
+  bool learn_temperature = true;
+  double max_scale = 100.0;        // CLIP clamps 1/tau at 100
+  double kl_weight = 0.0;          // VIB-style KL to N(0, I) per side (0: the paper, no KL)
+};
+
+/// One training batch: B token sequences and B padded step sequences.
+template <typename S>
+struct ClaspBatch {
+  std::vector<std::vector<int>> tokens;  // B
+  Mat<S> steps;                          // (B*T, in_dim)
+  SeqLayout layout;                      // of steps
+};
+
+struct ClaspLosses {
+  double total = 0, clip = 0, kl_text = 0, kl_behaviour = 0;
+  double temperature = 0;  // 1 / exp(log_scale)
+};
+
+template <typename S>
+class ClaspNetT {
+ public:
+  ClaspNetT() = default;
+  ClaspNetT(const ClaspNetConfig& config, Rng& rng);
+
+  /// Loss of one batch. `seed` fixes the reparameterisation noise and (when `train`) dropout,
+  /// so the same call gives the same value (gradient checks rely on this). With `backward`,
+  /// ACCUMULATES every parameter gradient (call zero_grads first).
+  ClaspLosses compute(const ClaspBatch<S>& batch, uint64_t seed, bool train, bool backward);
+
+  void collect(ParamList<S>& out);
+  /// Clamps the learnable scale to at most max_scale (call after each optimiser step).
+  void clamp_scale();
+
+  TextEncoderT<S>& text() { return text_; }
+  const TextEncoderT<S>& text() const { return text_; }
+  BehaviourEncoderT<S>& behaviour() { return behaviour_; }
+  const BehaviourEncoderT<S>& behaviour() const { return behaviour_; }
+  Parameter<S>& log_scale() { return log_scale_; }
+  const ClaspNetConfig& config() const { return config_; }
+
+ private:
+  ClaspNetConfig config_;
+  TextEncoderT<S> text_;
+  BehaviourEncoderT<S> behaviour_;
+  Parameter<S> log_scale_;
+};
+
+extern template class ClaspNetT<float>;
+extern template class ClaspNetT<double>;
+
+}  // namespace clasp::models

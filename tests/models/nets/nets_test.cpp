@@ -1,0 +1,131 @@
+// Whole-network gradient checks on tiny configurations: each encoder alone (mean and sigma
+// paths) and the full CLASP objective (both encoders, reparameterisation, KL, CLIP loss with a
+// learnable temperature), for both variants.
+#include <gtest/gtest.h>
+
+#include "models/nets/clasp_net.h"
+#include "tests/support/gradcheck.h"
+
+namespace clasp::models {
+namespace {
+
+ClaspNetConfig tiny_config(bool distributional, double dropout) {
+  ClaspNetConfig c;
+  c.text.vocab = 9;
+  c.text.transformer = {8, 1, 2, 16, dropout};
+  c.behaviour.in_dim = 5;
+  c.behaviour.transformer = {8, 2, 2, 12, dropout};
+  GaussianHeadConfig h;
+  h.hidden = 10;
+  h.embed_dim = 4;
+  h.sigma_init_raw = -1.0;
+  c.text.head = c.behaviour.head = h;
+  c.distributional = distributional;
+  c.kl_weight = 0.05;
+  c.init_temperature = 0.5;
+  return c;
+}
+
+ClaspBatch<double> tiny_batch() {
+  ClaspBatch<double> b;
+  b.tokens = {{2, 5, 6, 3}, {2, 7, 3}, {2, 8, 4, 4, 3}};
+  b.layout = SeqLayout::from_lengths({3, 4, 2});
+  b.steps = test::random_matrix(b.layout.rows(), 5, 77);
+  return b;
+}
+
+TEST(Nets, TextEncoderGradCheck) {
+  Rng rng(1);
+  const ClaspNetConfig c = tiny_config(true, 0.0);
+  TextEncoderT<double> enc("text", c.text, rng);
+  const auto batch = tiny_batch();
+  const MatD rm = test::random_matrix(3, 4, 5), rs = test::random_matrix(3, 4, 6);
+  GaussianOut<double> out;
+  typename TextEncoderT<double>::Cache cache;
+  enc.forward(batch.tokens, out, cache, nullptr);
+  enc.backward(cache, rm, rs);
+  ParamList<double> params;
+  enc.collect(params);
+  auto loss = [&] {
+    GaussianOut<double> o;
+    typename TextEncoderT<double>::Cache cc;
+    enc.forward(batch.tokens, o, cc, nullptr);
+    return test::weighted_sum(o.mu, rm) + test::weighted_sum(o.sigma, rs);
+  };
+  test::GradCheckOptions opt;
+  opt.max_coords = 12;
+  const auto res = test::gradcheck(loss, test::param_targets(params), opt);
+  EXPECT_TRUE(res.ok) << res.worst;
+  EXPECT_GT(res.checked, 100u);
+}
+
+TEST(Nets, BehaviourEncoderGradCheckIncludingInput) {
+  Rng rng(2);
+  const ClaspNetConfig c = tiny_config(true, 0.0);
+  BehaviourEncoderT<double> enc("behaviour", c.behaviour, rng);
+  auto batch = tiny_batch();
+  const MatD rm = test::random_matrix(3, 4, 5), rs = test::random_matrix(3, 4, 6);
+  GaussianOut<double> out;
+  typename BehaviourEncoderT<double>::Cache cache;
+  enc.forward(batch.steps, batch.layout, out, cache, nullptr);
+  MatD dx;
+  enc.backward(cache, rm, rs, dx);
+  // Padded steps must get no gradient: they are invisible to the CLS token.
+  EXPECT_EQ(dx.row(3).norm(), 0.0);  // sequence 0 has 3 real steps of 4
+  ParamList<double> params;
+  enc.collect(params);
+  auto loss = [&] {
+    GaussianOut<double> o;
+    typename BehaviourEncoderT<double>::Cache cc;
+    enc.forward(batch.steps, batch.layout, o, cc, nullptr);
+    return test::weighted_sum(o.mu, rm) + test::weighted_sum(o.sigma, rs);
+  };
+  test::GradCheckOptions opt;
+  opt.max_coords = 12;
+  auto targets = test::param_targets(params);
+  targets.push_back(test::target("steps", batch.steps, dx));
+  const auto res = test::gradcheck(loss, targets, opt);
+  EXPECT_TRUE(res.ok) << res.worst;
+}
+
+void check_objective(bool distributional, double dropout) {
+  Rng rng(3);
+  ClaspNetT<double> net(tiny_config(distributional, dropout), rng);
+  const auto batch = tiny_batch();
+  ParamList<double> params;
+  net.collect(params);
+  zero_grads(params);
+  const ClaspLosses l = net.compute(batch, 42, true, true);
+  EXPECT_GT(l.clip, 0.0);
+  auto loss = [&] { return net.compute(batch, 42, true, false).total; };
+  test::GradCheckOptions opt;
+  opt.max_coords = 8;
+  const auto res = test::gradcheck(loss, test::param_targets(params), opt);
+  EXPECT_TRUE(res.ok) << res.worst;
+}
+
+TEST(Nets, DistributionalObjectiveGradCheck) { check_objective(true, 0.0); }
+TEST(Nets, DeterministicObjectiveGradCheck) { check_objective(false, 0.0); }
+TEST(Nets, ObjectiveGradCheckWithDropout) { check_objective(true, 0.3); }
+
+TEST(Nets, SameSeedSameLoss) {
+  Rng rng(3);
+  ClaspNetT<double> net(tiny_config(true, 0.2), rng);
+  const auto batch = tiny_batch();
+  EXPECT_EQ(net.compute(batch, 7, true, false).total, net.compute(batch, 7, true, false).total);
+  EXPECT_NE(net.compute(batch, 7, true, false).total, net.compute(batch, 8, true, false).total);
+}
+
+TEST(Nets, RejectsMismatchedBatch) {
+  Rng rng(3);
+  ClaspNetT<double> net(tiny_config(true, 0.0), rng);
+  auto batch = tiny_batch();
+  batch.tokens.pop_back();
+  EXPECT_THROW(net.compute(batch, 1, false, false), Error);
+  auto wide = tiny_batch();
+  wide.steps = test::random_matrix(wide.layout.rows(), 6, 1);
+  EXPECT_THROW(net.compute(wide, 1, false, false), Error);
+}
+
+}  // namespace
+}  // namespace clasp::models
