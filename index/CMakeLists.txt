@@ -4,3 +4,9 @@ add_library(clasp_index STATIC
   factory.cpp index_io.cpp wal.cpp durable_index.cpp diffusion.cpp eval.cpp)
 target_link_libraries(clasp_index PUBLIC clasp_common OpenMP::OpenMP_CXX Eigen3::Eigen ${CHOLMOD_LIBRARY})
 target_include_directories(clasp_index SYSTEM PUBLIC ${CHOLMOD_INCLUDE_DIR})
+
+# The clasp-index tool: commands as a small library (tested), the binary a thin CLI11 main.
+add_library(clasp_index_tools STATIC tools/commands.cpp)
+target_link_libraries(clasp_index_tools PUBLIC clasp_index nlohmann_json::nlohmann_json)
+add_executable(clasp-index tools/clasp_index.cpp)
+target_link_libraries(clasp-index PRIVATE clasp_index_tools CLI11::CLI11 spdlog::spdlog)
