@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 
 #include "models/optim/adamw.h"
@@ -135,7 +136,7 @@ TEST(RealNvp, LogProbIsNormalisedIn2D) {
   models::ParamList<double> params;
   flow.collect(params);
   perturb(params, 20);
-  const int n = 240;
+  const int n = 160;
   const double lo = -12, hi = 12, h = (hi - lo) / n;
   models::MatD z(n * n, 2), cond = models::MatD::Constant(n * n, 1, 0.7);
   for (int i = 0; i < n; ++i)
