@@ -45,6 +45,12 @@ std::vector<BoardState> held_out_layouts(uint64_t seed, int n, const LayoutOptio
 
 EncoderAccuracy evaluate_encoder(const RenderConfig& config, const std::vector<BoardState>& states) {
   Renderer renderer(config);
+  return score_encoder(config, states,
+                       [&](size_t i, cv::Mat& frame) { renderer.render(states[i], frame); });
+}
+
+EncoderAccuracy score_encoder(const RenderConfig& config, const std::vector<BoardState>& states,
+                              const std::function<void(size_t, cv::Mat&)>& frame_of) {
   FrameEncoder encoder(config);
   EncoderAccuracy a;
   std::vector<double> pos_mm, yaw_deg, split_mm, eff_mm;
@@ -60,7 +66,7 @@ EncoderAccuracy evaluate_encoder(const RenderConfig& config, const std::vector<B
   };
   for (const BoardState& s : states) {
     ++frame_index;
-    renderer.render(s, frame);
+    frame_of(static_cast<size_t>(frame_index), frame);
     const FrameEstimate e = encoder.estimate(frame);
     state_vector(s, truth);
     FrameEncoder::to_state_vector(e, enc);

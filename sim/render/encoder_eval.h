@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ std::vector<BoardState> held_out_layouts(uint64_t seed, int n, const LayoutOptio
 
 /// Renders each state at `config`, encodes it, and scores the estimate.
 EncoderAccuracy evaluate_encoder(const RenderConfig& config, const std::vector<BoardState>& states);
+/// Scores the encoder on given frames: frame_of(i, frame) must fill the picture of states[i]
+/// (e.g. decoded from a video), CV_8UC3 at config's size.
+EncoderAccuracy score_encoder(const RenderConfig& config, const std::vector<BoardState>& states,
+                              const std::function<void(size_t, cv::Mat&)>& frame_of);
 
 nlohmann::json to_json(const EncoderAccuracy& a);
 

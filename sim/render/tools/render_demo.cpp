@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   ev->add_option("--touching", touching, "P(a colour's blocks touch)")->check(CLI::Range(0.0, 1.0));
   ev->add_option("--off-board", off_board, "P(a block is off the board)")->check(CLI::Range(0.0, 1.0));
   ev->add_option("--json", json_path, "also write the figures as JSON here");
+  std::string through_clip;
+  ev->add_option("--through-clip", through_clip,
+                 "encode frames decoded from an MP4 written here (mp4v) instead of the raw renders");
   int episodes = 40;
   auto* es = app.add_subcommand("eval-sim", "frame-encoder accuracy on simulated demonstrations (train split)");
   es->add_option("--episodes", episodes, "number of episodes")->check(CLI::Range(1, 100000));
@@ -75,7 +78,19 @@ int main(int argc, char** argv) {
     } else {
       states = held_out_layouts(seed, frames, {touching, off_board});
     }
-    const EncoderAccuracy acc = evaluate_encoder(config, states);
+    EncoderAccuracy acc;
+    if (!through_clip.empty()) {
+      Renderer renderer(config);
+      std::vector<cv::Mat> rendered(states.size());
+      for (size_t i = 0; i < states.size(); ++i) renderer.render(states[i], rendered[i]);
+      write_clip(rendered, through_clip, 10.0);
+      const auto decoded = read_clip(through_clip);
+      CLASP_CHECK(decoded.size() == states.size(), "clip holds ", decoded.size(), " frames, wrote ",
+                  states.size());
+      acc = score_encoder(config, states, [&](size_t i, cv::Mat& f) { f = decoded[i]; });
+    } else {
+      acc = evaluate_encoder(config, states);
+    }
     const nlohmann::json j = to_json(acc);
     std::printf("%s\n", j.dump(2).c_str());
     if (!json_path.empty()) std::ofstream(json_path) << j.dump(2) << "\n";
