@@ -75,6 +75,13 @@ std::once_flag g_env_once;
 
 }  // namespace
 
+void check_loopback_safe(const dds::DomainParticipantQos& qos, const std::string& where) {
+  CLASP_CHECK(!qos.transport().use_builtin_transports, "profile '", where,
+              "' enables Fast DDS's built-in transports (multicast discovery); clasp refuses them: set "
+              "<useBuiltinTransports>false</useBuiltinTransports> and list user transports");
+  CLASP_CHECK(!qos.transport().user_transports.empty(), "profile '", where, "' lists no user transports");
+}
+
 ParticipantPtr create_participant(int domain, const std::string& profile_xml, const std::string& name) {
   // G7: a DEFAULT_FASTRTPS_PROFILES.xml in the working directory would be loaded silently.
   std::call_once(g_env_once, [] { ::setenv("SKIP_DEFAULT_XML_FILE", "1", 0); });
@@ -90,9 +97,7 @@ ParticipantPtr create_participant(int domain, const std::string& profile_xml, co
                      ErrorCode::kInvalidArgument, "profile file '", profile_xml, "' has no participant profile '",
                      kParticipantProfile, "'");
   }
-  CLASP_CHECK(!qos.transport().use_builtin_transports, "profile '", profile_xml,
-              "' enables Fast DDS's built-in transports (multicast discovery); clasp refuses them: set "
-              "<useBuiltinTransports>false</useBuiltinTransports> and list user transports");
+  check_loopback_safe(qos, profile_xml.empty() ? std::string("built-in loopback") : profile_xml);
   qos.name(name);
   dds::DomainParticipant* p = factory->create_participant(static_cast<dds::DomainId_t>(domain), qos);
   CLASP_CHECK_CODE(p != nullptr, ErrorCode::kInternal, "cannot create DDS participant on domain ", domain);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
@@ -43,6 +44,10 @@ struct ParticipantDeleter {
   void operator()(eprosima::fastdds::dds::DomainParticipant* p) const;
 };
 using ParticipantPtr = std::unique_ptr<eprosima::fastdds::dds::DomainParticipant, ParticipantDeleter>;
+
+/// Throws kInvalidArgument if `qos` would use Fast DDS's built-in transports (multicast discovery)
+/// or has no user transport; `where` names the profile in the message.
+void check_loopback_safe(const eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& where);
 
 /// Creates a participant on `domain`: from the `clasp_participant` profile of `profile_xml` if
 /// given, else the SHM + UDP-127.0.0.1 recipe built in code. Throws clasp::Error on failure or if

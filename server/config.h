@@ -17,8 +17,9 @@ struct ServerConfig {
   std::string server_id = "clasp-0";
   // Model: a ClaspModel checkpoint path, or "standin:F:D" for the stand-in encoders (server/standin.h).
   std::string model = "data/clasp-default.model";
-  // Index: "log" = the stand-in exact store with its own log (server/standin.h).
-  std::string index_type = "log";
+  // Index: an index/factory.h string ("Flat", "HNSW32,ef=64") for the real index, or "log" for the
+  // stand-in exact store with its own log (server/standin.h).
+  std::string index_type = "Flat";
   std::string index_dir = "";        // where the index and its log live; "" = memory only
   std::string score = "";            // default score; "" = the index's first
   uint32_t shard = 0;

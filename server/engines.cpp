@@ -3,6 +3,9 @@
 #include <filesystem>
 
 #include "server/standin.h"
+#ifdef CLASP_HAVE_INDEX
+#include "server/index_store.h"
+#endif
 
 namespace clasp::server {
 
@@ -16,7 +19,12 @@ std::unique_ptr<Model> make_model(const ServerConfig& config) {
 
 std::unique_ptr<Store> make_store(const ServerConfig& config, const Model& model) {
   if (config.index_type == "log") return std::make_unique<LogStore>(model.embed_dim(), config.index_dir);
-  throw Error(ErrorCode::kUnsupported, "unknown index type '" + config.index_type + "' (this build offers: log)");
+#ifdef CLASP_HAVE_INDEX
+  return std::make_unique<IndexStore>(config.index_type, model.embed_dim(), config.index_dir);
+#else
+  throw Error(ErrorCode::kUnsupported, "index type '" + config.index_type +
+                                           "' needs index/, which this build lacks (offers: log)");
+#endif
 }
 
 }  // namespace clasp::server

@@ -1,0 +1,5 @@
+# Real daemons (the clasp-server binary) and clients over DDS on loopback.
+if(TARGET clasp-server AND TARGET clasp_client AND TARGET clasp_index)
+  clasp_test(e2e_daemon_test SOURCES daemon_test.cpp LIBS clasp_server clasp_client LABEL e2e TIMEOUT 600)
+  add_dependencies(e2e_daemon_test clasp-server)
+endif()

@@ -1,0 +1,8 @@
+clasp_test(server_validate_test SOURCES validate_test.cpp LIBS clasp_server)
+clasp_test(server_service_test SOURCES service_test.cpp LIBS clasp_server)
+clasp_test(server_work_queue_test SOURCES work_queue_test.cpp LIBS clasp_server)
+clasp_test(server_config_test SOURCES config_test.cpp LIBS clasp_server)
+clasp_test(server_store_test SOURCES store_test.cpp LIBS clasp_server)
+if(TARGET clasp_client)
+  clasp_test(server_dds_server_test SOURCES dds_server_test.cpp LIBS clasp_server clasp_client)
+endif()

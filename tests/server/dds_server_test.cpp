@@ -1,0 +1,159 @@
+// The DDS layer in-process: a DdsServer and Clients in one process on a domain of this run's own.
+#include "server/dds_server.h"
+
+#include <atomic>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "client/client.h"
+#include "server/standin.h"
+#include "tests/server/dds_domain.h"
+#include "tests/server/test_engine.h"
+
+namespace clasp::server {
+namespace {
+
+using testing::make_trajectory;
+using testing::TestModel;
+
+client::ClientOptions client_options(int domain) {
+  client::ClientOptions o;
+  o.domain = domain;
+  o.timeout_s = 10;
+  return o;
+}
+
+TEST(DdsServer, RoundTripsEqualInProcessResults) {
+  const int domain = clasp::testing::unique_domain(0);
+  TestModel model;
+  LogStore store(4, "");
+  Service service(model, store, {});
+  DdsServerOptions o;
+  o.domain = domain;
+  DdsServer server(service, o);
+  client::Client c(client_options(domain));
+  ASSERT_TRUE(c.wait_for_servers(1, 10));
+  for (int i = 0; i < 12; ++i) {
+    api::IngestRequest r;
+    r.behaviour = make_trajectory(3, 4, 0.1f * static_cast<float>(i));
+    r.label = "l" + std::to_string(i);
+    auto rep = c.ingest(r);
+    ASSERT_TRUE(rep.info.ok()) << rep.info.message;
+    EXPECT_EQ(rep.id, static_cast<uint64_t>(i));
+    EXPECT_TRUE(rep.durable);
+  }
+  api::RetrieveRequest q;
+  q.text = "push the blue cube left";
+  q.k = 4;
+  const auto wire = c.retrieve(q);
+  const auto local = service.retrieve(q);
+  ASSERT_TRUE(wire.info.ok()) << wire.info.message;
+  EXPECT_EQ(wire.hits, local.hits);
+  EXPECT_EQ(wire.hits.size(), 4u);
+  api::CaptionRequest cap;
+  cap.behaviour_id = 3;
+  EXPECT_EQ(c.caption(cap).captions, service.caption(cap).captions);
+  const auto st = c.status();
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_EQ(st[0].status.index_size, 12u);
+  EXPECT_EQ(st[0].status.workers, 2u);
+  EXPECT_GE(st[0].status.served, 14u);
+}
+
+TEST(DdsServer, BadRequestsGetErrorRepliesAndServingContinues) {
+  const int domain = clasp::testing::unique_domain(1);
+  TestModel model;
+  LogStore store(4, "");
+  Service service(model, store, {});
+  DdsServerOptions o;
+  o.domain = domain;
+  DdsServer server(service, o);
+  client::Client c(client_options(domain));
+  api::RetrieveRequest q;
+  q.text = "";
+  EXPECT_EQ(c.retrieve(q).info.status, api::Status::kInvalidArgument);
+  q.text = "fine";
+  q.k = 0;
+  EXPECT_EQ(c.retrieve(q).info.status, api::Status::kInvalidArgument);
+  api::IngestRequest in;
+  in.behaviour = make_trajectory(2, 9, 0.f);
+  auto bad = c.ingest(in);
+  EXPECT_EQ(bad.info.status, api::Status::kInvalidArgument);
+  EXPECT_NE(bad.info.message.find("width"), std::string::npos) << bad.info.message;
+  api::CaptionRequest cap;
+  cap.behaviour_id = 77;
+  EXPECT_EQ(c.caption(cap).info.status, api::Status::kNotFound);
+  q.k = 3;
+  EXPECT_TRUE(c.retrieve(q).info.ok());
+}
+
+TEST(DdsServer, OverloadIsAnsweredBusyNeverDropped) {
+  const int domain = clasp::testing::unique_domain(2);
+  TestModel model(4, 4, /*delay_ms=*/40);
+  LogStore store(4, "");
+  Service service(model, store, {});
+  DdsServerOptions o;
+  o.domain = domain;
+  o.workers = 1;
+  o.queue_capacity = 2;
+  DdsServer server(service, o);
+  client::Client c(client_options(domain));
+  ASSERT_TRUE(c.wait_for_servers(1, 10));
+  constexpr int kThreads = 16;
+  std::atomic<int> ok{0}, busy{0}, other{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      api::RetrieveRequest q;
+      q.text = "query " + std::to_string(t);
+      q.k = 1;
+      const auto rep = c.retrieve(q);
+      if (rep.info.ok()) ok++;
+      else if (rep.info.status == api::Status::kBusy) busy++;
+      else other++;
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(ok + busy, kThreads);
+  EXPECT_EQ(other.load(), 0);
+  EXPECT_GT(busy.load(), 0);
+  EXPECT_GE(ok.load(), 1);
+  EXPECT_EQ(server.status().rejected_busy, static_cast<uint64_t>(busy.load()));
+}
+
+TEST(DdsServer, StopAnswersQueuedWorkThenLeavesTheDomain) {
+  const int domain = clasp::testing::unique_domain(3);
+  TestModel model(4, 4, /*delay_ms=*/20);
+  LogStore store(4, "");
+  Service service(model, store, {});
+  DdsServerOptions o;
+  o.domain = domain;
+  o.workers = 1;
+  auto server = std::make_unique<DdsServer>(service, o);
+  client::Client c(client_options(domain));
+  ASSERT_TRUE(c.wait_for_servers(1, 10));
+  std::atomic<int> answered{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&] {
+      api::RetrieveRequest q;
+      q.text = "x";
+      q.k = 1;
+      const auto rep = c.retrieve(q);
+      if (rep.info.ok() || rep.info.status == api::Status::kBusy) answered++;
+    });
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  server->stop();
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(answered.load(), 4);  // every request got an answer, none timed out
+  server.reset();
+  client::ClientOptions quick = client_options(domain);
+  quick.discovery_timeout_s = 0.5;
+  client::Client late(quick);
+  api::RetrieveRequest q;
+  q.text = "x";
+  EXPECT_THROW(late.retrieve(q), Error);  // no daemon any more: a clear transport error
+}
+
+}  // namespace
+}  // namespace clasp::server
