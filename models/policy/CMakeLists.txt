@@ -1,0 +1,6 @@
+# clasp_policy: the closed-loop behaviour generator pi(z, s_t) and its rollouts in the simulator.
+if(TARGET clasp_policy)
+  return()
+endif()
+add_library(clasp_policy STATIC policy.cpp rollout.cpp)
+target_link_libraries(clasp_policy PUBLIC clasp_models clasp_sim)
