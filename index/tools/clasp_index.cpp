@@ -1,5 +1,6 @@
 // clasp-index: build, query, inspect, bench and eval distribution index files.
 //   clasp-index build   --input items.jsonl --output gallery.snap [--type HNSW32]
+//   clasp-index build   --model clasp.model --data DIR --output gallery.snap
 //   clasp-index query   --index gallery.snap (--queries q.jsonl | --id 17) [--k 10 --score csd]
 //   clasp-index inspect --index gallery.snap
 //   clasp-index bench   --index gallery.snap [--queries 200 --batch 64 --score w2 --ef 128]
@@ -20,7 +21,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   BuildOptions b;
   auto* build_cmd = app.add_subcommand("build", "build an index file from an embeddings JSONL file");
-  build_cmd->add_option("--input", b.input, "embeddings JSONL")->required();
+  build_cmd->add_option("--input", b.input, "embeddings JSONL");
+  build_cmd->add_option("--model", b.model, "model file (with --data): encode a dataset");
+  build_cmd->add_option("--data", b.data, "dataset directory (sim episode_io)");
   build_cmd->add_option("--output", b.output, "index snapshot to write")->required();
   build_cmd->add_option("--type", b.description, "factory string: Flat, HNSW32, HNSW16,ef=128,...");
   QueryOptions q;

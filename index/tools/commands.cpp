@@ -12,6 +12,7 @@
 #include "index/factory.h"
 #include "index/flat_index.h"
 #include "index/index_io.h"
+#include "index/tools/model_build.h"
 
 namespace clasp::index::tools {
 
@@ -87,11 +88,16 @@ std::vector<JsonlRecord> read_jsonl(const std::string& path) {
 }
 
 size_t build(const BuildOptions& o, std::ostream& log) {
-  const auto recs = read_jsonl(o.input);
-  auto index = make_index(o.description, recs.front().item.mean.size());
   std::vector<Item> items;
-  items.reserve(recs.size());
-  for (const auto& r : recs) items.push_back(r.item);
+  if (!o.model.empty() || !o.data.empty()) {
+    CLASP_CHECK(!o.model.empty() && !o.data.empty() && o.input.empty(),
+                "build: give either --input FILE, or both --model and --data");
+    items = encode_dataset(o.model, o.data, log);
+  } else {
+    CLASP_CHECK(!o.input.empty(), "build: give --input FILE (or --model and --data)");
+    for (auto& r : read_jsonl(o.input)) items.push_back(std::move(r.item));
+  }
+  auto index = make_index(o.description, items.front().mean.size());
   const auto t0 = Clock::now();
   index->add_batch(items);
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();

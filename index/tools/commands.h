@@ -29,8 +29,10 @@ std::vector<JsonlRecord> read_jsonl(const std::string& path);
 
 struct BuildOptions {
   std::string input, output, description = "Flat";
+  std::string model, data;  // instead of input: encode a dataset with a model (model_build.h)
 };
-/// Builds an index from an embeddings file and saves a snapshot; returns the item count.
+/// Builds an index from an embeddings file (or a model + dataset) and saves a snapshot; returns
+/// the item count.
 size_t build(const BuildOptions& o, std::ostream& log);
 
 struct QueryOptions {

@@ -33,7 +33,7 @@ TEST(Commands, BuildInspectQueryBenchEval) {
   for (const char* type : {"Flat", "HNSW8,ef=64"}) {
     std::ostringstream log;
     const std::string snap = dir.file(std::string(type).substr(0, 4) + ".snap");
-    EXPECT_EQ(build({dir.file("items.jsonl"), snap, type}, log), 300u);
+    EXPECT_EQ(build({dir.file("items.jsonl"), snap, type, "", ""}, log), 300u);
     std::ostringstream ins;
     inspect(snap, ins);
     const auto info = json::parse(ins.str());
