@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <set>
 #include <thread>
 
@@ -28,6 +29,14 @@ namespace {
 constexpr double kPeakGflops = 413.0, kPeakGBs = 55.7;
 
 double secs(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// Process CPU seconds: on a shared, overloaded machine wall time measures the neighbours too;
+// work per CPU-second against the 1-core peak (206.5 GFLOP/s) is the steadier efficiency figure.
+double cpu_now() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 struct Lat {
   double p50, p99, mean;
@@ -106,9 +115,9 @@ int main(int argc, char** argv) {
   const auto truth = ids_of(flat.search(q_lat, k));
 
   if (exact) {
-    std::printf("\n| impl | score | single p50 ms | p99 ms | GB/s (share of %.1f) |", kPeakGBs);
-    for (size_t b : batches) std::printf(" b%zu q/s (GFLOP/s, share) |", b);
-    std::printf("\n|---|---|---|---|---|");
+    std::printf("\n| impl | score | single p50 ms | p99 ms | GB/s (share of %.1f) | GB per CPU-s |", kPeakGBs);
+    for (size_t b : batches) std::printf(" b%zu q/s (GFLOP/s, share; GFLOP per CPU-s, share of 1-core peak) |", b);
+    std::printf("\n|---|---|---|---|---|---|");
     for (size_t i = 0; i < batches.size(); ++i) std::printf("---|");
     std::printf("\n");
     for (const std::string& sname : {std::string("ip"), std::string("csd"), std::string("w2")}) {
@@ -117,22 +126,27 @@ int main(int argc, char** argv) {
       p.score = parse_score(sname);
       const size_t width = p.score == Score::kWasserstein2 ? 2 * d : d;
       std::vector<double> lat;
+      const double c0 = cpu_now();
       for (size_t j = 0; j < nq; ++j) {
         const auto a = Clock::now();
         flat.search_one(qv[j], k, p);
         lat.push_back(secs(a, Clock::now()));
       }
+      const double cpu1 = (cpu_now() - c0) / nq;
       const Lat L = percentiles(lat);
       const double gbs = 4.0 * n * width / L.mean / 1e9;
-      std::printf("| clasp Flat | %s | %.2f | %.2f | %.1f (%.0f%%) |", sname.c_str(), L.p50 * 1e3, L.p99 * 1e3, gbs,
-                  100 * gbs / kPeakGBs);
+      std::printf("| clasp Flat | %s | %.2f | %.2f | %.1f (%.0f%%) | %.1f |", sname.c_str(), L.p50 * 1e3, L.p99 * 1e3,
+                  gbs, 100 * gbs / kPeakGBs, 4.0 * n * width / cpu1 / 1e9);
       for (size_t b : batches) {
         const size_t reps = std::max<size_t>(1, std::min<size_t>(8, 2000000000ull / (n * width * b / 16 + 1)));
         const auto a = Clock::now();
+        const double cb = cpu_now();
         for (size_t r = 0; r < reps; ++r) flat.search(std::span(qv.data(), b), k, p);
         const double t = secs(a, Clock::now()) / reps;
-        const double gf = 2.0 * n * width * b / t / 1e9;
-        std::printf(" %.0f (%.0f, %.0f%%) |", b / t, gf, 100 * gf / kPeakGflops);
+        const double ct = (cpu_now() - cb) / reps;
+        const double gf = 2.0 * n * width * b / t / 1e9, gfc = 2.0 * n * width * b / ct / 1e9;
+        std::printf(" %.0f (%.0f, %.0f%%; %.0f, %.0f%%) |", b / t, gf, 100 * gf / kPeakGflops, gfc,
+                    100 * gfc / (kPeakGflops / 2));
       }
       std::printf("\n");
       std::fflush(stdout);
@@ -147,22 +161,26 @@ int main(int argc, char** argv) {
       std::vector<double> lat;
       const size_t nqf = n >= 500000 ? std::min<size_t>(nq, 40) : nq;
       std::vector<std::vector<int64_t>> fids;
+      const double c0 = cpu_now();
       for (size_t j = 0; j < nqf; ++j) {
         const auto a = Clock::now();
         fx.search(1, &qmeans[j * d], k, dist.data(), lab.data());
         lat.push_back(secs(a, Clock::now()));
         fids.emplace_back(lab.begin(), lab.begin() + k);
       }
+      const double cpu1 = (cpu_now() - c0) / nqf;
       const Lat L = percentiles(lat);
       const double gbs = 4.0 * n * d / L.mean / 1e9;
-      std::printf("| FAISS IndexFlatIP | ip | %.2f | %.2f | %.1f (%.0f%%) |", L.p50 * 1e3, L.p99 * 1e3, gbs,
-                  100 * gbs / kPeakGBs);
+      std::printf("| FAISS IndexFlatIP | ip | %.2f | %.2f | %.1f (%.0f%%) | %.1f |", L.p50 * 1e3, L.p99 * 1e3, gbs,
+                  100 * gbs / kPeakGBs, 4.0 * n * d / cpu1 / 1e9);
       for (size_t b : batches) {
         const auto a = Clock::now();
+        const double cb = cpu_now();
         fx.search(b, qmeans.data(), k, dist.data(), lab.data());
-        const double t = secs(a, Clock::now());
-        const double gf = 2.0 * n * d * b / t / 1e9;
-        std::printf(" %.0f (%.0f, %.0f%%) |", b / t, gf, 100 * gf / kPeakGflops);
+        const double t = secs(a, Clock::now()), ct = cpu_now() - cb;
+        const double gf = 2.0 * n * d * b / t / 1e9, gfc = 2.0 * n * d * b / ct / 1e9;
+        std::printf(" %.0f (%.0f, %.0f%%; %.0f, %.0f%%) |", b / t, gf, 100 * gf / kPeakGflops, gfc,
+                    100 * gfc / (kPeakGflops / 2));
       }
       std::vector<std::vector<int64_t>> tr(truth.begin(), truth.begin() + nqf);
       std::printf("\n# FAISS add %.2f s; FAISS vs clasp top-%zu agreement %.4f\n", add_s, k, recall(fids, tr));
