@@ -5,9 +5,10 @@
 // Pipeline: HSV thresholds pick each colour's top faces (sides are darker and drop out); contours
 // are mapped to the top-face plane z = kBlockHeight through the camera model, so all shape
 // measures are metric and free of perspective; each colour holds exactly two known shapes (one
-// convex, one concave), told apart by solidity; a blob too big for one block is split by fitting
-// both footprints; position is the metric polygon's centroid and yaw comes from the phase of its
-// complex moment of order k (k = symmetry order; the moon uses orders 2 and 3).
+// convex, one concave), told apart by which posed footprint explains the blob's pixels better
+// (symmetric difference over the blob's window); a blob too big for one block is split by fitting
+// both footprints; position is the metric centroid and yaw comes from the phase of the complex
+// moment of order k (k = symmetry order; the moon uses orders 2 and 3). See docs/rendering.md.
 #pragma once
 
 #include <array>
