@@ -1,0 +1,162 @@
+#include "models/caption/aux_heads.h"
+
+#include "models/core/checkpoint.h"
+#include "sim/state.h"
+
+namespace clasp::caption {
+namespace {
+
+using nlohmann::json;
+
+// Reads j[key] into `out` when present, checking its type; unknown keys are rejected by caller.
+template <typename T>
+void get(const json& j, const char* section, const char* key, T& out) {
+  if (!j.contains(key)) return;
+  try {
+    out = j.at(key).get<T>();
+  } catch (const json::exception& e) {
+    throw Error(ErrorCode::kInvalidArgument,
+                detail::concat("aux config: ", section, ".", key, ": ", e.what()));
+  }
+}
+
+void only_keys(const json& j, const char* section, std::initializer_list<const char*> keys) {
+  CLASP_CHECK(j.is_object(), "aux config: '", section, "' must be an object");
+  for (const auto& [k, v] : j.items()) {
+    bool known = false;
+    for (const char* key : keys) known = known || k == key;
+    CLASP_CHECK(known, "aux config: unknown key '", section, ".", k, "'");
+  }
+}
+
+}  // namespace
+
+AuxConfig AuxConfig::from_json(const json& j) {
+  AuxConfig c;
+  c.lm.max_len = 40;
+  only_keys(j, "aux", {"lm", "mapper", "prior", "policy", "train"});
+  if (j.contains("lm")) {
+    const auto& s = j["lm"];
+    only_keys(s, "lm", {"dim", "layers", "heads", "ffn", "max_len", "dropout"});
+    get(s, "lm", "dim", c.lm.dim);
+    get(s, "lm", "layers", c.lm.layers);
+    get(s, "lm", "heads", c.lm.heads);
+    get(s, "lm", "ffn", c.lm.ffn_dim);
+    get(s, "lm", "max_len", c.lm.max_len);
+    get(s, "lm", "dropout", c.lm.dropout);
+  }
+  if (j.contains("mapper")) {
+    const auto& s = j["mapper"];
+    only_keys(s, "mapper", {"prefix_len", "layers", "heads", "ffn"});
+    get(s, "mapper", "prefix_len", c.mapper.prefix_len);
+    get(s, "mapper", "layers", c.mapper.layers);
+    get(s, "mapper", "heads", c.mapper.heads);
+    get(s, "mapper", "ffn", c.mapper.ffn_dim);
+  }
+  if (j.contains("prior")) {
+    const auto& s = j["prior"];
+    only_keys(s, "prior", {"couplings", "hidden", "hidden_layers"});
+    get(s, "prior", "couplings", c.prior.couplings);
+    get(s, "prior", "hidden", c.prior.hidden);
+    get(s, "prior", "hidden_layers", c.prior.hidden_layers);
+  }
+  if (j.contains("policy")) {
+    const auto& s = j["policy"];
+    only_keys(s, "policy", {"hidden", "layers"});
+    get(s, "policy", "hidden", c.policy.hidden);
+    get(s, "policy", "layers", c.policy.layers);
+  }
+  if (j.contains("train")) {
+    const auto& s = j["train"];
+    only_keys(s, "train", {"lm_steps", "caption_steps", "prior_steps", "policy_steps",
+                           "batch_size", "lr", "seed", "beta_caption", "beta_policy"});
+    auto& t = c.train;
+    get(s, "train", "lm_steps", t.lm_steps);
+    get(s, "train", "caption_steps", t.caption_steps);
+    get(s, "train", "prior_steps", t.prior_steps);
+    get(s, "train", "policy_steps", t.policy_steps);
+    get(s, "train", "batch_size", t.batch_size);
+    get(s, "train", "lr", t.lr);
+    get(s, "train", "seed", t.seed);
+    get(s, "train", "beta_caption", t.beta_caption);
+    get(s, "train", "beta_policy", t.beta_policy);
+  }
+  const auto& t = c.train;
+  CLASP_CHECK(t.lm_steps >= 0 && t.caption_steps >= 0 && t.prior_steps >= 0 &&
+                  t.policy_steps >= 0 && t.batch_size >= 1 && t.lr > 0 && t.beta_caption >= 0 &&
+                  t.beta_policy >= 0,
+              "aux config: train steps, betas must be >= 0, batch_size >= 1, lr > 0");
+  return c;
+}
+
+json AuxConfig::to_json() const {
+  return json{
+      {"lm", {{"dim", lm.dim}, {"layers", lm.layers}, {"heads", lm.heads}, {"ffn", lm.ffn_dim},
+              {"max_len", lm.max_len}, {"dropout", lm.dropout}}},
+      {"mapper", {{"prefix_len", mapper.prefix_len}, {"layers", mapper.layers},
+                  {"heads", mapper.heads}, {"ffn", mapper.ffn_dim}}},
+      {"prior", {{"couplings", prior.couplings}, {"hidden", prior.hidden},
+                 {"hidden_layers", prior.hidden_layers}}},
+      {"policy", {{"hidden", policy.hidden}, {"layers", policy.layers}}},
+      {"train", {{"lm_steps", train.lm_steps}, {"caption_steps", train.caption_steps},
+                 {"prior_steps", train.prior_steps}, {"policy_steps", train.policy_steps},
+                 {"batch_size", train.batch_size}, {"lr", train.lr}, {"seed", train.seed},
+                 {"beta_caption", train.beta_caption}, {"beta_policy", train.beta_policy}}}};
+}
+
+AuxHeads AuxHeads::create(AuxConfig c, int vocab, int z_dim) {
+  CLASP_CHECK(vocab > kEosToken && z_dim > 0, "aux heads: vocab ", vocab, ", z_dim ", z_dim);
+  c.lm.vocab = vocab;
+  c.mapper.z_dim = z_dim;
+  c.mapper.dim = c.lm.dim;
+  c.prior.dim = z_dim;
+  c.prior.cond_dim = sim::kStateDim;
+  c.policy.z_dim = z_dim;
+  c.policy.state_dim = sim::kStateDim;
+  Rng rng(c.train.seed * 7919 + 17);
+  AuxHeads h;
+  h.config = c;
+  h.lm = CausalLm("aux.lm", c.lm, rng);
+  h.mapper = Mapper("aux.mapper", c.mapper, rng);
+  h.prior = prior::RealNvp("aux.prior", c.prior, rng);
+  h.policy = policy::Policy("aux.policy", c.policy, rng);
+  return h;
+}
+
+models::ParamList<float> AuxHeads::params() {
+  models::ParamList<float> p;
+  lm.collect(p);
+  mapper.collect(p);
+  prior.collect(p);
+  policy.collect(p);
+  return p;
+}
+
+void AuxHeads::save(const std::string& path) const {
+  models::Checkpoint ck;
+  ck.meta_json = json{{"kind", "clasp-aux"},
+                      {"config", config.to_json()},
+                      {"vocab", config.lm.vocab},
+                      {"z_dim", config.mapper.z_dim}}
+                     .dump();
+  ck.add_params(const_cast<AuxHeads*>(this)->params(), false);
+  ck.save(path);
+}
+
+AuxHeads AuxHeads::load(const std::string& path) {
+  const models::Checkpoint ck = models::Checkpoint::load(path);
+  json meta;
+  try {
+    meta = json::parse(ck.meta_json);
+  } catch (const json::exception& e) {
+    throw Error(ErrorCode::kCorrupt, detail::concat(path, ": bad metadata: ", e.what()));
+  }
+  CLASP_CHECK_CODE(meta.value("kind", "") == "clasp-aux", ErrorCode::kCorrupt, path,
+                   ": not an auxiliary-heads file (kind '", meta.value("kind", ""), "')");
+  AuxHeads h = create(AuxConfig::from_json(meta.at("config")), meta.at("vocab").get<int>(),
+                      meta.at("z_dim").get<int>());
+  ck.load_params(h.params(), false);
+  return h;
+}
+
+}  // namespace clasp::caption

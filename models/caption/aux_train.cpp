@@ -1,0 +1,219 @@
+#include "models/caption/aux_train.h"
+
+#include <algorithm>
+#include <deque>
+#include <optional>
+
+#include "common/progress.h"
+#include "models/optim/adamw.h"
+#include "models/policy/rollout.h"
+#include "sim/state.h"
+
+namespace clasp::caption {
+namespace {
+
+models::MatF row_of(const std::vector<float>& v) {
+  models::MatF m(1, static_cast<Eigen::Index>(v.size()));
+  for (size_t i = 0; i < v.size(); ++i) m(0, static_cast<Eigen::Index>(i)) = v[i];
+  return m;
+}
+
+// Mean of the last 100 values and the mean of the first 10, for the reported loss drop.
+struct Tail {
+  std::deque<double> last;
+  std::vector<double> first;
+  void add(double v) {
+    if (first.size() < 10) first.push_back(v);
+    last.push_back(v);
+    if (last.size() > 100) last.pop_front();
+  }
+  double mean_last() const {
+    double s = 0;
+    for (double v : last) s += v;
+    return last.empty() ? 0 : s / static_cast<double>(last.size());
+  }
+  double mean_first() const {
+    double s = 0;
+    for (double v : first) s += v;
+    return first.empty() ? 0 : s / static_cast<double>(first.size());
+  }
+};
+
+// One reparameterised sample per row: mu + eps * sigma (sigma ignored when `sample` is false).
+models::MatF draw(const models::MatF& mu, const models::MatF& sigma, bool sample, Rng& rng) {
+  if (!sample) return mu;
+  models::MatF z = mu;
+  for (Eigen::Index i = 0; i < z.size(); ++i)
+    z.data()[i] += static_cast<float>(rng.normal()) * sigma.data()[i];
+  return z;
+}
+
+// Cosine-decayed learning rate with a short warm-up.
+double lr_at(const AuxTrainConfig& t, int step, int total) {
+  models::LrSchedule s;
+  s.lr = t.lr;
+  s.warmup = std::min(50, total / 10);
+  s.total = std::max(total, 1);
+  s.kind = models::DecayKind::kCosine;
+  s.min_ratio = 0.05;
+  return s.at(step);
+}
+
+}  // namespace
+
+std::vector<AuxEpisode> prepare_aux_episodes(const models::ClaspModel& model,
+                                             const sim::Dataset& data) {
+  std::vector<AuxEpisode> out;
+  std::vector<std::vector<float>> actions(data.episodes.size());
+  std::vector<models::BehaviourInput> inputs;
+  std::vector<std::string> texts;
+  for (size_t i = 0; i < data.episodes.size(); ++i) {
+    const auto& e = data.episodes[i];
+    CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
+                e.feature_dim, " but the model expects ", model.feature_dim());
+    for (const auto& a : e.actions) {
+      actions[i].push_back(static_cast<float>(a.x));
+      actions[i].push_back(static_cast<float>(a.y));
+    }
+    inputs.push_back({e.features, actions[i], e.num_steps()});
+    texts.push_back(e.instruction);
+  }
+  const auto zb = model.encode_behaviours(inputs);
+  const auto zl = model.encode_texts(texts);
+  for (size_t i = 0; i < data.episodes.size(); ++i) {
+    const auto& e = data.episodes[i];
+    AuxEpisode a;
+    a.z_b_mu = row_of(zb[i].mean);
+    a.z_b_sigma = row_of(zb[i].sigma);
+    a.z_l_mu = row_of(zl[i].mean);
+    a.z_l_sigma = row_of(zl[i].sigma);
+    a.caption = model.tokenizer().encode(e.instruction, false, false);
+    a.s0.resize(1, sim::kStateDim);
+    sim::state_vector(e.states.front(),
+                      std::span<float>(a.s0.data(), static_cast<size_t>(sim::kStateDim)));
+    policy::episode_pairs(e, a.states, a.actions);
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
+AuxHeads train_aux(const AuxConfig& config, const models::ClaspModel& model,
+                   const std::vector<AuxEpisode>& episodes,
+                   const std::vector<std::vector<int>>& corpus, AuxTrainStats* stats,
+                   bool progress) {
+  CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
+  CLASP_CHECK(!corpus.empty(), "aux training: empty LM corpus");
+  const auto& t = config.train;
+  AuxHeads h = AuxHeads::create(config, model.tokenizer().size(), model.embed_dim());
+  const bool sample = model.distributional();
+  Rng rng(t.seed);
+  const size_t B = static_cast<size_t>(t.batch_size);
+  AuxTrainStats st;
+  const int total = t.lm_steps + (t.beta_caption > 0 ? t.caption_steps : 0) + t.prior_steps +
+                    (t.beta_policy > 0 ? t.policy_steps : 0);
+  std::optional<ProgressBar> bar;
+  if (progress) bar.emplace("aux heads", static_cast<uint64_t>(std::max(total, 1)));
+  uint64_t done = 0;
+  auto tick = [&](const char* what, double v) {
+    ++done;
+    if (bar && (done % 20 == 0 || done == static_cast<uint64_t>(total)))
+      bar->update(done, detail::concat(what, " ", v));
+  };
+  Tail tail;
+
+  // 1. LM pre-training, then frozen.
+  {
+    models::ParamList<float> p;
+    h.lm.collect(p);
+    models::AdamW opt({.lr = t.lr, .weight_decay = 0.01, .clip_norm = 1.0});
+    for (int s = 0; s < t.lm_steps; ++s) {
+      std::vector<std::vector<int>> batch;
+      for (size_t i = 0; i < B; ++i) batch.push_back(corpus[rng.below(corpus.size())]);
+      models::zero_grads(p);
+      Rng drop = Rng::stream(t.seed, 1000000u + static_cast<uint64_t>(s));
+      tail.add(lm_loss(h.lm, make_lm_batch(batch, 0), true, &drop));
+      opt.step(p, lr_at(t, s, t.lm_steps));
+      tick("lm", tail.mean_last());
+    }
+    st.lm_loss = tail.mean_last();
+    st.lm_loss_first = tail.mean_first();
+  }
+  // 2. Caption loss: only the mapper steps.
+  if (t.beta_caption > 0) {
+    tail = {};
+    models::ParamList<float> mp, lp;
+    h.mapper.collect(mp);
+    h.lm.collect(lp);
+    models::AdamW opt({.lr = t.lr, .weight_decay = 0.01, .clip_norm = 1.0});
+    for (int s = 0; s < t.caption_steps; ++s) {
+      models::MatF z(static_cast<Eigen::Index>(B), model.embed_dim());
+      std::vector<std::vector<int>> caps;
+      for (size_t i = 0; i < B; ++i) {
+        const auto& e = episodes[rng.below(episodes.size())];
+        z.row(static_cast<Eigen::Index>(i)) = draw(e.z_b_mu, e.z_b_sigma, sample, rng);
+        caps.push_back(e.caption);
+      }
+      models::zero_grads(mp);
+      const double loss = caption_loss<float>(h.lm, h.mapper, z, caps, nullptr);
+      models::zero_grads(lp);  // the decoder is frozen: its accumulated gradients are dropped
+      for (auto* q : mp) q->grad *= static_cast<float>(t.beta_caption);
+      tail.add(loss);
+      opt.step(mp, lr_at(t, s, t.caption_steps));
+      tick("caption", tail.mean_last());
+    }
+    st.caption_loss = tail.mean_last();
+    st.caption_loss_first = tail.mean_first();
+  }
+  // 3. The prior on behaviour embeddings given s_0.
+  {
+    tail = {};
+    models::ParamList<float> p;
+    h.prior.collect(p);
+    models::AdamW opt({.lr = t.lr, .weight_decay = 0.0, .clip_norm = 5.0});
+    for (int s = 0; s < t.prior_steps; ++s) {
+      models::MatF z(static_cast<Eigen::Index>(B), model.embed_dim()),
+          c(static_cast<Eigen::Index>(B), sim::kStateDim);
+      for (size_t i = 0; i < B; ++i) {
+        const auto& e = episodes[rng.below(episodes.size())];
+        z.row(static_cast<Eigen::Index>(i)) = draw(e.z_b_mu, e.z_b_sigma, sample, rng);
+        c.row(static_cast<Eigen::Index>(i)) = e.s0;
+      }
+      models::zero_grads(p);
+      tail.add(prior::nll_loss<float>(h.prior, z, c, nullptr));
+      opt.step(p, lr_at(t, s, t.prior_steps));
+      tick("prior_nll", tail.mean_last());
+    }
+    st.prior_nll = tail.mean_last();
+    st.prior_nll_first = tail.mean_first();
+  }
+  // 4. The policy from sampled text embeddings.
+  if (t.beta_policy > 0) {
+    tail = {};
+    models::ParamList<float> p;
+    h.policy.collect(p);
+    models::AdamW opt({.lr = t.lr, .weight_decay = 0.0, .clip_norm = 1.0});
+    const Eigen::Index rows = static_cast<Eigen::Index>(B) * 4;  // state-action pairs per step
+    for (int s = 0; s < t.policy_steps; ++s) {
+      models::MatF z(rows, model.embed_dim()), st_rows(rows, sim::kStateDim), act(rows, 2);
+      for (Eigen::Index r = 0; r < rows; ++r) {
+        const auto& e = episodes[rng.below(episodes.size())];
+        const Eigen::Index k = static_cast<Eigen::Index>(rng.below(static_cast<uint64_t>(e.states.rows())));
+        z.row(r) = draw(e.z_l_mu, e.z_l_sigma, sample, rng);
+        st_rows.row(r) = e.states.row(k);
+        act.row(r) = e.actions.row(k);
+      }
+      models::zero_grads(p);
+      tail.add(policy::policy_loss<float>(h.policy, z, st_rows, act, nullptr));
+      for (auto* q : p) q->grad *= static_cast<float>(t.beta_policy);
+      opt.step(p, lr_at(t, s, t.policy_steps));
+      tick("policy", tail.mean_last());
+    }
+    st.policy_loss = tail.mean_last();
+    st.policy_loss_first = tail.mean_first();
+  }
+  if (bar) bar->finish();
+  if (stats) *stats = st;
+  return h;
+}
+
+}  // namespace clasp::caption

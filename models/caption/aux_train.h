@@ -1,0 +1,47 @@
+// Training the auxiliary heads on a FROZEN, already trained CLASP encoder (models::ClaspModel).
+// The paper trains b1 L_align + b2 L_caption + b3 L_pi jointly; the models core's training loop
+// has no hook for extra losses, so this trainer runs after it, in four stages on embeddings the
+// frozen encoders produce once:
+//   1. LM pre-training on every phrasing of the training episodes (next-token cross-entropy);
+//      the LM is then frozen, as the paper's GPT-2.
+//   2. L_caption: mapper only (prefix tuning), z_b = mu_b + eps * sigma_b sampled every step
+//      (z_b = mu_b for a deterministic model), target = the episode's instruction.
+//   3. The prior: -log p(z_b | s_0) with z_b sampled likewise, s_0 the start state vector.
+//   4. L_pi: pi(z_l, s_t) against the demonstrator's normalised action, z_l a fresh sample of the
+//      episode instruction's text Gaussian.
+#pragma once
+
+#include <vector>
+
+#include "models/caption/aux_heads.h"
+#include "models/clasp_model.h"
+#include "sim/episode_io.h"
+
+namespace clasp::caption {
+
+/// Per-episode inputs the heads train on, computed once with the frozen encoders.
+struct AuxEpisode {
+  models::MatF z_b_mu, z_b_sigma;      // (1, D) behaviour embedding
+  models::MatF z_l_mu, z_l_sigma;      // (1, D) text embedding of the instruction
+  std::vector<int> caption;            // instruction token ids, no BOS/EOS
+  models::MatF s0;                     // (1, kStateDim)
+  models::MatF states, actions;        // (T, kStateDim), (T, 2) normalised
+};
+
+/// Encodes `data` with `model` (feature width checked; bad episodes -> clasp::Error).
+std::vector<AuxEpisode> prepare_aux_episodes(const models::ClaspModel& model,
+                                             const sim::Dataset& data);
+
+struct AuxTrainStats {
+  double lm_loss = 0, caption_loss = 0, prior_nll = 0, policy_loss = 0;  // last-100-step means
+  double lm_loss_first = 0, caption_loss_first = 0, prior_nll_first = 0, policy_loss_first = 0;
+};
+
+/// Trains fresh heads (config.train) on `episodes`; `corpus` are the LM's sentences (token ids,
+/// no BOS/EOS). Deterministic for a fixed seed and thread count. `progress` prints a bar.
+AuxHeads train_aux(const AuxConfig& config, const models::ClaspModel& model,
+                   const std::vector<AuxEpisode>& episodes,
+                   const std::vector<std::vector<int>>& corpus, AuxTrainStats* stats,
+                   bool progress);
+
+}  // namespace clasp::caption
