@@ -22,7 +22,7 @@ namespace clasp::index {
 namespace {
 
 // Rows per block: a block of 240 rows x 256 floats (240 KiB; 480 KiB for W2) stays in the 1 MiB
-// L2 while every query tile passes over it. 240 is a multiple of the kernels' 4- and 12-row steps.
+// L2 while every query tile passes over it. 240 is a multiple of the kernels. 4- and 8-row steps.
 constexpr size_t kBlockRows = 240;
 constexpr size_t kTileQueries = 32;  // batches of >= 32 use the tiled micro-kernel
 

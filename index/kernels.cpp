@@ -5,6 +5,7 @@
 #if defined(__AVX512F__)
 // GCC 12 warns inside its own _mm512_reduce_add_ps (an undefined-vector idiom); not our code.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
 #endif
 
@@ -140,33 +141,51 @@ void pack_tile32(const float* q, size_t b, size_t q_stride, size_t width, float*
 
 namespace {
 
-template <int R>
-inline void tile_rows(const float* qt, const float* rows, size_t stride, size_t width, float* out) {
-  __m512 lo[R], hi[R];
-  for (int r = 0; r < R; ++r) lo[r] = hi[r] = _mm512_setzero_ps();
-  const float* rp[R];
-  for (int r = 0; r < R; ++r) rp[r] = rows + r * stride;
+// 8 rows x 32 queries: 16 named accumulators (explicit, so GCC keeps all of them in zmm
+// registers), per k two query loads, eight broadcasts and sixteen FMAs.
+#define CLASP_TILE_ROW(i)                                  \
+  {                                                        \
+    const __m512 x = _mm512_set1_ps(r##i[k]);              \
+    c##i##0 = _mm512_fmadd_ps(x, q0, c##i##0);             \
+    c##i##1 = _mm512_fmadd_ps(x, q1, c##i##1);             \
+  }
+#define CLASP_TILE_STORE(i)                                \
+  _mm512_storeu_ps(out + i * 32, c##i##0);                 \
+  _mm512_storeu_ps(out + i * 32 + 16, c##i##1);
+
+inline void tile8(const float* qt, const float* rows, size_t stride, size_t width, float* out) {
+  __m512 c00 = _mm512_setzero_ps(), c01 = c00, c10 = c00, c11 = c00, c20 = c00, c21 = c00, c30 = c00, c31 = c00,
+         c40 = c00, c41 = c00, c50 = c00, c51 = c00, c60 = c00, c61 = c00, c70 = c00, c71 = c00;
+  const float *r0 = rows, *r1 = r0 + stride, *r2 = r1 + stride, *r3 = r2 + stride, *r4 = r3 + stride,
+              *r5 = r4 + stride, *r6 = r5 + stride, *r7 = r6 + stride;
   for (size_t k = 0; k < width; ++k) {
     const __m512 q0 = _mm512_loadu_ps(qt + k * 32), q1 = _mm512_loadu_ps(qt + k * 32 + 16);
-#pragma GCC unroll 8
-    for (int r = 0; r < R; ++r) {
-      const __m512 x = _mm512_set1_ps(rp[r][k]);
-      lo[r] = _mm512_fmadd_ps(x, q0, lo[r]);
-      hi[r] = _mm512_fmadd_ps(x, q1, hi[r]);
-    }
+    CLASP_TILE_ROW(0) CLASP_TILE_ROW(1) CLASP_TILE_ROW(2) CLASP_TILE_ROW(3)
+    CLASP_TILE_ROW(4) CLASP_TILE_ROW(5) CLASP_TILE_ROW(6) CLASP_TILE_ROW(7)
   }
-  for (int r = 0; r < R; ++r) {
-    _mm512_storeu_ps(out + r * 32, lo[r]);
-    _mm512_storeu_ps(out + r * 32 + 16, hi[r]);
+  CLASP_TILE_STORE(0) CLASP_TILE_STORE(1) CLASP_TILE_STORE(2) CLASP_TILE_STORE(3)
+  CLASP_TILE_STORE(4) CLASP_TILE_STORE(5) CLASP_TILE_STORE(6) CLASP_TILE_STORE(7)
+}
+#undef CLASP_TILE_ROW
+#undef CLASP_TILE_STORE
+
+inline void tile1(const float* qt, const float* row, size_t width, float* out) {
+  __m512 c0 = _mm512_setzero_ps(), c1 = c0;
+  for (size_t k = 0; k < width; ++k) {
+    const __m512 x = _mm512_set1_ps(row[k]);
+    c0 = _mm512_fmadd_ps(x, _mm512_loadu_ps(qt + k * 32), c0);
+    c1 = _mm512_fmadd_ps(x, _mm512_loadu_ps(qt + k * 32 + 16), c1);
   }
+  _mm512_storeu_ps(out, c0);
+  _mm512_storeu_ps(out + 16, c1);
 }
 
 }  // namespace
 
 void dots_tile32(const float* qt, const float* rows, size_t n, size_t stride, size_t width, float* out) {
   size_t i = 0;
-  for (; i + 12 <= n; i += 12) tile_rows<12>(qt, rows + i * stride, stride, width, out + i * 32);
-  for (; i < n; ++i) tile_rows<1>(qt, rows + i * stride, stride, width, out + i * 32);
+  for (; i + 8 <= n; i += 8) tile8(qt, rows + i * stride, stride, width, out + i * 32);
+  for (; i < n; ++i) tile1(qt, rows + i * stride, width, out + i * 32);
 }
 
 #else  // portable fallback
