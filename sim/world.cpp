@@ -178,7 +178,11 @@ void World::reset(Rng& rng) {
     for (int k = 0; k < config_.substeps; ++k)
       world_->Step(static_cast<float>(kControlDt / config_.substeps), config_.velocity_iterations,
                    config_.position_iterations);
-    steps_ = 0;
+    // Restart from the settled poses in a fresh world, exactly as set_state would: replaying an
+    // episode's actions from its first state then reproduces it bit for bit.
+    const BoardState settled = state();
+    build();
+    place(settled);
     return;
   }
   CLASP_ASSERT(false, "World::reset: no valid layout in ", kMaxLayoutAttempts, " attempts");

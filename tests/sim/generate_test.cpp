@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
-
 #include "common/error.h"
 #include "sim/instructions.h"
 #include "sim/tasks.h"
@@ -94,30 +92,24 @@ namespace {
 
 // What the models engineer relies on to score behaviour: the task rebuilt from an episode's label
 // and first state judges the episode exactly as generation did, and replaying its actions from
-// the first state on a fresh World lands on the recorded final state.
+// the first state on a fresh World reproduces every recorded state bit for bit.
 TEST(Generate, TaskRebuiltFromLabelAgreesAndActionsReplay) {
   GenerateConfig cfg;
   cfg.episodes = 40;
   cfg.seed = 31;
   cfg.threads = 2;
   const Dataset d = generate_dataset(cfg, make_true_state_features);
-  int close = 0;
   for (const auto& e : d.episodes) {
     const Task t = Task::from_label(e.label, e.states.front());
     EXPECT_EQ(t.succeeded(e.states.back()), e.success) << e.label.key();
     EXPECT_EQ(t.label().key(), e.label.key());
     World w;
     w.set_state(e.states.front());
-    for (const auto& a : e.actions) w.step(a);
-    const BoardState s = w.state();
-    double worst = 0;
-    for (int b = 0; b < kNumBlocks; ++b)
-      worst = std::max(worst, distance(s.blocks[b].position, e.states.back().blocks[b].position));
-    close += worst < 0.005;
+    for (size_t k = 0; k < e.actions.size(); ++k) {
+      w.step(e.actions[k]);
+      ASSERT_EQ(state_hash(w.state()), state_hash(e.states[k + 1])) << "episode " << e.id << " step " << k;
+    }
   }
-  // Replays start without the reset's settle history, so contacts can differ slightly.
-  std::printf("replays within 5 mm: %d of 40\n", close);
-  EXPECT_GE(close, 36) << "of 40 replays within 5 mm";
 }
 
 }  // namespace
