@@ -79,7 +79,7 @@ void run_generate(const GenerateCommand& cmd, std::ostream& log) {
   DatasetInfo info;
   info.seed = cmd.seed;
   info.frames = cmd.frames;
-  info.feature_source = factory()->name();
+  info.feature_source = cmd.frames ? "frame_encoder" : "true_state";
   save_dataset(cmd.out, d, info);
   log << "wrote " << d.episodes.size() << " " << d.split << " episodes to " << cmd.out << " in " << std::fixed
       << std::setprecision(1) << bar.elapsed_seconds() << " s\n";
