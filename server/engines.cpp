@@ -6,6 +6,9 @@
 #ifdef CLASP_HAVE_INDEX
 #include "server/index_store.h"
 #endif
+#ifdef CLASP_HAVE_MODELS
+#include "server/clasp_model_adapter.h"
+#endif
 
 namespace clasp::server {
 
@@ -13,8 +16,12 @@ std::unique_ptr<Model> make_model(const ServerConfig& config) {
   if (config.model.rfind("standin:", 0) == 0) return StandinModel::from_spec(config.model);
   CLASP_CHECK_CODE(std::filesystem::exists(config.model), ErrorCode::kNotFound, "model file '", config.model,
                    "' does not exist");
-  throw Error(ErrorCode::kUnsupported, "this build has no ClaspModel loader yet (models/ is not linked); use "
+#ifdef CLASP_HAVE_MODELS
+  return std::make_unique<ClaspModelAdapter>(config.model);
+#else
+  throw Error(ErrorCode::kUnsupported, "this build has no ClaspModel loader (models/ is not built); use "
                                        "\"model\": \"standin:F:D\"");
+#endif
 }
 
 std::unique_ptr<Store> make_store(const ServerConfig& config, const Model& model) {

@@ -1,0 +1,79 @@
+// The `clasp` CLI against a real daemon: ingest a simulator dataset over DDS, then status, query
+// and eval print consistent JSON.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sim/generate.h"
+#include "tests/e2e/daemon_process.h"
+#include "tests/server/dds_domain.h"
+
+namespace clasp {
+namespace {
+
+std::string run(const std::string& cmd, int* rc) {
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return out;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  *rc = WEXITSTATUS(::pclose(p));
+  return out;
+}
+
+TEST(Cli, IngestSimulatorDatasetThenQueryAndEval) {
+  const std::string dir = std::filesystem::temp_directory_path() / ("clasp-cli-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  sim::GenerateConfig g;
+  g.episodes = 12;
+  g.seed = 5;
+  g.max_steps = 60;
+  const sim::Dataset ds = sim::generate_dataset(g, [] { return sim::make_true_state_features(); });
+  ASSERT_EQ(ds.episodes.size(), 12u);
+  sim::save_dataset(dir + "/data", ds);
+
+  const int domain = testing::unique_domain(40);
+  const std::string model = "standin:" + std::to_string(ds.episodes[0].feature_dim) + ":16";
+  testing::DaemonProcess daemon(std::string(CLASP_BINARY_DIR) + "/server/clasp-server",
+                                {"--domain", std::to_string(domain), "--model", model, "--index-dir", dir + "/index",
+                                 "--log-level", "warn"},
+                                dir + ".log");
+  ASSERT_FALSE(daemon.wait_ready().empty());
+  const std::string cli = std::string(CLASP_BINARY_DIR) + "/client/clasp --domain " + std::to_string(domain) + " ";
+  int rc = -1;
+  auto j = nlohmann::json::parse(run(cli + "ingest " + dir + "/data --json 2>/dev/null", &rc));
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(j["ingested"], 12);
+  EXPECT_EQ(j["failed"], 0);
+
+  j = nlohmann::json::parse(run(cli + "status --json", &rc));
+  EXPECT_EQ(rc, 0);
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0]["index_size"], 12);
+
+  j = nlohmann::json::parse(run(cli + "query 'push the red moon to the top left corner' -k 5 --json", &rc));
+  EXPECT_EQ(rc, 0);
+  ASSERT_EQ(j["hits"].size(), 5u);
+  for (const auto& h : j["hits"]) EXPECT_FALSE(h["label"].get<std::string>().empty());
+
+  j = nlohmann::json::parse(run(cli + "eval --data " + dir + "/data --k 1,5,10 --json", &rc));
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(j["queries"], 12);
+  EXPECT_EQ(j["errors"], 0);
+  EXPECT_GE(j["recall"]["R@10"].get<double>(), j["recall"]["R@1"].get<double>());
+
+  // A bad request through the CLI: an error reply (exit 1), the daemon keeps serving.
+  run(cli + "query ' ' 2>/dev/null", &rc);
+  EXPECT_EQ(rc, 1);
+  EXPECT_TRUE(daemon.alive());
+  EXPECT_EQ(daemon.terminate(), 0);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace clasp
