@@ -1,0 +1,6 @@
+# Service load/latency benchmarks (docs/service.md). Never run by ctest.
+if(NOT TARGET clasp_server OR NOT TARGET clasp_client OR NOT TARGET clasp_index)
+  return()
+endif()
+add_executable(server_load ${CMAKE_CURRENT_LIST_DIR}/server_load.cpp)
+target_link_libraries(server_load PRIVATE clasp_server clasp_client benchmark::benchmark)
