@@ -157,6 +157,8 @@ int cmd_eval(Client& c, const std::string& dataset_dir, const std::vector<uint32
     if (limit && queries.size() >= limit) break;
     queries.push_back({e.instruction, e.label.key()});
   }
+  // Warm up: discovery and the first-reply resend (G3) must not count as query latency.
+  c.status();
   const EvalResult r = evaluate(c, queries, ks, score);
   if (as_json) {
     json j = to_json(r);

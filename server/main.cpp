@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "common/error.h"
@@ -28,6 +29,8 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   app.add_flag("--print-config", print_config, "print the effective config as JSON and exit");
   CLI11_PARSE(app, argc, argv);
+  // Logs go to stderr; stdout carries only the "ready" line (and --print-config).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("clasp-server"));
   try {
     clasp::server::ServerConfig c;
     if (!config_path.empty()) c = clasp::server::load_config(config_path);
