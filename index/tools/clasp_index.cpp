@@ -4,7 +4,7 @@
 //   clasp-index query   --index gallery.snap (--queries q.jsonl | --id 17) [--k 10 --score csd]
 //   clasp-index inspect --index gallery.snap
 //   clasp-index bench   --index gallery.snap [--queries 200 --batch 64 --score w2 --ef 128]
-//   clasp-index eval    --index gallery.snap --queries q.jsonl [--diffusion]
+//   clasp-index eval    --index gallery.snap (--queries q.jsonl | --stored-queries text) [--diffusion]
 // The embeddings format is documented in index/tools/commands.h.
 #include <spdlog/spdlog.h>
 
@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
   EvalOptions eo;
   auto* eval_cmd = app.add_subcommand("eval", "strict/semantic R@k and mAP for a query set");
   eval_cmd->add_option("--index", eo.index, "index snapshot")->required();
-  eval_cmd->add_option("--queries", eo.queries, "query JSONL with target and label")->required();
+  eval_cmd->add_option("--queries", eo.queries, "query JSONL with target and label");
+  eval_cmd->add_option("--stored-queries", eo.stored_queries, "text|behaviour: stored items query the other modality");
   eval_cmd->add_option("--score", eo.score, "ip, cosine, csd, w2 or mc");
   eval_cmd->add_option("--modality", eo.modality, "only text or behaviour items");
   eval_cmd->add_option("--ks", eo.ks, "k values");

@@ -192,10 +192,24 @@ void bench(const BenchOptions& o, std::ostream& out) {
 
 void eval(const EvalOptions& o, std::ostream& out) {
   const auto index = load_index(o.index);
-  const auto recs = read_jsonl(o.queries);
+  std::vector<JsonlRecord> recs;
+  std::string modality = o.modality;
+  if (!o.stored_queries.empty()) {
+    CLASP_CHECK(o.queries.empty(), "eval: give --queries or --stored-queries, not both");
+    const Modality qm = parse_modality(o.stored_queries);
+    for (uint64_t id : index->ids()) {
+      auto it = index->get(id);
+      if (it->modality != qm) continue;
+      recs.push_back({std::move(*it), id ^ 1ull});
+    }
+    modality = qm == Modality::kText ? "behaviour" : "text";
+  } else {
+    recs = read_jsonl(o.queries);
+  }
+  CLASP_CHECK(!recs.empty(), "eval: no queries");
   std::vector<EvalQuery> qs;
   for (const auto& r : recs) qs.push_back({r.item.view(), r.target, r.item.meta.label});
-  const SearchParams p = params_of(o.score, o.modality, 0);
+  const SearchParams p = params_of(o.score, modality, 0);
   auto report = [&](const char* name, const EvalResult& e) {
     json j{{"method", name}, {"queries", e.queries}, {"mAP", e.map}, {"depth", e.depth}};
     for (size_t i = 0; i < e.ks.size(); ++i) {

@@ -59,6 +59,9 @@ void bench(const BenchOptions& o, std::ostream& out);
 
 struct EvalOptions {
   std::string index, queries, score = "ip", modality;
+  // Instead of a query file: every stored item of this modality queries the other modality, its
+  // strict target being its pair (id ^ 1, the layout of build --model --data).
+  std::string stored_queries;
   std::vector<size_t> ks{1, 5, 10};
   size_t depth = 100;
   bool diffusion = false;  // also evaluate diffusion re-ranking (Flat indexes)

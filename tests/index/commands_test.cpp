@@ -89,6 +89,17 @@ TEST(Commands, BuildInspectQueryBenchEval) {
   EXPECT_DOUBLE_EQ(e1["R@1_strict"].get<double>(), 1.0);
   EXPECT_EQ(e2["method"], "diffusion");
   EXPECT_GE(e2["R@10_semantic"].get<double>(), 0.0);
+  // Stored text items query the behaviour items (pairs id ^ 1).
+  EvalOptions so;
+  so.index = dir.file("Flat.snap");
+  so.stored_queries = "text";
+  std::ostringstream sout;
+  eval(so, sout);
+  const auto s1 = json::parse(sout.str());
+  EXPECT_EQ(s1["queries"], 150);
+  EXPECT_GE(s1["R@10_strict"].get<double>(), 0.0);
+  so.queries = dir.file("q.jsonl");
+  EXPECT_THROW(eval(so, sout), Error);
 }
 
 TEST(Commands, BadEmbeddingFilesNameTheLine) {
