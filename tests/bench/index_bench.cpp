@@ -1,6 +1,6 @@
 // Google Benchmark suite for clasp_index (never run by ctest):
 //   ./build-index/tests/bench/index_bench --benchmark_min_time=0.2
-// N = 100k x 256 low-rank items; counters report queries/s, GB/s and GFLOP/s of the scan.
+// N = 100k x 256 low-rank items (20k for the graph); counters report queries/s, GB/s and GFLOP/s.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -16,7 +16,7 @@ using namespace clasp::index;
 
 namespace {
 
-constexpr size_t kN = 100000, kD = 256;
+constexpr size_t kN = 100000, kD = 256, kGraphN = 20000;
 
 struct Fixture {
   std::vector<Item> queries;
@@ -35,8 +35,9 @@ struct Fixture {
       p.M = 16;
       p.ef_construction = 200;
       hnsw = std::make_unique<HnswIndex>(kD, p);
-      std::vector<Item> items;
-      for (uint64_t id : flat.ids()) items.push_back(*flat.get(id));
+      std::vector<Item> items;  // the first 20k items: a 100k build takes minutes on 2 shared cores
+      const auto ids = flat.ids();
+      for (size_t i = 0; i < kGraphN; ++i) items.push_back(*flat.get(ids[i]));
       hnsw->add_batch(items);
     }
     return *hnsw;
