@@ -76,7 +76,9 @@ class Calls {
       if (got.size() >= expected) break;
       const auto now = Clock::now();
       if (now >= give_up) break;
-      if (!resent && got.empty() && now >= resend_at) {
+      // G3 resend: only until this service has answered once (the loss happens while discovery
+      // completes); resending later would only add load to a busy daemon.
+      if (!resent && got.empty() && now >= resend_at && !answered_once_.load()) {
         resent = true;
         lock.unlock();
         requester_.send(req);
@@ -104,6 +106,7 @@ class Calls {
         if (have->header().server_id() == r->header().server_id()) return;  // resend duplicate
       it->second.push_back(std::move(r));
     }
+    answered_once_ = true;
     cv_.notify_all();
   }
 
@@ -112,6 +115,7 @@ class Calls {
   std::mutex mu_;
   std::condition_variable cv_;
   std::unordered_map<uint64_t, std::vector<std::unique_ptr<Rep>>> waiting_;
+  std::atomic<bool> answered_once_{false};
   wire::Requester<Req, ReqT, Rep, RepT> requester_;  // last: its listener must go first (G2)
 };
 

@@ -6,9 +6,10 @@
 // captions are answered by one daemon (the owning shard for an id, shard 0 otherwise).
 //
 // Replies are matched by (client_id, request_id) in the payload; replies for other clients are
-// dropped (no content filters, gotcha G1). A request with no reply at all after resend_after_s is
-// resent once with the same request id (G3: the very first reply can be lost while discovery
-// completes); the daemon de-duplicates ingests, the client de-duplicates replies per daemon.
+// dropped (no content filters, gotcha G1). Until a service has answered once, a request with no
+// reply after resend_after_s is resent once with the same request id (G3: the very first reply can
+// be lost while discovery completes); the daemon de-duplicates ingests, the client de-duplicates
+// replies per daemon.
 //
 // Transport failures (no daemon, timeout) throw clasp::Error(kIo); service errors come back as a
 // reply whose info.status says why.

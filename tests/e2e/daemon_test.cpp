@@ -1,8 +1,9 @@
 // End to end: the real clasp-server binary as child processes on loopback, each test on a DDS
 // domain of its own, talked to through the client library.
 //
-// Model: the daemons run the stand-in encoders ("standin:8:16", server/standin.h) because
-// models/ has no loadable ClaspModel yet; the index is the real one (index/ Flat + DurableIndex).
+// Model: $CLASP_E2E_MODEL if set, else the shipped deploy/data/clasp-default.model if it exists,
+// else the stand-in encoders ("standin:8:16", server/standin.h). The in-process reference loads
+// the same model through the same factory. The index is the real one (index/ Flat + DurableIndex).
 #include <unistd.h>
 
 #include <atomic>
@@ -14,6 +15,7 @@
 
 #include "client/client.h"
 #include "common/rng.h"
+#include "server/engines.h"
 #include "server/index_store.h"
 #include "server/service.h"
 #include "server/standin.h"
@@ -25,8 +27,23 @@ namespace {
 
 using testing::DaemonProcess;
 
-constexpr const char* kModel = "standin:8:16";
-constexpr uint32_t kF = 8;
+std::string model_spec() {
+  if (const char* e = std::getenv("CLASP_E2E_MODEL")) return e;
+  const std::string shipped = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";
+  return std::filesystem::exists(shipped) ? shipped : "standin:8:16";
+}
+
+std::unique_ptr<server::Model> load_model() {
+  server::ServerConfig c;
+  c.model = model_spec();
+  return server::make_model(c);
+}
+
+// Per-step feature width of the model under test.
+uint32_t feature_dim() {
+  static const uint32_t f = load_model()->feature_dim();
+  return f;
+}
 
 std::string server_binary() { return std::string(CLASP_BINARY_DIR) + "/server/clasp-server"; }
 
@@ -36,7 +53,7 @@ std::string temp_path(const std::string& name) {
 }
 
 std::unique_ptr<DaemonProcess> start_daemon(int domain, std::vector<std::string> extra, const std::string& name) {
-  std::vector<std::string> args = {"--domain", std::to_string(domain), "--model", kModel, "--server-id", name,
+  std::vector<std::string> args = {"--domain", std::to_string(domain), "--model", model_spec(), "--server-id", name,
                                    "--log-level", "warn"};
   args.insert(args.end(), extra.begin(), extra.end());
   auto d = std::make_unique<DaemonProcess>(server_binary(), args, temp_path(name + ".log"));
@@ -55,8 +72,9 @@ client::Client make_client(int domain, double timeout_s = 10) {
 api::Trajectory random_trajectory(Rng& rng, uint32_t steps) {
   api::Trajectory t;
   t.steps = steps;
-  t.feature_dim = kF;
-  for (uint32_t i = 0; i < steps * kF; ++i) t.features.push_back(static_cast<float>(rng.normal()));
+  const uint32_t f = feature_dim();
+  t.feature_dim = f;
+  for (uint32_t i = 0; i < steps * f; ++i) t.features.push_back(static_cast<float>(rng.normal()));
   for (uint32_t i = 0; i < steps * 2; ++i) t.actions.push_back(static_cast<float>(rng.normal(0, 0.01)));
   return t;
 }
@@ -84,9 +102,11 @@ TEST_F(E2E, RoundTripsEqualInProcessAndBadInputIsAnsweredWhileServing) {
   ASSERT_TRUE(c.wait_for_servers(1, 15));
 
   // The same model and index in-process.
-  server::StandinModel model(8, 16);
-  server::IndexStore store("Flat", 16, "");
-  server::Service local(model, store, {});
+  auto model = load_model();
+  server::IndexStore store("Flat", model->embed_dim(), "");
+  server::ServiceOptions so;
+  so.default_score = "cosine";  // as deploy/clasp.json
+  server::Service local(*model, store, so);
 
   Rng rng(11);
   for (int i = 0; i < 40; ++i) {
@@ -142,7 +162,7 @@ TEST_F(E2E, RoundTripsEqualInProcessAndBadInputIsAnsweredWhileServing) {
   q.behaviour.actions[0] = INFINITY;
   bad.emplace_back("Inf action", q);
   q.behaviour = random_trajectory(rng, 3);
-  q.behaviour.feature_dim = kF + 1;
+  q.behaviour.feature_dim = feature_dim() + 1;
   bad.emplace_back("wrong feature width", q);
   q.kind = api::QueryKind::kEmbedding;
   q.embedding = {{1, 2}, {1, 1}};

@@ -118,7 +118,8 @@ TEST(DdsServer, OverloadIsAnsweredBusyNeverDropped) {
   EXPECT_EQ(other.load(), 0);
   EXPECT_GT(busy.load(), 0);
   EXPECT_GE(ok.load(), 1);
-  EXPECT_EQ(server.status().rejected_busy, static_cast<uint64_t>(busy.load()));
+  // The daemon counts at least the busy replies the clients saw (a G3 resend can add one more).
+  EXPECT_GE(server.status().rejected_busy, static_cast<uint64_t>(busy.load()));
 }
 
 TEST(DdsServer, StopAnswersQueuedWorkThenLeavesTheDomain) {
@@ -132,6 +133,9 @@ TEST(DdsServer, StopAnswersQueuedWorkThenLeavesTheDomain) {
   auto server = std::make_unique<DdsServer>(service, o);
   client::Client c(client_options(domain));
   ASSERT_TRUE(c.wait_for_servers(1, 10));
+  api::RetrieveRequest warm;
+  warm.text = "warm-up";  // both directions matched before the timed part (G3)
+  ASSERT_TRUE(c.retrieve(warm).info.ok());
   std::atomic<int> answered{0};
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
@@ -139,10 +143,19 @@ TEST(DdsServer, StopAnswersQueuedWorkThenLeavesTheDomain) {
       api::RetrieveRequest q;
       q.text = "x";
       q.k = 1;
-      const auto rep = c.retrieve(q);
-      if (rep.info.ok() || rep.info.status == api::Status::kBusy) answered++;
+      try {
+        const auto rep = c.retrieve(q);
+        if (rep.info.ok() || rep.info.status == api::Status::kBusy) answered++;
+      } catch (const Error& e) {
+        ADD_FAILURE() << "request not answered: " << e.what();
+      }
     });
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  // Stop once all four are inside the daemon (queued or being served), not before.
+  for (int i = 0; i < 500; ++i) {
+    const auto st = server->status();
+    if (st.served + st.queue_depth >= 1 + 3) break;  // warm-up + >= 3 taken; the 4th is in a worker
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
   server->stop();
   for (auto& t : threads) t.join();
   EXPECT_EQ(answered.load(), 4);  // every request got an answer, none timed out
