@@ -5,8 +5,9 @@
 //   BM_WireRetrieve        the full path: client -> daemon core -> client, with N concurrent
 //                          clients (each its own participant), counting lost and mismatched replies
 //                          (a reply whose hits differ from the in-process answer counts as mismatched)
-// Index: CLASP_BENCH_N behaviours (default 100000) of width 64 from the stand-in encoder; domain
-// from $CLASP_DDS_DOMAIN (default 199). Run:
+// Index: CLASP_BENCH_N behaviours (default 100000) of width 64 (random unit-variance means), kind
+// CLASP_BENCH_INDEX (default "Flat"; e.g. "HNSW32"), CLASP_BENCH_WORKERS worker threads (default
+// 2); domain from $CLASP_DDS_DOMAIN (default 199). Run:
 //   build-server/tests/bench/server_load --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
@@ -41,6 +42,14 @@ int bench_domain() {
   const char* e = std::getenv("CLASP_DDS_DOMAIN");
   return e ? std::atoi(e) : 199;
 }
+std::string bench_index() {
+  const char* e = std::getenv("CLASP_BENCH_INDEX");
+  return e ? e : "Flat";
+}
+uint32_t bench_workers() {
+  const char* e = std::getenv("CLASP_BENCH_WORKERS");
+  return e ? static_cast<uint32_t>(std::atoi(e)) : 2;
+}
 size_t bench_n() {
   const char* e = std::getenv("CLASP_BENCH_N");
   return e ? static_cast<size_t>(std::atoll(e)) : 100000;
@@ -52,7 +61,7 @@ const char* kTexts[] = {"push the red moon to the top left corner", "move the bl
 // One daemon core shared by every benchmark.
 struct World {
   server::StandinModel model{kF, kD};
-  server::IndexStore store{"Flat", kD, ""};
+  server::IndexStore store{bench_index(), kD, ""};
   std::unique_ptr<server::Service> service;
   std::unique_ptr<server::DdsServer> server;
   World(uint32_t workers) {
@@ -76,7 +85,7 @@ struct World {
 };
 
 World& world() {
-  static World w(2);
+  static World w(bench_workers());
   return w;
 }
 
@@ -100,6 +109,7 @@ void BM_InProcessRetrieve(benchmark::State& state) {
   }
   add_percentiles(state, us);
   state.counters["index_n"] = static_cast<double>(w.store.size());
+  state.counters["workers"] = bench_workers();
 }
 BENCHMARK(BM_InProcessRetrieve)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
