@@ -61,6 +61,14 @@ void DurableIndex::add(const Item& item) {
   index_->add(item);
 }
 
+void DurableIndex::add_batch(std::span<const Item> items) {
+  std::lock_guard lock(write_mu_);
+  for (const Item& it : items) check_item(it, index_->dim());
+  check_batch_ids(items, [&](uint64_t id) { return index_->get(id).has_value(); });
+  wal_->append_adds(items);
+  index_->add_batch(items);
+}
+
 bool DurableIndex::remove(uint64_t id) {
   std::lock_guard lock(write_mu_);
   if (!index_->get(id)) return false;

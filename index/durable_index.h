@@ -30,6 +30,8 @@ class DurableIndex {
 
   /// Validates, logs (durably), then applies. Throws like Index::add; nothing is logged on error.
   void add(const Item& item);
+  /// Validates all, logs all with one sync, then applies (bulk ingest; all-or-nothing validation).
+  void add_batch(std::span<const Item> items);
   /// Logs and applies a remove; returns false (and logs nothing) if the id is absent.
   bool remove(uint64_t id);
   /// Writes a snapshot of the current state and empties the log.

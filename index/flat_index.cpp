@@ -92,10 +92,9 @@ void FlatIndex::add(const Item& item) {
 void FlatIndex::add_batch(std::span<const Item> items) {
   for (const Item& it : items) check_item(it, store_.dim());
   std::unique_lock lock(mu_);
-  for (size_t i = 0; i < items.size(); ++i)
-    CLASP_CHECK(!store_.find(items[i].id), "add_batch: item id ", items[i].id, " is already in the index");
+  check_batch_ids(items, [&](uint64_t id) { return store_.find(id).has_value(); });
   store_.reserve(store_.size() + items.size());
-  for (const Item& it : items) store_.append(it);  // a duplicate within the batch throws mid-way
+  for (const Item& it : items) store_.append(it);
 }
 
 bool FlatIndex::remove(uint64_t id) {

@@ -67,8 +67,7 @@ void HnswIndex::add(const Item& item) {
 void HnswIndex::add_batch(std::span<const Item> items) {
   for (const Item& it : items) check_item(it, store_.dim());
   std::unique_lock lock(mu_);
-  for (const Item& it : items)
-    CLASP_CHECK(!store_.find(it.id), "add_batch: item id ", it.id, " is already in the index");
+  check_batch_ids(items, [&](uint64_t id) { return store_.find(id).has_value(); });
   const size_t first = store_.size();
   store_.reserve(first + items.size());
   size_t added = 0;

@@ -1,6 +1,7 @@
 #include "index/index.h"
 
 #include <string>
+#include <unordered_set>
 
 #include "common/error.h"
 
@@ -17,6 +18,7 @@ Modality parse_modality(std::string_view name) {
 
 void Index::add_batch(std::span<const Item> items) {
   for (const Item& it : items) check_item(it, dim());
+  check_batch_ids(items, [&](uint64_t id) { return get(id).has_value(); });
   for (const Item& it : items) add(it);
 }
 
@@ -35,6 +37,16 @@ void check_item(const Item& item, size_t dim) {
   check_gaussian(item.view(), dim, /*allow_no_sigma=*/true, what.c_str());
   CLASP_CHECK(item.modality == Modality::kText || item.modality == Modality::kBehaviour, what,
               ": bad modality ", int(item.modality));
+}
+
+void check_batch_ids(std::span<const Item> items, const std::function<bool(uint64_t)>& present) {
+  std::unordered_set<uint64_t> seen;
+  seen.reserve(items.size());
+  for (const Item& it : items) {
+    CLASP_CHECK(it.id != ~0ull, "item id ", it.id, " is reserved");
+    CLASP_CHECK(seen.insert(it.id).second, "add_batch: item id ", it.id, " appears twice in the batch");
+    CLASP_CHECK(!present(it.id), "add_batch: item id ", it.id, " is already in the index");
+  }
 }
 
 void check_queries(std::span<const GaussianView> queries, size_t dim, size_t k, const SearchParams& p) {

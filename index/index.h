@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -94,6 +95,8 @@ class Index {
 
 /// Validates an item against dim (throws kInvalidArgument with the id in the message).
 void check_item(const Item& item, size_t dim);
+/// Throws kInvalidArgument if an id repeats within `items`, is reserved, or `present(id)`.
+void check_batch_ids(std::span<const Item> items, const std::function<bool(uint64_t)>& present);
 /// Validates queries (an empty sigma means a point query, sigma = 0) and k.
 void check_queries(std::span<const GaussianView> queries, size_t dim, size_t k, const SearchParams& p);
 

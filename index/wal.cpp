@@ -194,27 +194,16 @@ WriteAheadLog WriteAheadLog::open(const std::string& path, uint64_t new_base_gen
   return log;
 }
 
-void WriteAheadLog::append_payload(const std::vector<uint8_t>& payload) {
-  CLASP_CHECK(payload.size() <= kMaxRecord, path_, ": log record too large (", payload.size(), " bytes)");
-  std::vector<uint8_t> rec;
-  rec.reserve(8 + payload.size());
-  put<uint32_t>(rec, static_cast<uint32_t>(payload.size()));
-  put<uint32_t>(rec, crc32c(payload.data(), payload.size()));
-  rec.insert(rec.end(), payload.begin(), payload.end());
-  // pwrite at our own offset: a failed earlier append can never leave a gap we then skip.
-  size_t done = 0;
-  while (done < rec.size()) {
-    const ssize_t w = ::pwrite(fd_, rec.data() + done, rec.size() - done, static_cast<off_t>(size_ + done));
-    if (w < 0 && errno == EINTR) continue;
-    if (w < 0) throw Error(ErrorCode::kIo, path_ + ": log write failed: " + errno_text());
-    done += static_cast<size_t>(w);
-  }
-  if (::fdatasync(fd_) != 0) throw Error(ErrorCode::kIo, path_ + ": log fdatasync failed: " + errno_text());
-  size_ += rec.size();
-  ++records_;
+namespace {
+// Frames a payload as a record: u32 length, u32 CRC-32C, payload.
+void frame(std::vector<uint8_t>& out, const std::vector<uint8_t>& payload, const std::string& path) {
+  CLASP_CHECK(payload.size() <= kMaxRecord, path, ": log record too large (", payload.size(), " bytes)");
+  put<uint32_t>(out, static_cast<uint32_t>(payload.size()));
+  put<uint32_t>(out, crc32c(payload.data(), payload.size()));
+  out.insert(out.end(), payload.begin(), payload.end());
 }
 
-void WriteAheadLog::append_add(const Item& item) {
+std::vector<uint8_t> add_payload(const Item& item) {
   std::vector<uint8_t> p;
   p.reserve(32 + item.mean.size() * 8 + item.meta.label.size() + item.meta.text.size() + item.meta.episode.size());
   put<uint8_t>(p, 1);
@@ -232,8 +221,38 @@ void WriteAheadLog::append_add(const Item& item) {
   put_str(p, item.meta.label);
   put_str(p, item.meta.text);
   put_str(p, item.meta.episode);
-  append_payload(p);
+  return p;
 }
+}  // namespace
+
+void WriteAheadLog::append_records(const std::vector<uint8_t>& rec, size_t count) {
+  // pwrite at our own offset: a failed earlier append can never leave a gap we then skip.
+  size_t done = 0;
+  while (done < rec.size()) {
+    const ssize_t w = ::pwrite(fd_, rec.data() + done, rec.size() - done, static_cast<off_t>(size_ + done));
+    if (w < 0 && errno == EINTR) continue;
+    if (w < 0) throw Error(ErrorCode::kIo, path_ + ": log write failed: " + errno_text());
+    done += static_cast<size_t>(w);
+  }
+  if (::fdatasync(fd_) != 0) throw Error(ErrorCode::kIo, path_ + ": log fdatasync failed: " + errno_text());
+  size_ += rec.size();
+  records_ += count;
+}
+
+void WriteAheadLog::append_payload(const std::vector<uint8_t>& payload) {
+  std::vector<uint8_t> rec;
+  rec.reserve(8 + payload.size());
+  frame(rec, payload, path_);
+  append_records(rec, 1);
+}
+
+void WriteAheadLog::append_adds(std::span<const Item> items) {
+  std::vector<uint8_t> rec;
+  for (const Item& it : items) frame(rec, add_payload(it), path_);
+  if (!items.empty()) append_records(rec, items.size());
+}
+
+void WriteAheadLog::append_add(const Item& item) { append_payload(add_payload(item)); }
 
 void WriteAheadLog::append_remove(uint64_t id) {
   std::vector<uint8_t> p;

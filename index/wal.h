@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,8 @@ class WriteAheadLog {
 
   /// Appends an add and syncs it to disk before returning.
   void append_add(const Item& item);
+  /// Appends many adds with one write and one sync (bulk ingest).
+  void append_adds(std::span<const Item> items);
   /// Appends a remove and syncs it to disk before returning.
   void append_remove(uint64_t id);
   /// Atomically replaces the log with an empty one continuing `base_generation`.
@@ -56,6 +59,7 @@ class WriteAheadLog {
  private:
   WriteAheadLog() = default;
   void append_payload(const std::vector<uint8_t>& payload);
+  void append_records(const std::vector<uint8_t>& records, size_t count);  // framed; one pwrite + fdatasync
 
   std::string path_;
   int fd_ = -1;

@@ -141,6 +141,10 @@ TEST(FlatIndex, RefusesBadInput) {
   neg.sigma[0] = -0.1f;
   EXPECT_THROW(index.add(neg), Error);
   EXPECT_EQ(index.size(), 1u);
+  std::vector<Item> batch = make_items(3, 8, 2, 0, 100);
+  batch.push_back(batch[1]);  // a repeat within the batch: refused before anything is added
+  EXPECT_THROW(index.add_batch(batch), Error);
+  EXPECT_EQ(index.size(), 1u);
   std::vector<float> q(7, 0.1f);
   EXPECT_THROW(index.search_one({q, {}}, 1), Error);
   std::vector<float> qn(8, 0.1f);

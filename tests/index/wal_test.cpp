@@ -159,6 +159,27 @@ TEST_P(Durable, ReplayCheckpointAndStaleLog) {
   EXPECT_THROW(DurableIndex::open(dir.path.string(), GetParam(), 17), Error);  // wrong dimension
 }
 
+TEST_P(Durable, BatchAddIsOneValidatedLoggedStep) {
+  TempDir dir;
+  const auto items = make_items(30, 16, 19, 4);
+  {
+    auto d = DurableIndex::open(dir.path.string(), GetParam(), 16);
+    d->add_batch(std::span(items.data(), 20));
+    EXPECT_EQ(d->log_records(), 20u);
+    std::vector<Item> bad(items.begin() + 20, items.end());
+    bad.push_back(items[21]);  // repeats within the batch
+    EXPECT_THROW(d->add_batch(bad), Error);
+    bad.pop_back();
+    bad.push_back(items[0]);  // already present
+    EXPECT_THROW(d->add_batch(bad), Error);
+    EXPECT_EQ(d->log_records(), 20u);  // nothing logged by the refused batches
+    EXPECT_EQ(d->index().size(), 20u);
+  }
+  auto d = DurableIndex::open(dir.path.string(), GetParam(), 16);
+  EXPECT_EQ(d->index().size(), 20u);
+  for (size_t i = 0; i < 20; ++i) expect_item_eq(*d->index().get(i), items[i]);
+}
+
 // Crash safety: a child process adds items through a DurableIndex and reports each acknowledged
 // id on a pipe; the parent SIGKILLs it mid-stream, reopens, and every acknowledged add must be
 // there, intact, with nothing else but possibly the one add in flight.
