@@ -34,6 +34,7 @@ void only_keys(const json& j, const char* section, std::initializer_list<const c
 AuxConfig AuxConfig::from_json(const json& j) {
   AuxConfig c;
   c.lm.max_len = 40;
+  if (j.is_null()) return c;  // no config: every default
   only_keys(j, "aux", {"lm", "mapper", "prior", "policy", "train"});
   if (j.contains("lm")) {
     const auto& s = j["lm"];

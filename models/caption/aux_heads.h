@@ -43,7 +43,7 @@ struct AuxConfig {
   policy::PolicyConfig policy;  // z_dim, state_dim likewise
   AuxTrainConfig train;
 
-  /// Defaults sized for 2 cores; unknown keys or bad values -> clasp::Error naming the key.
+  /// Defaults sized for 2 cores (null JSON: all defaults); unknown keys or bad values -> clasp::Error naming the key.
   static AuxConfig from_json(const nlohmann::json& j);
   nlohmann::json to_json() const;
 };

@@ -123,6 +123,7 @@ TEST(AuxHeads, ConfigRejectsUnknownKeysAndBadValues) {
   EXPECT_THROW(AuxConfig::from_json({{"bogus", 1}}), Error);
   EXPECT_THROW(AuxConfig::from_json({{"train", {{"lr", -1.0}}}}), Error);
   EXPECT_THROW(AuxConfig::from_json({{"train", {{"batch_size", "x"}}}}), Error);
+  EXPECT_EQ(AuxConfig::from_json(nullptr).mapper.prefix_len, 10);  // null: the defaults
   const AuxConfig c = AuxConfig::from_json({{"mapper", {{"prefix_len", 7}}}});
   EXPECT_EQ(c.mapper.prefix_len, 7);
   const AuxConfig round = AuxConfig::from_json(c.to_json());
