@@ -207,9 +207,17 @@ api::RetrieveReply Client::retrieve(const api::RetrieveRequest& request) {
   m.await_discovery(*m.retrieve);
   cw::RetrieveRequest req;
   wire::to_wire(request, req);
-  const size_t expected = m.retrieve->servers();
+  size_t expected = m.retrieve->servers();
   auto replies = m.retrieve->call(req, m.next_id++, expected, m.options);
   CLASP_CHECK_CODE(!replies.empty(), ErrorCode::kIo, "retrieve: no reply within ", m.options.timeout_s, " s");
+  // Fewer daemons matched than the deployment has shards (discovery still running): wait for
+  // the rest and ask again once, rather than merging a partial top-k.
+  const size_t shards = replies.front()->header().num_shards();
+  if (replies.size() < shards && wait_for_servers(shards, m.options.discovery_timeout_s)) {
+    expected = m.retrieve->servers();
+    replies = m.retrieve->call(req, m.next_id++, expected, m.options);
+    CLASP_CHECK_CODE(!replies.empty(), ErrorCode::kIo, "retrieve: no reply within ", m.options.timeout_s, " s");
+  }
   api::RetrieveReply out;
   std::vector<std::vector<api::Hit>> lists;
   uint64_t slowest = 0;
@@ -226,10 +234,10 @@ api::RetrieveReply Client::retrieve(const api::RetrieveRequest& request) {
     out.info.server_id = std::to_string(replies.size()) + " shards";
     out.info.shard = 0;
   }
-  const uint32_t shards = out.info.num_shards;
-  if (replies.size() < shards || replies.size() < expected)
+  const size_t num_shards = out.info.num_shards;
+  if (replies.size() < num_shards || replies.size() < expected)
     out.info.message = "partial: " + std::to_string(replies.size()) + " of " +
-                       std::to_string(std::max<size_t>(shards, expected)) + " shards answered";
+                       std::to_string(std::max<size_t>(num_shards, expected)) + " shards answered";
   return out;
 }
 
@@ -258,9 +266,15 @@ std::vector<api::StatusReply> Client::status() {
   Impl& m = *impl_;
   m.await_discovery(*m.status);
   cw::StatusRequest req;
-  const size_t expected = m.status->servers();
+  size_t expected = m.status->servers();
   auto replies = m.status->call(req, m.next_id++, expected, m.options);
   CLASP_CHECK_CODE(!replies.empty(), ErrorCode::kIo, "status: no reply within ", m.options.timeout_s, " s");
+  const size_t shards = replies.front()->status().num_shards();
+  if (replies.size() < shards && wait_for_servers(shards, m.options.discovery_timeout_s)) {
+    expected = m.status->servers();
+    replies = m.status->call(req, m.next_id++, expected, m.options);
+    CLASP_CHECK_CODE(!replies.empty(), ErrorCode::kIo, "status: no reply within ", m.options.timeout_s, " s");
+  }
   std::vector<api::StatusReply> out;
   for (const auto& r : replies) out.push_back(wire::from_wire(*r));
   std::sort(out.begin(), out.end(), [](const api::StatusReply& a, const api::StatusReply& b) {

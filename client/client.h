@@ -47,8 +47,9 @@ class Client {
   /// Daemons currently matched on the retrieval service.
   size_t matched_servers() const;
 
-  /// Scatter/gather top-k over every matched daemon. If some daemons do not answer in time the
-  /// merged reply carries what arrived and says so in info.message; if none answers, throws.
+  /// Scatter/gather top-k over every matched daemon. If fewer daemons matched than the replies'
+  /// num_shards, waits for the rest (discovery_timeout_s) and asks again once. If some still do not
+  /// answer the merged reply carries what arrived and says so in info.message; none: throws.
   api::RetrieveReply retrieve(const api::RetrieveRequest& request);
   api::CaptionReply caption(const api::CaptionRequest& request);
   api::IngestReply ingest(const api::IngestRequest& request);

@@ -98,6 +98,9 @@ int cmd_ingest(Client& c, const std::string& dataset_dir, bool frames, bool as_j
   const sim::Dataset ds = sim::load_dataset(dataset_dir);
   const auto statuses = c.status();
   const uint32_t shards = statuses.front().status.num_shards;
+  // A request reaches only daemons already matched: wait for every shard before sending.
+  CLASP_CHECK_CODE(c.wait_for_servers(shards, 10), ErrorCode::kIo, "only ", c.matched_servers(), " of ", shards,
+                   " shard daemons are reachable");
   ProgressBar bar("ingest", ds.episodes.size());
   uint64_t ok = 0, failed = 0;
   for (size_t i = 0; i < ds.episodes.size(); ++i) {
