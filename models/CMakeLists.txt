@@ -1,6 +1,8 @@
 # clasp_models: the neural-network core (layers, losses, optimiser, checkpoints), the CLASP
 # encoders, training and retrieval evaluation. Layers are templated on the scalar (float, double).
 add_library(clasp_models STATIC
+  clasp_model.cpp
+  config.cpp
   core/checkpoint.cpp
   layers/activations.cpp
   layers/attention.cpp
@@ -26,6 +28,23 @@ add_library(clasp_models STATIC
 )
 target_link_libraries(clasp_models PUBLIC clasp_common Eigen3::Eigen OpenMP::OpenMP_CXX
                                           nlohmann_json::nlohmann_json spdlog::spdlog)
+
+# Training and evaluation need episodes (clasp_sim) and draw curves with OpenCV.
+add_library(clasp_models_train STATIC
+  eval/retrieval.cpp
+  train/curves.cpp
+  train/episode_data.cpp
+  train/trainer.cpp
+)
+target_link_libraries(clasp_models_train PUBLIC clasp_models clasp_sim opencv_core opencv_imgproc
+                                                opencv_imgcodecs)
+add_executable(clasp-train tools/clasp_train.cpp)
+target_link_libraries(clasp-train PRIVATE clasp_models_train CLI11::CLI11)
+add_executable(clasp-eval tools/clasp_eval.cpp)
+target_link_libraries(clasp-eval PRIVATE clasp_models_train CLI11::CLI11)
+
+add_executable(clasp-model-export tools/clasp_model_export.cpp)
+target_link_libraries(clasp-model-export PRIVATE clasp_models CLI11::CLI11)
 
 # The auxiliary heads (captioner, policy, prior; issue 4) build on clasp_models from aux.cmake.
 option(CLASP_MODELS_AUX "Build models/caption, models/policy, models/prior (aux.cmake)" ON)

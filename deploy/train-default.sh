@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Reproduces the shipped CLASP model and the retrieval table (docs/results.md, Table I).
+#   bash deploy/train-default.sh [BUILD_DIR]      (default build dir: build-models)
+# Steps (all seeds fixed; training runs on 1 thread so the result is bit-reproducible):
+#   1. clasp-sim generate: train split, 4000 episodes, seed 1001; unseen split, 300 episodes, seed 2002
+#   2. clasp-train both variants (deploy/configs/clasp-{distributional,deterministic}.json), seed 1
+#   3. export the distributional model (no optimiser state) to deploy/data/clasp-default.model
+#   4. clasp-eval retrieval on unseen: gallery 15 (200 random galleries, seed 1) and the whole split,
+#      scores ip and csd; the markdown table goes to out/models/results-table.md
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+BUILD="${1:-$ROOT/build-models}"
+OUT="$ROOT/out/models/default"
+SIM="$BUILD/sim/clasp-sim"
+TRAIN="$BUILD/models/clasp-train"
+EVAL="$BUILD/models/clasp-eval"
+if [[ ! -x "$TRAIN" || ! -x "$SIM" ]]; then
+  cmake -S "$ROOT" -B "$BUILD" -DCLASP_MODULES="common;sim;models" -DCLASP_MODELS_AUX=OFF
+  cmake --build "$BUILD" -j2 --target clasp-sim clasp-train clasp-eval clasp-model-export
+fi
+mkdir -p "$OUT"
+[[ -f "$OUT/train/episodes.bin" ]] || "$SIM" generate --split train --episodes 4000 --seed 1001 --out "$OUT/train" --threads 2
+[[ -f "$OUT/unseen/episodes.bin" ]] || "$SIM" generate --split unseen --episodes 300 --seed 2002 --out "$OUT/unseen" --threads 2
+for v in distributional deterministic; do
+  "$TRAIN" --config "$ROOT/deploy/configs/clasp-$v.json" --data "$OUT/train" --val "$OUT/unseen" \
+    --out "$OUT/clasp-$v.model" --seed 1 --threads 1
+done
+mkdir -p "$ROOT/deploy/data"
+"$BUILD/models/clasp-model-export" --model "$OUT/clasp-distributional.model" \
+  --out "$ROOT/deploy/data/clasp-default.model"
+
+TABLE="$ROOT/out/models/results-table.md"
+{
+  echo "| variant | score | gallery | text R@1 | text R@5 | text R@10 | beh. R@1 | beh. R@5 | beh. R@10 | text R@1 sem. | beh. R@1 sem. |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  for v in distributional deterministic; do
+    for score in ip csd; do
+      for g in 15 0; do
+        "$EVAL" retrieval --model "$OUT/clasp-$v.model" --data "$OUT/unseen" --gallery "$g" \
+          --galleries 200 --score "$score" --seed 1 --json |
+          jq -r --arg v "$v" '"| \($v) | \(.score) | \(.gallery) | " +
+            ([.text_to_behaviour.strict["R@1","R@5","R@10"], .behaviour_to_text.strict["R@1","R@5","R@10"],
+              .text_to_behaviour.semantic["R@1"], .behaviour_to_text.semantic["R@1"]]
+             | map(. * 10 | round / 10 | tostring) | join(" | ")) + " |"'
+      done
+    done
+  done
+} > "$TABLE"
+cat "$TABLE"

@@ -1,0 +1,174 @@
+#include "models/clasp_model.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "models/core/checkpoint.h"
+#include "sim/board.h"
+
+namespace clasp::models {
+
+namespace {
+constexpr int kMaxFeatureDim = 4096;
+
+GaussianEmbedding row_embedding(const GaussianOut<float>& g, Eigen::Index i) {
+  GaussianEmbedding e;
+  e.mean.assign(g.mu.row(i).data(), g.mu.row(i).data() + g.mu.cols());
+  e.sigma.assign(g.sigma.row(i).data(), g.sigma.row(i).data() + g.sigma.cols());
+  return e;
+}
+}  // namespace
+
+ClaspModel ClaspModel::create(const ClaspConfig& config, Tokenizer tokenizer, int feature_dim,
+                              uint64_t seed) {
+  CLASP_CHECK(feature_dim > 0 && feature_dim <= kMaxFeatureDim, "bad feature_dim ", feature_dim);
+  ClaspModel m;
+  m.config_ = config;
+  m.tokenizer_ = std::move(tokenizer);
+  m.feature_dim_ = feature_dim;
+  Rng rng(seed);
+  m.net_ = ClaspNetT<float>(config.net_config(m.tokenizer_.size(), feature_dim), rng);
+  m.train_state_ = std::make_shared<nlohmann::json>(nlohmann::json::object());
+  return m;
+}
+
+void ClaspModel::save(const std::string& path, const nlohmann::json* train_state) const {
+  nlohmann::json meta = {{"format", "clasp-model"},
+                         {"config", config_.to_json()},
+                         {"tokenizer", tokenizer_.to_json()},
+                         {"feature_dim", feature_dim_},
+                         {"train_state", train_state ? *train_state : nlohmann::json::object()}};
+  Checkpoint c;
+  c.meta_json = meta.dump();
+  ParamList<float> params;
+  const_cast<ClaspNetT<float>&>(net_).collect(params);  // collect only lists pointers
+  c.add_params(params, train_state != nullptr);
+  c.save(path);
+}
+
+ClaspModel ClaspModel::load(const std::string& path) {
+  const Checkpoint c = Checkpoint::load(path);
+  nlohmann::json meta;
+  try {
+    meta = nlohmann::json::parse(c.meta_json);
+  } catch (const nlohmann::json::exception& e) {
+    CLASP_CHECK_CODE(false, ErrorCode::kCorrupt, path, ": model metadata is not JSON: ", e.what());
+  }
+  CLASP_CHECK_CODE(meta.is_object() && meta.value("format", "") == "clasp-model",
+                   ErrorCode::kCorrupt, path, ": not a CLASP model file");
+  ClaspModel m;
+  try {
+    m = create(ClaspConfig::from_json(meta.at("config")),
+               Tokenizer::from_json(meta.at("tokenizer")), meta.at("feature_dim").get<int>(), 0);
+  } catch (const nlohmann::json::exception& e) {
+    CLASP_CHECK_CODE(false, ErrorCode::kCorrupt, path, ": bad model metadata: ", e.what());
+  }
+  ParamList<float> params;
+  m.net_.collect(params);
+  c.load_params(params, false);
+  *m.train_state_ = meta.value("train_state", nlohmann::json::object());
+  return m;
+}
+
+void ClaspModel::restore_moments(const std::string& path) {
+  const Checkpoint c = Checkpoint::load(path);
+  ParamList<float> params;
+  net_.collect(params);
+  c.load_params(params, true);
+}
+
+const nlohmann::json& ClaspModel::train_state() const { return *train_state_; }
+
+std::vector<int> ClaspModel::tokens(std::string_view text) const {
+  return tokenizer_.encode(text, true, true, config_.max_tokens);
+}
+
+MatF ClaspModel::step_rows(std::span<const float> features, std::span<const float> actions,
+                           int T) const {
+  const int fd = feature_dim_;
+  CLASP_CHECK(T >= 1, "behaviour: needs at least one step, got T = ", T);
+  CLASP_CHECK(T <= config_.max_steps, "behaviour: ", T, " steps exceed the model's maximum ",
+              config_.max_steps);
+  CLASP_CHECK(actions.size() == static_cast<size_t>(T) * 2, "behaviour: actions hold ",
+              actions.size(), " values, expected T x 2 = ", 2 * T);
+  const size_t n = features.size();
+  CLASP_CHECK(n == static_cast<size_t>(T) * fd || n == static_cast<size_t>(T + 1) * fd,
+              "behaviour: features hold ", n, " values, expected T x ", fd, " or (T+1) x ", fd,
+              " for T = ", T);
+  const int rows = static_cast<int>(n / fd);
+  MatF x = MatF::Zero(rows, fd + 2);
+  const float inv = static_cast<float>(1.0 / sim::kOracleMaxStep);
+  for (int t = 0; t < rows; ++t) {
+    for (int k = 0; k < fd; ++k) {
+      const float v = features[static_cast<size_t>(t) * fd + k];
+      CLASP_CHECK(std::isfinite(v), "behaviour: non-finite feature at step ", t, ", column ", k);
+      x(t, k) = v;
+    }
+    if (t < T)
+      for (int k = 0; k < 2; ++k) {
+        const float a = actions[static_cast<size_t>(t) * 2 + k];
+        CLASP_CHECK(std::isfinite(a), "behaviour: non-finite action at step ", t);
+        x(t, fd + k) = a * inv;
+      }
+  }
+  return x;
+}
+
+void ClaspModel::pack_steps(const std::vector<const MatF*>& steps, MatF& packed,
+                            SeqLayout& layout) {
+  std::vector<int> lengths;
+  for (const auto* s : steps) lengths.push_back(static_cast<int>(s->rows()));
+  layout = SeqLayout::from_lengths(lengths);
+  const int T = layout.max_len;
+  packed = MatF::Zero(layout.rows(), steps.front()->cols());
+  for (size_t b = 0; b < steps.size(); ++b)
+    packed.middleRows(static_cast<Eigen::Index>(b) * T, steps[b]->rows()) = *steps[b];
+}
+
+std::vector<GaussianEmbedding> ClaspModel::encode_texts(std::span<const std::string> texts) const {
+  std::vector<GaussianEmbedding> out;
+  constexpr size_t kChunk = 256;
+  for (size_t s = 0; s < texts.size(); s += kChunk) {
+    std::vector<std::vector<int>> toks;
+    for (size_t i = s; i < std::min(texts.size(), s + kChunk); ++i) toks.push_back(tokens(texts[i]));
+    GaussianOut<float> g;
+    typename TextEncoderT<float>::Cache c;
+    net_.text().forward(toks, g, c, nullptr);
+    for (Eigen::Index i = 0; i < g.mu.rows(); ++i) out.push_back(row_embedding(g, i));
+  }
+  return out;
+}
+
+GaussianEmbedding ClaspModel::encode_text(std::string_view text) const {
+  const std::string s(text);
+  return encode_texts(std::span<const std::string>(&s, 1)).front();
+}
+
+std::vector<GaussianEmbedding> ClaspModel::encode_behaviours(
+    std::span<const BehaviourInput> inputs) const {
+  std::vector<GaussianEmbedding> out;
+  constexpr size_t kChunk = 128;
+  for (size_t s = 0; s < inputs.size(); s += kChunk) {
+    std::vector<MatF> rows;
+    for (size_t i = s; i < std::min(inputs.size(), s + kChunk); ++i)
+      rows.push_back(step_rows(inputs[i].features, inputs[i].actions, inputs[i].steps));
+    std::vector<const MatF*> ptrs;
+    for (const auto& r : rows) ptrs.push_back(&r);
+    MatF packed;
+    SeqLayout layout;
+    pack_steps(ptrs, packed, layout);
+    GaussianOut<float> g;
+    typename BehaviourEncoderT<float>::Cache c;
+    net_.behaviour().forward(packed, layout, g, c, nullptr);
+    for (Eigen::Index i = 0; i < g.mu.rows(); ++i) out.push_back(row_embedding(g, i));
+  }
+  return out;
+}
+
+GaussianEmbedding ClaspModel::encode_behaviour(std::span<const float> features,
+                                               std::span<const float> actions, int T) const {
+  const BehaviourInput in{features, actions, T};
+  return encode_behaviours(std::span<const BehaviourInput>(&in, 1)).front();
+}
+
+}  // namespace clasp::models

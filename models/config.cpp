@@ -1,0 +1,164 @@
+#include "models/config.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "common/error.h"
+
+namespace clasp::models {
+
+namespace {
+using nlohmann::json;
+
+void check_keys(const json& j, const char* where, std::set<std::string> allowed) {
+  CLASP_CHECK(j.is_object(), "config: '", where, "' must be an object");
+  for (const auto& [k, v] : j.items())
+    CLASP_CHECK(allowed.count(k), "config: unknown key '", k, "' in '", where, "'");
+}
+
+template <typename T>
+void read(const json& j, const char* key, T& out) {
+  if (!j.contains(key)) return;
+  try {
+    out = j.at(key).get<T>();
+  } catch (const json::exception& e) {
+    CLASP_CHECK(false, "config: bad value for '", key, "': ", e.what());
+  }
+}
+
+TransformerConfig read_tf(const json& j, const char* where, TransformerConfig t, int* extra,
+                          const char* extra_key) {
+  check_keys(j, where, {"d_model", "layers", "heads", "ffn", "dropout", extra_key});
+  read(j, "d_model", t.d_model);
+  read(j, "layers", t.layers);
+  read(j, "heads", t.heads);
+  read(j, "ffn", t.ffn);
+  read(j, "dropout", t.dropout);
+  read(j, extra_key, *extra);
+  CLASP_CHECK(t.d_model > 0 && t.layers >= 0 && t.heads > 0 && t.d_model % t.heads == 0 &&
+                  t.ffn > 0 && t.dropout >= 0 && t.dropout < 1,
+              "config: bad transformer sizes in '", where, "'");
+  return t;
+}
+
+json tf_json(const TransformerConfig& t) {
+  return {{"d_model", t.d_model}, {"layers", t.layers}, {"heads", t.heads}, {"ffn", t.ffn},
+          {"dropout", t.dropout}};
+}
+}  // namespace
+
+ClaspNetConfig ClaspConfig::net_config(int vocab, int feature_dim) const {
+  ClaspNetConfig c;
+  GaussianHeadConfig h;
+  h.hidden = head_hidden;
+  h.embed_dim = embed_dim;
+  h.sigma = sigma == "exp" ? SigmaKind::kExp : SigmaKind::kSoftplus;
+  h.normalize_mean = normalize_mean;
+  h.sigma_init_raw = sigma_init_raw;
+  c.text.vocab = vocab;
+  c.text.transformer = text;
+  c.text.head = h;
+  c.behaviour.in_dim = feature_dim + 2;
+  c.behaviour.transformer = behaviour;
+  c.behaviour.head = h;
+  c.distributional = distributional();
+  c.init_temperature = temperature;
+  c.learn_temperature = learn_temperature;
+  c.kl_weight = kl_weight;
+  return c;
+}
+
+ClaspConfig ClaspConfig::from_json(const json& j) {
+  ClaspConfig c;
+  check_keys(j, "top level",
+             {"variant", "embed_dim", "text", "behaviour", "head", "loss", "train", "comment"});
+  read(j, "variant", c.variant);
+  CLASP_CHECK(c.variant == "distributional" || c.variant == "deterministic",
+              "config: variant must be 'distributional' or 'deterministic', got '", c.variant,
+              "'");
+  read(j, "embed_dim", c.embed_dim);
+  CLASP_CHECK(c.embed_dim > 0 && c.embed_dim <= 4096, "config: bad embed_dim ", c.embed_dim);
+  if (j.contains("text")) c.text = read_tf(j["text"], "text", c.text, &c.max_tokens, "max_tokens");
+  if (j.contains("behaviour"))
+    c.behaviour = read_tf(j["behaviour"], "behaviour", c.behaviour, &c.max_steps, "max_steps");
+  CLASP_CHECK(c.max_tokens >= 3 && c.max_steps >= 1, "config: max_tokens/max_steps too small");
+  if (j.contains("head")) {
+    const json& h = j["head"];
+    check_keys(h, "head", {"hidden", "sigma", "normalize_mean", "sigma_init_raw"});
+    read(h, "hidden", c.head_hidden);
+    read(h, "sigma", c.sigma);
+    read(h, "normalize_mean", c.normalize_mean);
+    read(h, "sigma_init_raw", c.sigma_init_raw);
+    CLASP_CHECK(c.sigma == "softplus" || c.sigma == "exp", "config: head.sigma must be softplus "
+                "or exp");
+    CLASP_CHECK(c.head_hidden > 0, "config: head.hidden must be positive");
+  }
+  if (j.contains("loss")) {
+    const json& l = j["loss"];
+    check_keys(l, "loss", {"temperature", "learn_temperature", "kl_weight"});
+    read(l, "temperature", c.temperature);
+    read(l, "learn_temperature", c.learn_temperature);
+    read(l, "kl_weight", c.kl_weight);
+    CLASP_CHECK(c.temperature > 0 && c.kl_weight >= 0, "config: bad loss values");
+  }
+  if (j.contains("train")) {
+    const json& t = j["train"];
+    check_keys(t, "train", {"epochs", "batch_size", "lr", "min_lr_ratio", "warmup_steps", "decay",
+                            "weight_decay", "clip_norm", "threads", "seed", "checkpoint_every"});
+    TrainConfig& tc = c.train;
+    read(t, "epochs", tc.epochs);
+    read(t, "batch_size", tc.batch_size);
+    read(t, "lr", tc.lr);
+    read(t, "min_lr_ratio", tc.min_lr_ratio);
+    read(t, "warmup_steps", tc.warmup_steps);
+    read(t, "decay", tc.decay);
+    read(t, "weight_decay", tc.weight_decay);
+    read(t, "clip_norm", tc.clip_norm);
+    read(t, "threads", tc.threads);
+    read(t, "seed", tc.seed);
+    read(t, "checkpoint_every", tc.checkpoint_every);
+    parse_decay(tc.decay);
+    CLASP_CHECK(tc.epochs >= 1 && tc.batch_size >= 2 && tc.lr > 0 && tc.threads >= 1 &&
+                    tc.checkpoint_every >= 1 && tc.warmup_steps >= 0,
+                "config: bad train values");
+  }
+  return c;
+}
+
+ClaspConfig ClaspConfig::load(const std::string& path) {
+  std::ifstream in(path);
+  CLASP_CHECK_CODE(in.good(), ErrorCode::kNotFound, "config file '", path, "' not found");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    CLASP_CHECK(false, "config file '", path, "': ", e.what());
+  }
+  return from_json(j);
+}
+
+json ClaspConfig::to_json() const {
+  json t = tf_json(text);
+  t["max_tokens"] = max_tokens;
+  json b = tf_json(behaviour);
+  b["max_steps"] = max_steps;
+  return {{"variant", variant},
+          {"embed_dim", embed_dim},
+          {"text", t},
+          {"behaviour", b},
+          {"head",
+           {{"hidden", head_hidden}, {"sigma", sigma}, {"normalize_mean", normalize_mean},
+            {"sigma_init_raw", sigma_init_raw}}},
+          {"loss",
+           {{"temperature", temperature}, {"learn_temperature", learn_temperature},
+            {"kl_weight", kl_weight}}},
+          {"train",
+           {{"epochs", train.epochs}, {"batch_size", train.batch_size}, {"lr", train.lr},
+            {"min_lr_ratio", train.min_lr_ratio}, {"warmup_steps", train.warmup_steps},
+            {"decay", train.decay}, {"weight_decay", train.weight_decay},
+            {"clip_norm", train.clip_norm}, {"threads", train.threads}, {"seed", train.seed},
+            {"checkpoint_every", train.checkpoint_every}}}};
+}
+
+}  // namespace clasp::models

@@ -1,0 +1,66 @@
+// The model + training configuration, read from JSON (deploy/configs/*.json). Every field has a
+// default sized for the 2-core machine; deploy/configs/clasp-paper.json holds the paper's sizes.
+//   {
+//     "variant": "distributional" | "deterministic",
+//     "embed_dim": 64,                       // D of mu and sigma (paper: 512)
+//     "text":      {"d_model":64, "layers":2, "heads":2, "ffn":128, "dropout":0.1, "max_tokens":32},
+//     "behaviour": {"d_model":64, "layers":2, "heads":2, "ffn":128, "dropout":0.1, "max_steps":512},
+//     "head": {"hidden":128, "sigma":"softplus"|"exp", "normalize_mean":true, "sigma_init_raw":-3},
+//     "loss": {"temperature":0.07, "learn_temperature":true, "kl_weight":0.0},
+//     "train": {"epochs":40, "batch_size":64, "lr":1e-3, "min_lr_ratio":0.05, "warmup_steps":100,
+//               "decay":"cosine", "weight_decay":0.01, "clip_norm":1.0, "threads":2,
+//               "seed":1, "checkpoint_every":5}
+//   }
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "models/nets/clasp_net.h"
+#include "models/optim/adamw.h"
+
+namespace clasp::models {
+
+struct TrainConfig {
+  int epochs = 40;
+  int batch_size = 64;       // episodes per step (the contrastive batch)
+  double lr = 1e-3;          // peak learning rate
+  double min_lr_ratio = 0.05;
+  int warmup_steps = 100;
+  std::string decay = "cosine";
+  double weight_decay = 0.01;
+  double clip_norm = 1.0;
+  int threads = 2;           // Eigen/OpenMP threads: results are deterministic per count
+  uint64_t seed = 1;
+  int checkpoint_every = 5;  // epochs between checkpoints (and the last epoch)
+};
+
+struct ClaspConfig {
+  std::string variant = "distributional";
+  int embed_dim = 64;
+  TransformerConfig text{64, 2, 2, 128, 0.1};
+  int max_tokens = 32;
+  TransformerConfig behaviour{64, 2, 2, 128, 0.1};
+  int max_steps = 512;       // longest accepted trajectory (steps)
+  int head_hidden = 128;
+  std::string sigma = "softplus";
+  bool normalize_mean = true;
+  double sigma_init_raw = -3.0;
+  double temperature = 0.07;
+  bool learn_temperature = true;
+  double kl_weight = 0.0;
+  TrainConfig train;
+
+  bool distributional() const { return variant == "distributional"; }
+  /// The network configuration for a vocabulary and a per-step feature width.
+  ClaspNetConfig net_config(int vocab, int feature_dim) const;
+
+  /// Parses and validates (unknown keys and bad values -> clasp::Error naming the key).
+  static ClaspConfig from_json(const nlohmann::json& j);
+  static ClaspConfig load(const std::string& path);
+  nlohmann::json to_json() const;
+};
+
+}  // namespace clasp::models

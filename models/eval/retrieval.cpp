@@ -1,0 +1,171 @@
+#include "models/eval/retrieval.h"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <numeric>
+
+#include "models/train/episode_data.h"
+
+namespace clasp::models {
+
+RetrievalScore parse_score(std::string_view name) {
+  if (name == "ip") return RetrievalScore::kInnerProduct;
+  if (name == "csd") return RetrievalScore::kCsd;
+  if (name == "sample") return RetrievalScore::kSample;
+  CLASP_CHECK(false, "unknown retrieval score '", name, "' (ip, csd, sample)");
+  return RetrievalScore::kInnerProduct;
+}
+
+const char* score_name(RetrievalScore s) {
+  switch (s) {
+    case RetrievalScore::kInnerProduct: return "ip";
+    case RetrievalScore::kCsd: return "csd";
+    case RetrievalScore::kSample: return "sample";
+  }
+  return "?";
+}
+
+SplitEmbeddings embed_split(const ClaspModel& model, const sim::Dataset& data) {
+  SplitEmbeddings out;
+  std::vector<std::string> texts;
+  std::vector<std::vector<float>> actions;
+  std::vector<BehaviourInput> inputs;
+  for (const auto& e : data.episodes) {
+    CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
+                e.feature_dim, ", the model expects ", model.feature_dim());
+    texts.push_back(e.instruction);
+    actions.push_back(flat_actions(e));
+    out.labels.push_back(e.label.key());
+  }
+  for (size_t i = 0; i < data.episodes.size(); ++i)
+    inputs.push_back({data.episodes[i].features, actions[i], data.episodes[i].num_steps()});
+  out.text = model.encode_texts(texts);
+  out.behaviour = model.encode_behaviours(inputs);
+  return out;
+}
+
+namespace {
+// Rows of a (N, D) matrix from embeddings: the means, or one sample each.
+MatF stack(const std::vector<GaussianEmbedding>& g, bool sample, Rng& rng) {
+  const Eigen::Index n = static_cast<Eigen::Index>(g.size());
+  const Eigen::Index d = n ? static_cast<Eigen::Index>(g[0].mean.size()) : 0;
+  MatF m(n, d);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index k = 0; k < d; ++k)
+      m(i, k) = g[i].mean[k] + (sample ? static_cast<float>(rng.normal()) * g[i].sigma[k] : 0.0f);
+  return m;
+}
+
+Eigen::VectorXf sigma_sq(const std::vector<GaussianEmbedding>& g) {
+  Eigen::VectorXf s(static_cast<Eigen::Index>(g.size()));
+  for (size_t i = 0; i < g.size(); ++i) {
+    double a = 0;
+    for (float v : g[i].sigma) a += double(v) * v;
+    s(static_cast<Eigen::Index>(i)) = static_cast<float>(a);
+  }
+  return s;
+}
+
+// score(i, j): query i of side q against candidate j of side c, whole split.
+MatF score_matrix(const MatF& q, const MatF& c, const Eigen::VectorXf& sq,
+                  const Eigen::VectorXf& sc, RetrievalScore s) {
+  MatF m(q.rows(), c.rows());
+  m.noalias() = q * c.transpose();
+  if (s == RetrievalScore::kCsd) {
+    // -(||q||^2 - 2 q.c + ||c||^2 + sum sigma_q^2 + sum sigma_c^2)
+    const Eigen::VectorXf qn = q.rowwise().squaredNorm(), cn = c.rowwise().squaredNorm();
+    m *= 2.0f;
+    m.colwise() -= qn + sq;
+    m.rowwise() -= (cn + sc).transpose();
+  }
+  return m;
+}
+
+struct Counter {
+  double strict[3] = {0, 0, 0}, semantic[3] = {0, 0, 0};
+  double queries = 0;
+  RecallAtK get(bool sem) const {
+    const double* a = sem ? semantic : strict;
+    const double n = std::max(queries, 1.0);
+    return {100.0 * a[0] / n, 100.0 * a[1] / n, 100.0 * a[2] / n};
+  }
+};
+
+// Ranks the gallery members for each query member and counts hits.
+void count(const MatF& scores, const std::vector<int>& gallery,
+           const std::vector<std::string>& labels, Counter& c) {
+  static constexpr int kKs[3] = {1, 5, 10};
+  std::vector<int> order(gallery.size());
+  for (int qi : gallery) {
+    std::iota(order.begin(), order.end(), 0);
+    const int top = std::min<int>(10, static_cast<int>(gallery.size()));
+    std::partial_sort(order.begin(), order.begin() + top, order.end(), [&](int a, int b) {
+      const float sa = scores(qi, gallery[a]), sb = scores(qi, gallery[b]);
+      return sa != sb ? sa > sb : gallery[a] < gallery[b];
+    });
+    int strict_rank = 1 << 30, semantic_rank = 1 << 30;
+    for (int r = 0; r < top; ++r) {
+      const int j = gallery[order[r]];
+      if (j == qi) strict_rank = std::min(strict_rank, r);
+      if (labels[j] == labels[qi]) semantic_rank = std::min(semantic_rank, r);
+    }
+    for (int k = 0; k < 3; ++k) {
+      c.strict[k] += strict_rank < kKs[k];
+      c.semantic[k] += semantic_rank < kKs[k];
+    }
+    c.queries += 1;
+  }
+}
+}  // namespace
+
+RetrievalReport evaluate_retrieval(const SplitEmbeddings& e, const RetrievalOptions& o) {
+  const int n = static_cast<int>(e.text.size());
+  CLASP_CHECK(n >= 2 && e.behaviour.size() == e.text.size() && e.labels.size() == e.text.size(),
+              "retrieval needs at least 2 episodes with both embeddings");
+  Rng rng(o.seed);
+  const bool sample = o.score == RetrievalScore::kSample;
+  const MatF t = stack(e.text, sample, rng), b = stack(e.behaviour, sample, rng);
+  const Eigen::VectorXf st = sigma_sq(e.text), sb = sigma_sq(e.behaviour);
+  const RetrievalScore s = sample ? RetrievalScore::kInnerProduct : o.score;
+  const MatF t2b = score_matrix(t, b, st, sb, s);  // (text i, behaviour j)
+  const MatF b2t = score_matrix(b, t, sb, st, s);
+  RetrievalReport r;
+  r.items = n;
+  r.score = score_name(o.score);
+  Counter ct, cb;
+  const bool whole = o.gallery <= 0 || o.gallery >= n;
+  r.gallery = whole ? n : o.gallery;
+  r.galleries = whole ? 1 : o.galleries;
+  std::vector<int> all(n);
+  std::iota(all.begin(), all.end(), 0);
+  for (int g = 0; g < r.galleries; ++g) {
+    std::vector<int> gallery = all;
+    if (!whole) {
+      rng.shuffle(gallery);
+      gallery.resize(static_cast<size_t>(r.gallery));
+    }
+    count(t2b, gallery, e.labels, ct);
+    count(b2t, gallery, e.labels, cb);
+  }
+  r.text_to_behaviour_strict = ct.get(false);
+  r.text_to_behaviour_semantic = ct.get(true);
+  r.behaviour_to_text_strict = cb.get(false);
+  r.behaviour_to_text_semantic = cb.get(true);
+  return r;
+}
+
+nlohmann::json RetrievalReport::to_json() const {
+  auto rk = [](const RecallAtK& x) {
+    return nlohmann::json{{"R@1", x.r1}, {"R@5", x.r5}, {"R@10", x.r10}};
+  };
+  return {{"gallery", gallery},
+          {"galleries", galleries},
+          {"items", items},
+          {"score", score},
+          {"text_to_behaviour",
+           {{"strict", rk(text_to_behaviour_strict)}, {"semantic", rk(text_to_behaviour_semantic)}}},
+          {"behaviour_to_text",
+           {{"strict", rk(behaviour_to_text_strict)}, {"semantic", rk(behaviour_to_text_semantic)}}}};
+}
+
+}  // namespace clasp::models

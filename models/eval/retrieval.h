@@ -1,0 +1,62 @@
+// Zero-shot retrieval between texts and behaviours, both directions, R@1/5/10.
+// Item i of a split is an episode: its behaviour embedding b_i, its own instruction's embedding
+// t_i and its semantic label. Text -> behaviour: query t_i, rank the gallery's b_j. Behaviour ->
+// text: query b_i, rank the gallery's t_j. A hit at k is
+//   strict:   the query's own partner is in the top k
+//   semantic: some top-k item carries the query's semantic label (any phrasing of the same task)
+// Galleries: `gallery` random episodes (every member queried, averaged over `galleries` draws,
+// the paper's setting at 15) or the whole split (gallery <= 0).
+// Scores (higher = better):
+//   ip:     mu . mu'                                    (means only)
+//   csd:    -(||mu - mu'||^2 + sum sigma^2 + sum sigma'^2)  (expected squared distance, PCME++)
+//   sample: z . z' with one reparameterised sample per item (what training sees; noisy)
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "models/clasp_model.h"
+#include "sim/episode_io.h"
+
+namespace clasp::models {
+
+enum class RetrievalScore { kInnerProduct, kCsd, kSample };
+RetrievalScore parse_score(std::string_view name);  // "ip" | "csd" | "sample"
+const char* score_name(RetrievalScore s);
+
+struct RecallAtK {
+  double r1 = 0, r5 = 0, r10 = 0;  // percent
+};
+
+struct RetrievalReport {
+  int gallery = 0;    // items per gallery (the split size when whole)
+  int galleries = 0;  // random galleries averaged (1 for the whole split)
+  int items = 0;      // episodes in the split
+  std::string score;
+  RecallAtK text_to_behaviour_strict, text_to_behaviour_semantic;
+  RecallAtK behaviour_to_text_strict, behaviour_to_text_semantic;
+
+  nlohmann::json to_json() const;
+};
+
+struct RetrievalOptions {
+  int gallery = 15;     // <= 0 or >= split size: the whole split
+  int galleries = 200;  // random galleries to average
+  RetrievalScore score = RetrievalScore::kInnerProduct;
+  uint64_t seed = 1;    // gallery draws and sample noise
+};
+
+/// Embeddings of a split's episodes (behaviours and their own instructions) plus label keys.
+struct SplitEmbeddings {
+  std::vector<GaussianEmbedding> text, behaviour;
+  std::vector<std::string> labels;
+};
+SplitEmbeddings embed_split(const ClaspModel& model, const sim::Dataset& data);
+
+RetrievalReport evaluate_retrieval(const SplitEmbeddings& e, const RetrievalOptions& options);
+
+}  // namespace clasp::models

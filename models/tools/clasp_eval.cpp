@@ -1,0 +1,60 @@
+// clasp-eval retrieval --model MODEL --data DIR [--gallery N] [--galleries G] [--score NAME]
+//                      [--seed S] [--json]
+// Zero-shot retrieval, both directions, R@1/5/10 strict and semantic (models/eval/retrieval.h).
+// --gallery 0 means the whole split. With --json, one JSON object on stdout.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "models/eval/retrieval.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"clasp-eval: evaluate a CLASP model"};
+  app.require_subcommand(1);
+  auto* ret = app.add_subcommand("retrieval", "text <-> behaviour retrieval R@k");
+  std::string model_path, data_dir, score = "ip";
+  int gallery = 15, galleries = 200;
+  uint64_t seed = 1;
+  bool json = false;
+  ret->add_option("--model", model_path, "model file")->required();
+  ret->add_option("--data", data_dir, "dataset directory (e.g. the unseen split)")->required();
+  ret->add_option("--gallery", gallery, "gallery size (0 = whole split)");
+  ret->add_option("--galleries", galleries, "random galleries to average");
+  ret->add_option("--score", score, "ip | csd | sample");
+  ret->add_option("--seed", seed, "gallery / sample seed");
+  ret->add_flag("--json", json, "print one JSON object on stdout");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    using namespace clasp::models;
+    const ClaspModel model = ClaspModel::load(model_path);
+    const auto data = clasp::sim::load_dataset(data_dir);
+    RetrievalOptions o;
+    o.gallery = gallery;
+    o.galleries = galleries;
+    o.score = parse_score(score);
+    o.seed = seed;
+    const RetrievalReport r = evaluate_retrieval(embed_split(model, data), o);
+    if (json) {
+      nlohmann::json j = r.to_json();
+      j["model"] = model_path;
+      j["data"] = data_dir;
+      j["variant"] = model.config().variant;
+      std::printf("%s\n", j.dump().c_str());
+      return 0;
+    }
+    auto line = [](const char* name, const RecallAtK& k) {
+      std::printf("  %-28s R@1 %5.1f  R@5 %5.1f  R@10 %5.1f\n", name, k.r1, k.r5, k.r10);
+    };
+    std::printf("%s, %s, score %s, gallery %d x %d, %d episodes\n", model_path.c_str(),
+                model.config().variant.c_str(), r.score.c_str(), r.gallery, r.galleries, r.items);
+    line("text->behaviour strict", r.text_to_behaviour_strict);
+    line("text->behaviour semantic", r.text_to_behaviour_semantic);
+    line("behaviour->text strict", r.behaviour_to_text_strict);
+    line("behaviour->text semantic", r.behaviour_to_text_semantic);
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

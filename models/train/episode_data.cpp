@@ -1,0 +1,42 @@
+#include "models/train/episode_data.h"
+
+namespace clasp::models {
+
+std::vector<float> flat_actions(const sim::Episode& e) {
+  std::vector<float> a;
+  a.reserve(e.actions.size() * 2);
+  for (const auto& v : e.actions) {
+    a.push_back(static_cast<float>(v.x));
+    a.push_back(static_cast<float>(v.y));
+  }
+  return a;
+}
+
+std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim::Dataset& data) {
+  std::vector<PreparedEpisode> out;
+  out.reserve(data.episodes.size());
+  for (const auto& e : data.episodes) {
+    CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
+                e.feature_dim, " but the model expects ", model.feature_dim());
+    PreparedEpisode p;
+    const auto actions = flat_actions(e);
+    p.steps = model.step_rows(e.features, actions, e.num_steps());
+    p.instruction = e.instruction;
+    for (const auto& ph : e.phrasings) p.phrasings.push_back(model.tokens(ph));
+    if (p.phrasings.empty()) p.phrasings.push_back(model.tokens(e.instruction));
+    p.label_key = e.label.key();
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+std::vector<std::string> all_phrasings(const sim::Dataset& data) {
+  std::vector<std::string> out;
+  for (const auto& e : data.episodes) {
+    out.push_back(e.instruction);
+    out.insert(out.end(), e.phrasings.begin(), e.phrasings.end());
+  }
+  return out;
+}
+
+}  // namespace clasp::models

@@ -1,0 +1,27 @@
+// Episodes turned into model inputs once: the step rows of each trajectory, the token ids of
+// every phrasing, the instruction and the semantic-label key (for "semantic" retrieval hits).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "models/clasp_model.h"
+#include "sim/episode_io.h"
+
+namespace clasp::models {
+
+struct PreparedEpisode {
+  MatF steps;                                // (T+1, feature_dim + 2)
+  std::vector<std::vector<int>> phrasings;   // token ids of every phrasing
+  std::string instruction;                   // the episode's own text
+  std::string label_key;                     // SemanticLabel::key()
+};
+
+/// Actions of an episode as a flat T x 2 float array (metres).
+std::vector<float> flat_actions(const sim::Episode& e);
+/// Prepares every episode for `model` (feature width checked; bad episodes -> clasp::Error).
+std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim::Dataset& data);
+/// Every phrasing in the dataset (the tokenizer's training corpus).
+std::vector<std::string> all_phrasings(const sim::Dataset& data);
+
+}  // namespace clasp::models

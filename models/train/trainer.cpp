@@ -1,0 +1,172 @@
+#include "models/train/trainer.h"
+
+#include <Eigen/Core>
+#include <chrono>
+#include <malloc.h>
+#include <memory>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <omp.h>
+
+#include "common/progress.h"
+#include "models/optim/adamw.h"
+
+namespace clasp::models {
+
+namespace {
+ClaspBatch<float> make_batch(const std::vector<PreparedEpisode>& data,
+                             std::span<const size_t> idx, std::span<const size_t> phrasing) {
+  ClaspBatch<float> b;
+  std::vector<const MatF*> steps;
+  for (size_t k = 0; k < idx.size(); ++k) {
+    const auto& e = data[idx[k]];
+    b.tokens.push_back(e.phrasings[phrasing[k] % e.phrasings.size()]);
+    steps.push_back(&e.steps);
+  }
+  ClaspModel::pack_steps(steps, b.steps, b.layout);
+  return b;
+}
+
+void set_threads(int n) {
+  Eigen::setNbThreads(n);
+  omp_set_num_threads(n);
+}
+
+// Every step allocates activations of a few MB. glibc serves blocks above 128 KiB with fresh
+// mmaps and returns them on free, so each step page-faults its whole working set again; in this
+// VM first touch runs at ~0.5 GB/s (see /work/shared/notes/index.md section 2) and dominated the
+// step time (perf: ~45% in exc_page_fault). Keeping freed memory in the heap fixes that.
+void keep_heap_memory() {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
+}  // namespace
+
+double evaluate_loss(ClaspModel& model, const std::vector<PreparedEpisode>& data, int batch_size,
+                     uint64_t seed) {
+  double sum = 0;
+  int batches = 0;
+  for (size_t s = 0; s + 2 <= data.size(); s += batch_size) {
+    const size_t n = std::min(data.size() - s, static_cast<size_t>(batch_size));
+    if (n < 2) break;
+    std::vector<size_t> idx(n), ph(n, 0);
+    std::iota(idx.begin(), idx.end(), s);
+    sum += model.net().compute(make_batch(data, idx, ph), seed + s, false, false).total;
+    ++batches;
+  }
+  return batches ? sum / batches : 0.0;
+}
+
+std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<PreparedEpisode>& train,
+                                    const std::vector<PreparedEpisode>* val, const TrainRun& run) {
+  const TrainConfig& tc = model.config().train;
+  CLASP_CHECK(train.size() >= 2, "training needs at least 2 episodes, got ", train.size());
+  set_threads(tc.threads);
+  keep_heap_memory();
+  const nlohmann::json& state = model.train_state();
+  const int start_epoch = state.value("epoch", 0);
+  AdamWConfig ac;
+  ac.lr = tc.lr;
+  ac.weight_decay = tc.weight_decay;
+  ac.clip_norm = tc.clip_norm;
+  AdamW opt(ac);
+  opt.set_steps(state.value("step", int64_t{0}));
+  const size_t bs = std::min(static_cast<size_t>(tc.batch_size), train.size());
+  const int64_t steps_per_epoch = static_cast<int64_t>(train.size() / bs);
+  LrSchedule sched{tc.lr, tc.warmup_steps, steps_per_epoch * tc.epochs, parse_decay(tc.decay),
+                   tc.min_lr_ratio};
+  ParamList<float> params;
+  model.net().collect(params);
+
+  std::vector<EpochStats> history;
+  if (state.contains("history"))
+    for (const auto& h : state["history"]) {
+      EpochStats s;
+      s.epoch = h.value("epoch", 0);
+      s.loss = h.value("loss", 0.0);
+      s.val_loss = h.value("val_loss", -1.0);
+      s.temperature = h.value("temperature", 0.0);
+      history.push_back(s);
+    }
+  std::vector<EpochStats> out;
+  std::ofstream log;
+  if (!run.log_path.empty()) log.open(run.log_path, start_epoch > 0 ? std::ios::app : std::ios::trunc);
+  const int64_t total_steps = steps_per_epoch * (tc.epochs - start_epoch);
+  std::unique_ptr<ProgressBar> bar;
+  if (run.progress)
+    bar = std::make_unique<ProgressBar>("train",
+                                        static_cast<uint64_t>(std::max<int64_t>(total_steps, 1)));
+  const auto clock0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - clock0).count();
+  };
+  int64_t done = 0;
+  for (int epoch = start_epoch; epoch < tc.epochs; ++epoch) {
+    if (run.stop_after_epochs > 0 && epoch - start_epoch >= run.stop_after_epochs) break;
+    Rng rng = Rng::stream(tc.seed, static_cast<uint64_t>(epoch));
+    std::vector<size_t> order(train.size());
+    std::iota(order.begin(), order.end(), size_t{0});
+    rng.shuffle(order);
+    std::vector<size_t> phrasing(train.size());
+    for (auto& p : phrasing) p = rng.below(1u << 30);
+    EpochStats es;
+    es.epoch = epoch + 1;
+    const double t0 = elapsed();
+    for (int64_t s = 0; s < steps_per_epoch; ++s) {
+      std::span<const size_t> idx(order.data() + s * bs, bs);
+      std::vector<size_t> ph;
+      for (size_t i : idx) ph.push_back(phrasing[i]);
+      const ClaspBatch<float> batch = make_batch(train, idx, ph);
+      zero_grads(params);
+      const ClaspLosses l = model.net().compute(batch, rng.next_u64(), true, true);
+      const double lr = sched.at(opt.steps());
+      es.grad_norm += opt.step(params, lr);
+      model.net().clamp_scale();
+      es.loss += l.total;
+      es.clip += l.clip;
+      es.kl += l.kl_text + l.kl_behaviour;
+      es.temperature = l.temperature;
+      es.lr = lr;
+      ++done;
+      if (bar) {
+        char status[160];
+        std::snprintf(status, sizeof status, "epoch %d loss %.4f clip %.4f kl %.3f tau %.4f",
+                      epoch + 1, es.loss / (s + 1), es.clip / (s + 1), es.kl / (s + 1),
+                      l.temperature);
+        bar->update(static_cast<uint64_t>(done), status);
+      }
+    }
+    const double n = static_cast<double>(std::max<int64_t>(steps_per_epoch, 1));
+    es.loss /= n;
+    es.clip /= n;
+    es.kl /= n;
+    es.grad_norm /= n;
+    es.step = opt.steps();
+    es.seconds = elapsed() - t0;
+    if (val && val->size() >= 2) es.val_loss = evaluate_loss(model, *val, static_cast<int>(bs), 7);
+    history.push_back(es);
+    out.push_back(es);
+    const nlohmann::json rec = {{"epoch", es.epoch},         {"step", es.step},
+                                {"loss", es.loss},           {"clip", es.clip},
+                                {"kl", es.kl},               {"temperature", es.temperature},
+                                {"grad_norm", es.grad_norm}, {"lr", es.lr},
+                                {"val_loss", es.val_loss},   {"seconds", es.seconds}};
+    if (log.is_open()) log << rec.dump() << "\n" << std::flush;
+    const bool last = es.epoch == tc.epochs ||
+                      (run.stop_after_epochs > 0 && epoch + 1 - start_epoch == run.stop_after_epochs);
+    if (!run.out_path.empty() && (es.epoch % tc.checkpoint_every == 0 || last)) {
+      nlohmann::json st = {{"epoch", es.epoch}, {"step", es.step}, {"seed", tc.seed},
+                           {"history", nlohmann::json::array()}};
+      for (const auto& h : history)
+        st["history"].push_back({{"epoch", h.epoch}, {"loss", h.loss}, {"val_loss", h.val_loss},
+                                 {"temperature", h.temperature}});
+      model.save(run.out_path, &st);
+    }
+  }
+  if (bar) bar->finish();
+  if (!run.curve_path.empty() && !history.empty()) write_curves_png(history, run.curve_path);
+  return out;
+}
+
+}  // namespace clasp::models

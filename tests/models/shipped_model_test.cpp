@@ -1,0 +1,38 @@
+// The SHIPPED model (deploy/data/clasp-default.model) must reach a retrieval floor on freshly
+// generated `unseen` episodes, from a seed no training or evaluation run used (training data:
+// seed 1001; the results table: unseen seed 2002; here: 424242).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "models/eval/retrieval.h"
+#include "sim/generate.h"
+
+namespace clasp::models {
+namespace {
+
+constexpr double kFloorR1 = 12.0;  // measured 21.7 (t->b) / 22.3 (b->t) on the seed-2002 split
+constexpr double kFloorR5 = 45.0;  // measured 67.9
+
+TEST(ShippedModel, RetrievalFloorOnFreshUnseenEpisodes) {
+  const ClaspModel model = ClaspModel::load(std::string(CLASP_SOURCE_DIR) +
+                                            "/deploy/data/clasp-default.model");
+  sim::GenerateConfig g;
+  g.split = sim::Split::kUnseen;
+  g.episodes = 150;
+  g.seed = 424242;
+  g.threads = 2;
+  const sim::Dataset data = sim::generate_dataset(g, [] { return sim::make_true_state_features(); });
+  RetrievalOptions o;
+  o.gallery = 15;
+  o.galleries = 100;
+  const RetrievalReport r = evaluate_retrieval(embed_split(model, data), o);
+  // Chance at gallery 15: R@1 6.7, R@5 33.3. Floors sit well above chance and below the
+  // measured figures in docs/results.md, so they catch a broken or mismatched model.
+  EXPECT_GT(r.text_to_behaviour_strict.r1, kFloorR1) << r.to_json().dump();
+  EXPECT_GT(r.behaviour_to_text_strict.r1, kFloorR1) << r.to_json().dump();
+  EXPECT_GT(r.text_to_behaviour_semantic.r5, kFloorR5) << r.to_json().dump();
+}
+
+}  // namespace
+}  // namespace clasp::models

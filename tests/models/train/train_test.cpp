@@ -1,0 +1,151 @@
+// Training on a small seeded dataset generated in-process: the loss falls, a run is deterministic
+// for a seed and thread count, and a resumed run equals an uninterrupted one.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "models/eval/retrieval.h"
+#include "models/train/trainer.h"
+#include "sim/generate.h"
+
+namespace clasp::models {
+namespace {
+
+const sim::Dataset& small_train() {
+  static const sim::Dataset d = [] {
+    sim::GenerateConfig g;
+    g.split = sim::Split::kTrain;
+    g.episodes = 128;
+    g.seed = 515;
+    g.threads = 2;
+    return sim::generate_dataset(g, [] { return sim::make_true_state_features(); });
+  }();
+  return d;
+}
+
+ClaspConfig small_config(const std::string& variant, int epochs) {
+  ClaspConfig c;
+  c.variant = variant;
+  c.embed_dim = 16;
+  c.text = {16, 1, 2, 32, 0.0};
+  c.behaviour = {16, 1, 2, 32, 0.0};
+  c.head_hidden = 32;
+  c.train.epochs = epochs;
+  c.train.batch_size = 32;
+  c.train.lr = 2e-3;
+  c.train.warmup_steps = 5;
+  c.train.threads = 2;
+  c.train.seed = 9;
+  c.train.checkpoint_every = 1;
+  return c;
+}
+
+ClaspModel fresh(const ClaspConfig& c) {
+  return ClaspModel::create(c, Tokenizer::build(all_phrasings(small_train())),
+                            small_train().episodes[0].feature_dim, c.train.seed);
+}
+
+std::string temp_dir() {
+  const auto d = std::filesystem::temp_directory_path() / "clasp_models_train_test";
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+std::vector<float> flat_params(ClaspModel& m) {
+  ParamList<float> ps;
+  m.net().collect(ps);
+  std::vector<float> out;
+  for (auto* p : ps) out.insert(out.end(), p->value.data(), p->value.data() + p->value.size());
+  return out;
+}
+
+TEST(Train, LossFallsBothVariants) {
+  for (const char* variant : {"distributional", "deterministic"}) {
+    ClaspModel m = fresh(small_config(variant, 15));
+    const auto data = prepare_episodes(m, small_train());
+    TrainRun run;
+    run.progress = false;
+    const auto stats = train_clasp(m, data, nullptr, run);
+    ASSERT_EQ(stats.size(), 15u);
+    EXPECT_LT(stats.back().loss, 0.8 * stats.front().loss) << variant;
+    // The trained model ranks its own training pairs well above chance (1/16 at gallery 16).
+    RetrievalOptions o;
+    o.gallery = 16;
+    o.galleries = 20;
+    const auto r = evaluate_retrieval(embed_split(m, small_train()), o);
+    EXPECT_GT(r.text_to_behaviour_semantic.r1, 100.0 / 16) << variant;
+  }
+}
+
+TEST(Train, DeterministicAndResumable) {
+  const ClaspConfig c = small_config("distributional", 3);
+  const std::string dir = temp_dir();
+  ClaspModel a = fresh(c), b = fresh(c);
+  const auto data = prepare_episodes(a, small_train());
+  TrainRun run;
+  run.progress = false;
+  train_clasp(a, data, nullptr, run);
+  train_clasp(b, data, nullptr, run);
+  EXPECT_EQ(flat_params(a), flat_params(b));
+
+  // 1 epoch, save, reload, 2 more: equals the 3-epoch run.
+  ClaspModel part = fresh(c);
+  TrainRun first = run;
+  first.out_path = dir + "/part.model";
+  first.stop_after_epochs = 1;
+  train_clasp(part, data, nullptr, first);
+  ClaspModel resumed = ClaspModel::load(first.out_path);
+  resumed.restore_moments(first.out_path);
+  EXPECT_EQ(resumed.train_state().value("epoch", 0), 1);
+  train_clasp(resumed, data, nullptr, run);
+  EXPECT_EQ(flat_params(resumed), flat_params(a));
+}
+
+TEST(ClaspModelApi, SaveLoadEncodeAndValidate) {
+  ClaspModel m = fresh(small_config("distributional", 1));
+  const std::string path = temp_dir() + "/api.model";
+  m.save(path);
+  const ClaspModel l = ClaspModel::load(path);
+  EXPECT_EQ(l.embed_dim(), 16);
+  EXPECT_EQ(l.feature_dim(), small_train().episodes[0].feature_dim);
+  const auto t1 = m.encode_text("push the red moon to the blue cube");
+  const auto t2 = l.encode_text("PUSH the red moon, to the blue cube!");
+  ASSERT_EQ(t1.mean.size(), 16u);
+  for (size_t i = 0; i < 16; ++i) {
+    EXPECT_FLOAT_EQ(t1.mean[i], t2.mean[i]);
+    EXPECT_GT(t2.sigma[i], 0.0f);
+  }
+  EXPECT_NO_THROW(l.encode_text("a wholly unknown sentence about zebras"));
+  EXPECT_THROW(l.encode_text(" !? "), Error);
+
+  const sim::Episode& e = small_train().episodes[0];
+  const auto actions = flat_actions(e);
+  const int T = e.num_steps();
+  const auto b = l.encode_behaviour(e.features, actions, T);
+  ASSERT_EQ(b.mean.size(), 16u);
+  // Batched and single encodings agree (padding does not leak).
+  const sim::Episode& e2 = small_train().episodes[1];
+  const auto a2 = flat_actions(e2);
+  const BehaviourInput ins[2] = {{e.features, actions, T}, {e2.features, a2, e2.num_steps()}};
+  const auto both = l.encode_behaviours(ins);
+  for (size_t i = 0; i < 16; ++i) EXPECT_NEAR(both[0].mean[i], b.mean[i], 1e-5);
+  // T x feature_dim features (no final state) are accepted too.
+  const std::span<const float> no_last(e.features.data(), static_cast<size_t>(T) * e.feature_dim);
+  EXPECT_NO_THROW(l.encode_behaviour(no_last, actions, T));
+  // Bad inputs.
+  std::vector<float> nan_f = e.features;
+  nan_f[3] = std::nanf("");
+  EXPECT_THROW(l.encode_behaviour(nan_f, actions, T), Error);
+  std::vector<float> inf_a = actions;
+  inf_a[0] = INFINITY;
+  EXPECT_THROW(l.encode_behaviour(e.features, inf_a, T), Error);
+  EXPECT_THROW(l.encode_behaviour(e.features, actions, T - 1), Error);
+  EXPECT_THROW(l.encode_behaviour({}, {}, 0), Error);
+  const std::vector<float> wide(static_cast<size_t>(T + 1) * (e.feature_dim + 1), 0.0f);
+  EXPECT_THROW(l.encode_behaviour(wide, actions, T), Error);
+  EXPECT_THROW(ClaspModel::load(temp_dir() + "/missing.model"), Error);
+}
+
+}  // namespace
+}  // namespace clasp::models
