@@ -38,7 +38,11 @@ TEST(Cli, IngestSimulatorDatasetThenQueryAndEval) {
   sim::save_dataset(dir + "/data", ds);
 
   const int domain = testing::unique_domain(40);
-  const std::string model = "standin:" + std::to_string(ds.episodes[0].feature_dim) + ":16";
+  // The shipped model when present (its features are the sim's state vector), else the stand-in.
+  const std::string shipped = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";
+  const std::string model = std::filesystem::exists(shipped)
+                                ? shipped
+                                : "standin:" + std::to_string(ds.episodes[0].feature_dim) + ":16";
   testing::DaemonProcess daemon(std::string(CLASP_BINARY_DIR) + "/server/clasp-server",
                                 {"--domain", std::to_string(domain), "--model", model, "--index-dir", dir + "/index",
                                  "--log-level", "warn"},
