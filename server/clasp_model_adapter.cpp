@@ -1,10 +1,19 @@
 #include "server/clasp_model_adapter.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "common/checksum.h"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+#ifdef CLASP_HAVE_CAPTION
+#include "models/caption/aux_heads.h"
+#include "models/caption/captioner.h"
+#endif
 #ifdef CLASP_HAVE_RENDER
 #include <opencv2/imgcodecs.hpp>
 
@@ -22,6 +31,15 @@ struct ClaspModelAdapter::Frames {
 };
 #else
 struct ClaspModelAdapter::Frames {};
+#endif
+
+#ifdef CLASP_HAVE_CAPTION
+// Inference through the heads is const and stateless (per-call caches), so no lock.
+struct ClaspModelAdapter::Heads {
+  caption::AuxHeads aux;
+};
+#else
+struct ClaspModelAdapter::Heads {};
 #endif
 
 namespace {
@@ -42,10 +60,26 @@ std::string file_version(const std::string& path) {
 api::Embedding to_api(models::GaussianEmbedding&& g) { return {std::move(g.mean), std::move(g.sigma)}; }
 }  // namespace
 
-ClaspModelAdapter::ClaspModelAdapter(const std::string& path)
+ClaspModelAdapter::ClaspModelAdapter(const std::string& path, const std::string& captioner_path)
     : model_(models::ClaspModel::load(path)), version_(file_version(path)) {
 #ifdef CLASP_HAVE_RENDER
   if (model_.feature_dim() == sim::kStateDim) frames_ = std::make_unique<Frames>();
+#endif
+  if (captioner_path.empty()) return;
+#ifdef CLASP_HAVE_CAPTION
+  heads_ = std::make_unique<Heads>(Heads{caption::AuxHeads::load(captioner_path)});
+  const auto& cfg = heads_->aux.config;
+  // Heads trained on another model would load and decode nonsense: the widths must agree.
+  CLASP_CHECK(cfg.lm.vocab == model_.tokenizer().size(), "captioner '", captioner_path, "' has a vocabulary of ",
+              cfg.lm.vocab, " tokens, the model's tokenizer ", model_.tokenizer().size());
+  CLASP_CHECK(cfg.mapper.z_dim == model_.embed_dim(), "captioner '", captioner_path, "' takes embeddings of width ",
+              cfg.mapper.z_dim, ", the model makes ", model_.embed_dim());
+  CLASP_CHECK(cfg.lm.max_len > cfg.mapper.prefix_len, "captioner '", captioner_path, "': LM max_len ",
+              cfg.lm.max_len, " leaves no room after a prefix of ", cfg.mapper.prefix_len);
+  version_ += "+" + file_version(captioner_path);
+#else
+  throw Error(ErrorCode::kUnsupported, "this build has no captioner (models/caption is not built); drop "
+                                       "captioner '" + captioner_path + "'");
 #endif
 }
 
@@ -56,6 +90,54 @@ api::Embedding ClaspModelAdapter::encode_text(std::string_view text) { return to
 api::Embedding ClaspModelAdapter::encode_behaviour(std::span<const float> features, std::span<const float> actions,
                                                    uint32_t steps) {
   return to_api(model_.encode_behaviour(features, actions, static_cast<int>(steps)));
+}
+
+std::vector<api::Caption> ClaspModelAdapter::caption(const api::Embedding& z, uint32_t beam, uint32_t n_best,
+                                                     uint32_t max_length) {
+#ifdef CLASP_HAVE_CAPTION
+  CLASP_CHECK_CODE(heads_ != nullptr, ErrorCode::kUnsupported, "this daemon has no captioner configured");
+  const auto& aux = heads_->aux;
+  const int d = model_.embed_dim();
+  CLASP_CHECK(z.mean.size() == static_cast<size_t>(d), "caption: embedding of width ", z.mean.size(),
+              ", the model's is ", d);
+  CLASP_CHECK(beam >= 1 && n_best >= 1 && max_length >= 1, "caption: beam, n_best and max_length must be >= 1");
+  CLASP_CHECK(std::all_of(z.mean.begin(), z.mean.end(), [](float v) { return std::isfinite(v); }),
+              "caption: non-finite embedding");
+  // Captions are decoded from the mean, as in the evaluation (docs/captioning.md).
+  models::MatF zm(1, d);
+  for (int i = 0; i < d; ++i) zm(0, i) = z.mean[static_cast<size_t>(i)];
+  caption::BeamOptions o;
+  o.beam_width = static_cast<int>(beam);
+  o.n_best = static_cast<int>(std::min(n_best, beam));
+  o.max_length = static_cast<int>(std::min<uint32_t>(max_length, aux.config.lm.max_len - aux.config.mapper.prefix_len));
+  o.length_penalty = 1;
+  // One OpenMP thread for the decode, on this worker thread only (restored after): the beam's
+  // matrices are tiny (beam x ~35 tokens x 64) and Eigen's parallel regions cost far more than
+  // they save: on the shared 2-core machine server_clasp_model_adapter_test's ~10 beam-5 captions
+  // took 7.4 s with the default thread count and 0.15 s with OMP_NUM_THREADS=1.
+#ifdef _OPENMP
+  struct OneThread {
+    int saved = omp_get_max_threads();
+    OneThread() { omp_set_num_threads(1); }
+    ~OneThread() { omp_set_num_threads(saved); }
+  } one_thread;
+#endif
+  auto hyps = caption::caption_beam(aux.lm, aux.mapper, zm, o);
+  std::stable_sort(hyps.begin(), hyps.end(),
+                   [](const caption::Hypothesis& a, const caption::Hypothesis& b) { return a.log_prob > b.log_prob; });
+  std::vector<api::Caption> out;
+  for (const auto& h : hyps) {
+    std::vector<int> words;
+    for (int t : h.tokens) {
+      if (t == caption::kEosToken) break;
+      words.push_back(t);
+    }
+    out.push_back({model_.tokenizer().decode(words), static_cast<float>(h.log_prob)});
+  }
+  return out;
+#else
+  return Model::caption(z, beam, n_best, max_length);
+#endif
 }
 
 std::vector<float> ClaspModelAdapter::encode_frames(const std::vector<std::vector<uint8_t>>& frames) {

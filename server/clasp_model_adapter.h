@@ -1,6 +1,7 @@
 // The Model over the real trained CLASP model (models/clasp_model.h) and, when sim/render is
 // built, the frame encoder (sim/render/frame_encoder.h) for behaviours sent as PNG/JPEG frames.
-// Captioning joins when models/ exposes its captioner through ClaspModel.
+// With a captioner file (models/caption/aux_heads.h, trained on the same model by
+// `clasp-eval-aux train`), caption() runs the causal LM + mapper beam search on an embedding's mean.
 #pragma once
 
 #include <memory>
@@ -14,8 +15,9 @@ namespace clasp::server {
 
 class ClaspModelAdapter : public Model {
  public:
-  /// Loads the CLASPMDL file at `path` (throws clasp::Error naming the fault).
-  explicit ClaspModelAdapter(const std::string& path);
+  /// Loads the CLASPMDL file at `path` and, when `captioner_path` is not empty, the captioning heads
+  /// there (throws clasp::Error naming the fault; heads of another vocabulary or width are refused).
+  explicit ClaspModelAdapter(const std::string& path, const std::string& captioner_path = "");
   ~ClaspModelAdapter() override;
   std::string version() const override { return version_; }
   uint32_t embed_dim() const override { return static_cast<uint32_t>(model_.embed_dim()); }
@@ -24,12 +26,20 @@ class ClaspModelAdapter : public Model {
   api::Embedding encode_behaviour(std::span<const float> features, std::span<const float> actions,
                                   uint32_t steps) override;
   std::vector<float> encode_frames(const std::vector<std::vector<uint8_t>>& frames) override;
+  bool can_caption() const override { return heads_ != nullptr; }
+  /// Beam search (width `beam`, length penalty 1 as in docs/captioning.md) from z's mean (D); the
+  /// n_best hypotheses come back ordered by summed log-probability, highest first. max_length is
+  /// capped at what the LM's positions allow after the mapper's prefix (lm.max_len - prefix_len).
+  std::vector<api::Caption> caption(const api::Embedding& z, uint32_t beam, uint32_t n_best,
+                                    uint32_t max_length) override;
 
  private:
   models::ClaspModel model_;
   std::string version_;
   struct Frames;
   std::unique_ptr<Frames> frames_;  // null without sim/render
+  struct Heads;
+  std::unique_ptr<Heads> heads_;    // null without a captioner
 };
 
 }  // namespace clasp::server

@@ -39,9 +39,10 @@ void get(const json& j, const char* key, T& out) {
 
 ServerConfig config_from_json(const json& j, const std::string& base_dir) {
   ServerConfig c;
-  check_keys(j, {"server_id", "model", "index", "shard", "num_shards", "dds", "limits", "log_level"}, "config");
+  check_keys(j, {"server_id", "model", "captioner", "index", "shard", "num_shards", "dds", "limits", "log_level"}, "config");
   get(j, "server_id", c.server_id);
   get(j, "model", c.model);
+  get(j, "captioner", c.captioner);
   get(j, "shard", c.shard);
   get(j, "num_shards", c.num_shards);
   get(j, "log_level", c.log_level);
@@ -77,6 +78,7 @@ ServerConfig config_from_json(const json& j, const std::string& base_dir) {
     get(l, "max_label_bytes", c.limits.max_label_bytes);
   }
   c.model = resolve(c.model, base_dir);
+  c.captioner = resolve(c.captioner, base_dir);
   c.index_dir = resolve(c.index_dir, base_dir);
   c.dds.profile = resolve(c.dds.profile, base_dir);
   validate_config(c);
@@ -102,6 +104,7 @@ ServerConfig load_config(const std::string& path) {
 json config_to_json(const ServerConfig& c) {
   return json{{"server_id", c.server_id},
               {"model", c.model},
+              {"captioner", c.captioner},
               {"index", {{"type", c.index_type}, {"dir", c.index_dir}, {"score", c.score}}},
               {"shard", c.shard},
               {"num_shards", c.num_shards},

@@ -17,6 +17,9 @@ struct ServerConfig {
   std::string server_id = "clasp-0";
   // Model: a ClaspModel checkpoint path, or "standin:F:D" for the stand-in encoders (server/standin.h).
   std::string model = "data/clasp-default.model";
+  // Captioning heads (a clasp-eval-aux "clasp-aux" file trained on that model); "" = no captioner,
+  // caption requests are answered kUnsupported.
+  std::string captioner = "";
   // Index: an index/factory.h string ("Flat", "HNSW32,ef=64") for the real index, or "log" for the
   // stand-in exact store with its own log (server/standin.h).
   std::string index_type = "Flat";

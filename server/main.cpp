@@ -13,13 +13,14 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"clasp-server: CLASP retrieval, captioning and ingest over Fast DDS (loopback by default)"};
-  std::string config_path, profile, model, index_dir, server_id, log_level;
+  std::string config_path, profile, model, captioner, index_dir, server_id, log_level;
   int domain = -2, shard = -1, num_shards = -1, workers = -1, queue = -1;
   bool print_config = false;
   app.add_option("--config", config_path, "JSON config file (see deploy/clasp.json)");
   app.add_option("--domain", domain, "DDS domain id 0..230 (default: $CLASP_DDS_DOMAIN, else 0)");
   app.add_option("--profile", profile, "Fast DDS XML profile with a clasp_participant profile");
   app.add_option("--model", model, "model checkpoint, or standin:F:D");
+  app.add_option("--captioner", captioner, "captioning heads (clasp-eval-aux train output); \"none\" turns captioning off");
   app.add_option("--index-dir", index_dir, "directory of the index and its log");
   app.add_option("--server-id", server_id, "name of this daemon in replies and status");
   app.add_option("--shard", shard, "shard served by this daemon");
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
     if (domain != -2) c.dds.domain = domain;
     if (!profile.empty()) c.dds.profile = profile;
     if (!model.empty()) c.model = model;
+    if (!captioner.empty()) c.captioner = captioner == "none" ? "" : captioner;
     if (!index_dir.empty()) c.index_dir = index_dir;
     if (!server_id.empty()) c.server_id = server_id;
     if (shard >= 0) c.shard = static_cast<uint32_t>(shard);

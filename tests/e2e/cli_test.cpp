@@ -2,6 +2,7 @@
 // and eval print consistent JSON.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/generate.h"
+#include "sim/instructions.h"
 #include "tests/e2e/daemon_process.h"
 #include "tests/server/dds_domain.h"
 
@@ -43,10 +45,13 @@ TEST(Cli, IngestSimulatorDatasetThenQueryAndEval) {
   const std::string model = std::filesystem::exists(shipped)
                                 ? shipped
                                 : "standin:" + std::to_string(ds.episodes[0].feature_dim) + ":16";
-  testing::DaemonProcess daemon(std::string(CLASP_BINARY_DIR) + "/server/clasp-server",
-                                {"--domain", std::to_string(domain), "--model", model, "--index-dir", dir + "/index",
-                                 "--log-level", "warn"},
-                                dir + ".log");
+  // With the shipped model, the shipped captioning heads too (deploy/clasp.json serves both).
+  const std::string heads = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.aux";
+  const bool captions = model == shipped && std::filesystem::exists(heads);
+  std::vector<std::string> args = {"--domain", std::to_string(domain), "--model", model, "--index-dir", dir + "/index",
+                                   "--log-level", "warn"};
+  if (captions) args.insert(args.end(), {"--captioner", heads});
+  testing::DaemonProcess daemon(std::string(CLASP_BINARY_DIR) + "/server/clasp-server", args, dir + ".log");
   ASSERT_FALSE(daemon.wait_ready().empty());
   const std::string cli = std::string(CLASP_BINARY_DIR) + "/client/clasp --domain " + std::to_string(domain) + " ";
   int rc = -1;
@@ -70,6 +75,40 @@ TEST(Cli, IngestSimulatorDatasetThenQueryAndEval) {
   EXPECT_EQ(j["queries"], 12);
   EXPECT_EQ(j["errors"], 0);
   EXPECT_GE(j["recall"]["R@10"].get<double>(), j["recall"]["R@1"].get<double>());
+
+  // Captions of ingested behaviours: by id, n-best with finite, descending log-probabilities and
+  // lower-case words; by the same episode's trajectory, the same captions. Without heads: unsupported.
+  if (captions) {
+    int parsed = 0;
+    for (int id : {0, 5, 11}) {
+      j = nlohmann::json::parse(run(cli + "caption " + std::to_string(id) + " --beam 5 --n-best 3 --json", &rc));
+      EXPECT_EQ(rc, 0) << j.dump();
+      ASSERT_EQ(j["captions"].size(), 3u) << j.dump();
+      double prev = 0;
+      for (const auto& cap : j["captions"]) {
+        const double lp = cap["log_prob"].get<double>();
+        const std::string text = cap["text"].get<std::string>();
+        EXPECT_TRUE(std::isfinite(lp) && lp < 0) << j.dump();
+        EXPECT_LE(lp, prev) << j.dump();
+        prev = lp;
+        ASSERT_FALSE(text.empty());
+        EXPECT_EQ(text.find_first_not_of("abcdefghijklmnopqrstuvwxyz "), std::string::npos) << text;
+        EXPECT_EQ(text.find("  "), std::string::npos) << text;
+        EXPECT_NE(text.front(), ' ');
+        EXPECT_NE(text.back(), ' ');
+      }
+      parsed += sim::parse_instruction(j["captions"][0]["text"].get<std::string>()).has_value();
+      const auto by_traj = nlohmann::json::parse(
+          run(cli + "caption " + dir + "/data:" + std::to_string(id) + " --beam 5 --n-best 3 --json", &rc));
+      EXPECT_EQ(rc, 0);
+      EXPECT_EQ(by_traj["captions"], j["captions"]);
+    }
+    // The captioner speaks the instruction grammar most of the time (85 % on unseen, docs/captioning.md).
+    EXPECT_GE(parsed, 1);
+  } else {
+    run(cli + "caption 0 2>/dev/null", &rc);
+    EXPECT_EQ(rc, 1);
+  }
 
   // A bad request through the CLI: an error reply (exit 1), the daemon keeps serving.
   run(cli + "query ' ' 2>/dev/null", &rc);

@@ -19,6 +19,8 @@ TEST(Config, ShippedConfigParses) {
   // Relative paths resolve against deploy/.
   EXPECT_TRUE(c.dds.profile.empty() || std::filesystem::path(c.dds.profile).is_absolute());
   EXPECT_TRUE(c.dds.profile.empty() || std::filesystem::exists(c.dds.profile)) << c.dds.profile;
+  // The shipped config names the shipped captioning heads, resolved against deploy/ like the model.
+  EXPECT_TRUE(c.captioner.empty() || std::filesystem::exists(c.captioner)) << c.captioner;
 }
 
 TEST(Config, RoundTripsThroughJson) {
@@ -50,6 +52,11 @@ TEST(Config, RelativePathsFollowTheBaseDir) {
   const ServerConfig c = config_from_json(nlohmann::json{{"model", "m.model"}, {"index", {{"dir", "ix"}}}}, "/srv/clasp");
   EXPECT_EQ(c.model, "/srv/clasp/m.model");
   EXPECT_EQ(c.index_dir, "/srv/clasp/ix");
+  EXPECT_EQ(c.captioner, "");  // none unless configured
+  const ServerConfig h = config_from_json(nlohmann::json{{"model", "m.model"}, {"captioner", "m.aux"}}, "/srv/clasp");
+  EXPECT_EQ(h.captioner, "/srv/clasp/m.aux");
+  EXPECT_EQ(config_from_json(config_to_json(h)).captioner, h.captioner);
+  EXPECT_THROW(config_from_json(nlohmann::json{{"captioner", 3}}), Error);
   const ServerConfig s = config_from_json(nlohmann::json{{"model", "standin:4:8"}}, "/srv/clasp");
   EXPECT_EQ(s.model, "standin:4:8");
 }

@@ -1,0 +1,143 @@
+// The real model adapter with the SHIPPED captioning heads (deploy/data/clasp-default.aux on
+// deploy/data/clasp-default.model): caption requests by behaviour id and by trajectory through the
+// service core, and the faults a captioner file can have.
+#include "server/clasp_model_adapter.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "common/rng.h"
+#include "server/service.h"
+#include "server/standin.h"
+
+namespace clasp::server {
+namespace {
+
+const std::string kModel = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";
+const std::string kHeads = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.aux";
+
+api::Trajectory random_trajectory(Rng& rng, uint32_t steps, uint32_t f) {
+  api::Trajectory t;
+  t.steps = steps;
+  t.feature_dim = f;
+  for (uint32_t i = 0; i < steps * f; ++i) t.features.push_back(static_cast<float>(rng.normal()));
+  for (uint32_t i = 0; i < steps * 2; ++i) t.actions.push_back(static_cast<float>(rng.normal(0, 0.01)));
+  return t;
+}
+
+// Well-formed: lower-case vocabulary words joined by single spaces, no special or unknown token.
+void expect_well_formed(const models::Tokenizer& tok, const std::string& text) {
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text, models::Tokenizer::normalize(text)) << text;
+  std::istringstream in(text);
+  for (std::string w; in >> w;) EXPECT_NE(tok.id(w), models::Tokenizer::kUnk) << "'" << w << "' in '" << text << "'";
+}
+
+struct ShippedHeads : ::testing::Test {
+  void SetUp() override {
+    if (!std::filesystem::exists(kModel) || !std::filesystem::exists(kHeads))
+      GTEST_SKIP() << "no shipped model/heads under deploy/data";
+  }
+};
+
+TEST_F(ShippedHeads, CaptionsAnIngestedBehaviourByIdAndByTrajectory) {
+  ClaspModelAdapter model(kModel, kHeads);
+  ASSERT_TRUE(model.can_caption());
+  EXPECT_NE(model.version().find("clasp-default.aux@"), std::string::npos) << model.version();
+  const auto clasp = models::ClaspModel::load(kModel);
+  LogStore store(model.embed_dim(), "");
+  Service service(model, store, ServiceOptions{});
+
+  Rng rng(7);
+  std::vector<uint64_t> ids;
+  std::vector<api::Trajectory> trajs;
+  for (int i = 0; i < 3; ++i) {
+    api::IngestRequest r;
+    r.behaviour = random_trajectory(rng, 8 + i, model.feature_dim());
+    r.label = "l" + std::to_string(i);
+    const auto rep = service.ingest(r);
+    ASSERT_TRUE(rep.info.ok()) << rep.info.message;
+    ids.push_back(rep.id);
+    trajs.push_back(r.behaviour);
+  }
+  for (size_t i = 0; i < ids.size(); ++i) {
+    api::CaptionRequest c;
+    c.behaviour_id = ids[i];
+    c.beam = 5;
+    c.n_best = 3;
+    c.max_length = 24;
+    const auto by_id = service.caption(c);
+    ASSERT_TRUE(by_id.info.ok()) << by_id.info.message;
+    ASSERT_EQ(by_id.captions.size(), 3u);
+    for (size_t j = 0; j < by_id.captions.size(); ++j) {
+      const auto& cap = by_id.captions[j];
+      EXPECT_TRUE(std::isfinite(cap.log_prob)) << cap.text;
+      EXPECT_LT(cap.log_prob, 0.0f) << cap.text;
+      if (j > 0) EXPECT_GE(by_id.captions[j - 1].log_prob, cap.log_prob);
+      expect_well_formed(clasp.tokenizer(), cap.text);
+    }
+    // The n-best are distinct hypotheses.
+    EXPECT_NE(by_id.captions[0].text, by_id.captions[1].text);
+    // By trajectory: the same encoder, so the same embedding and the same captions.
+    c.behaviour = trajs[i];
+    EXPECT_EQ(service.caption(c).captions, by_id.captions);
+  }
+
+  // Lengths: max_length 1 gives one-word captions; a length beyond the LM's positions is capped.
+  api::CaptionRequest c;
+  c.behaviour_id = ids[0];
+  c.beam = 3;
+  c.n_best = 2;
+  c.max_length = 1;
+  const auto one = service.caption(c);
+  ASSERT_TRUE(one.info.ok()) << one.info.message;
+  for (const auto& cap : one.captions) EXPECT_EQ(cap.text.find(' '), std::string::npos) << cap.text;
+  c.max_length = 64;
+  EXPECT_TRUE(service.caption(c).info.ok());
+  // n_best above the beam is the caller's error (validated before the model runs).
+  c.max_length = 24;
+  c.n_best = 5;
+  c.beam = 2;
+  EXPECT_EQ(service.caption(c).info.status, api::Status::kInvalidArgument);
+  // A non-finite embedding straight into the adapter is refused.
+  api::Embedding bad{std::vector<float>(model.embed_dim(), NAN), std::vector<float>(model.embed_dim(), 1)};
+  EXPECT_THROW(model.caption(bad, 5, 3, 24), Error);
+  EXPECT_THROW(model.caption({{1, 2}, {1, 1}}, 5, 3, 24), Error);
+}
+
+TEST_F(ShippedHeads, WithoutACaptionerTheServiceAnswersUnsupported) {
+  ClaspModelAdapter model(kModel);
+  EXPECT_FALSE(model.can_caption());
+  LogStore store(model.embed_dim(), "");
+  Service service(model, store, ServiceOptions{});
+  Rng rng(3);
+  api::CaptionRequest c;
+  c.behaviour = random_trajectory(rng, 5, model.feature_dim());
+  EXPECT_EQ(service.caption(c).info.status, api::Status::kUnsupported);
+}
+
+TEST_F(ShippedHeads, BadCaptionerFilesAreRefusedWithAnError) {
+  EXPECT_THROW(ClaspModelAdapter(kModel, "/nonexistent/heads.aux"), Error);
+  // A truncated copy and a file of another kind (the model itself is no "clasp-aux" file).
+  const auto dir = std::filesystem::temp_directory_path() / ("clasp-adapter-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string cut = (dir / "cut.aux").string();
+  {
+    std::ifstream in(kHeads, std::ios::binary);
+    std::vector<char> bytes(std::filesystem::file_size(kHeads) / 2);
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  EXPECT_THROW(ClaspModelAdapter(kModel, cut), Error);
+  EXPECT_THROW(ClaspModelAdapter(kModel, kModel), Error);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace clasp::server
