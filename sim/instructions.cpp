@@ -6,6 +6,7 @@
 #include <unordered_set>
 
 #include "common/error.h"
+#include "common/text.h"
 #include "sim/tasks.h"
 
 namespace clasp::sim {
@@ -218,23 +219,7 @@ const std::vector<SemanticLabel>& all_labels() {
   return labels;
 }
 
-std::string normalise_text(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  bool space = true;  // drops leading spaces
-  for (char ch : text) {
-    const unsigned char c = static_cast<unsigned char>(ch);
-    if (std::isalnum(c)) {
-      out.push_back(static_cast<char>(std::tolower(c)));
-      space = false;
-    } else if (!space) {
-      out.push_back(' ');
-      space = true;
-    }
-  }
-  while (!out.empty() && out.back() == ' ') out.pop_back();
-  return out;
-}
+std::string normalise_text(std::string_view text) { return clasp::normalise_text(text); }
 
 std::optional<SemanticLabel> parse_instruction(std::string_view text) {
   const auto& t = parse_table();

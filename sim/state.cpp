@@ -43,13 +43,14 @@ bool on_board(Vec2 p) {
   return p.x >= kBoardXMin && p.x <= kBoardXMax && p.y >= kBoardYMin && p.y <= kBoardYMax;
 }
 
-void state_vector(const BoardState& s, std::span<float> out) {
+void state_vector(std::span<const BlockPose, kNumBlocks> blocks,
+                  std::span<const bool, kNumBlocks> visible, Vec2 effector, std::span<float> out) {
   CLASP_CHECK(out.size() == static_cast<size_t>(kStateDim), "state_vector needs ", kStateDim,
               " floats, got ", out.size());
   for (int i = 0; i < kNumBlocks; ++i) {
-    const auto& b = s.blocks[i];
+    const auto& b = blocks[i];
     float* o = out.data() + i * kPerBlockDim;
-    if (!on_board(b.position)) {
+    if (!visible[i]) {
       for (int k = 0; k < kPerBlockDim; ++k) o[k] = 0.0f;
       continue;
     }
@@ -61,9 +62,15 @@ void state_vector(const BoardState& s, std::span<float> out) {
     o[3] = static_cast<float>(std::sin(k * b.yaw));
     o[4] = 1.0f;
   }
-  const Vec2 e = normalise_position(s.effector);
+  const Vec2 e = normalise_position(effector);
   out[kNumBlocks * kPerBlockDim] = static_cast<float>(e.x);
   out[kNumBlocks * kPerBlockDim + 1] = static_cast<float>(e.y);
+}
+
+void state_vector(const BoardState& s, std::span<float> out) {
+  std::array<bool, kNumBlocks> visible{};
+  for (int i = 0; i < kNumBlocks; ++i) visible[i] = on_board(s.blocks[i].position);
+  state_vector(s.blocks, visible, s.effector, out);
 }
 
 }  // namespace clasp::sim

@@ -32,6 +32,11 @@ inline constexpr int kPerBlockDim = 5;
 inline constexpr int kStateDim = kNumBlocks * kPerBlockDim + 2;
 void state_vector(const BoardState& s, std::span<float> out);
 
+/// The state vector from poses whose visibility is known otherwise (the frame encoder's
+/// estimates): invisible blocks read 0 everywhere, whatever their pose says.
+void state_vector(std::span<const BlockPose, kNumBlocks> blocks,
+                  std::span<const bool, kNumBlocks> visible, Vec2 effector, std::span<float> out);
+
 /// Maps between board metres and the normalised [-1, 1] coordinates of the state vector.
 Vec2 normalise_position(Vec2 p);
 Vec2 denormalise_position(Vec2 n);

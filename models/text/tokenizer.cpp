@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
+#include "common/text.h"
 
 namespace clasp::models {
 
@@ -33,23 +34,7 @@ Tokenizer::Tokenizer() {
   }
 }
 
-std::string Tokenizer::normalize(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  bool space = true;  // suppress leading spaces
-  for (char ch : text) {
-    const unsigned char c = static_cast<unsigned char>(ch);
-    if (std::isalnum(c)) {
-      out.push_back(static_cast<char>(std::tolower(c)));
-      space = false;
-    } else if (!space) {
-      out.push_back(' ');
-      space = true;
-    }
-  }
-  while (!out.empty() && out.back() == ' ') out.pop_back();
-  return out;
-}
+std::string Tokenizer::normalize(std::string_view text) { return clasp::normalise_text(text); }
 
 Tokenizer Tokenizer::build(std::span<const std::string> texts, int min_count) {
   std::map<std::string, int> counts;

@@ -525,24 +525,13 @@ FrameEstimate FrameEncoder::estimate(const cv::Mat& bgr) {
 void FrameEncoder::to_state_vector(const FrameEstimate& e, std::span<float> out) {
   CLASP_CHECK(out.size() == static_cast<size_t>(kStateDim), "FrameEncoder: output needs ", kStateDim,
               " floats, got ", out.size());
+  std::array<BlockPose, kNumBlocks> poses{};
+  std::array<bool, kNumBlocks> visible{};
   for (int i = 0; i < kNumBlocks; ++i) {
-    float* o = out.data() + i * kPerBlockDim;
-    const BlockEstimate& b = e.blocks[i];
-    if (!b.visible) {
-      std::fill(o, o + kPerBlockDim, 0.0f);
-      continue;
-    }
-    const Vec2 n = normalise_position(b.position);
-    const double k = symmetry_order(kBlocks[i].shape);
-    o[0] = static_cast<float>(n.x);
-    o[1] = static_cast<float>(n.y);
-    o[2] = static_cast<float>(std::cos(k * b.yaw));
-    o[3] = static_cast<float>(std::sin(k * b.yaw));
-    o[4] = 1.0f;
+    poses[i] = {e.blocks[i].position, e.blocks[i].yaw};
+    visible[i] = e.blocks[i].visible;
   }
-  const Vec2 n = normalise_position(e.effector);
-  out[kNumBlocks * kPerBlockDim] = static_cast<float>(n.x);
-  out[kNumBlocks * kPerBlockDim + 1] = static_cast<float>(n.y);
+  state_vector(poses, visible, e.effector, out);
 }
 
 void FrameEncoder::encode(const cv::Mat& bgr, std::span<float> out) {
