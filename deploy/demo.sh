@@ -55,7 +55,7 @@ echo "== 4. zero-shot text -> behaviour retrieval"
 "$CLI" query "slide the blue cube towards the green star" -k 5
 
 echo "== 5. caption-on-demand for simulated episode 0 (beam 5)"
-"$CLI" caption "$DATA:0" --beam 5 || echo "   (no caption: see the error above)"
+"$CLI" caption "$DATA:0" --beam 5
 
 echo "== 6. status"
 "$CLI" status
