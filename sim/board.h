@@ -1,6 +1,6 @@
 // The Language-Table board, in its own metres and frame: x points away from the robot (image top
 // is -x, "up"/"top" in instructions), y runs across (-y is "left"). Facts and sources are in
-// docs/language-table.md. Everything that needs the board's geometry (physics, renderer, frame
+// docs/simulator.md. Everything that needs the board's geometry (physics, renderer, frame
 // encoder, tasks, oracle) reads it from here.
 #pragma once
 
