@@ -14,6 +14,6 @@ target_link_libraries(clasp_caption PUBLIC clasp_models clasp_sim)
 # clasp_aux: the heads as one artefact (captioner + prior + policy), their trainer on a frozen
 # CLASP encoder and the Table II/III evaluations; clasp-eval-aux is its thin CLI.
 add_library(clasp_aux STATIC aux_heads.cpp aux_train.cpp aux_eval.cpp)
-target_link_libraries(clasp_aux PUBLIC clasp_caption clasp_prior clasp_policy clasp_models clasp_sim)
+target_link_libraries(clasp_aux PUBLIC clasp_caption clasp_prior clasp_policy clasp_models clasp_models_train clasp_sim)
 add_executable(clasp-eval-aux tools/clasp_eval_aux.cpp)
 target_link_libraries(clasp-eval-aux PRIVATE clasp_aux CLI11::CLI11 spdlog::spdlog)

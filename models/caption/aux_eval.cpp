@@ -2,6 +2,7 @@
 
 #include "models/caption/captioner.h"
 #include "models/policy/rollout.h"
+#include "models/train/episode_data.h"
 #include "sim/demonstrator.h"
 #include "sim/generate.h"
 #include "sim/split.h"
@@ -30,10 +31,7 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
     const auto& e = data.episodes[i];
     CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
                 e.feature_dim, " but the model expects ", model.feature_dim());
-    for (const auto& a : e.actions) {
-      actions[i].push_back(static_cast<float>(a.x));
-      actions[i].push_back(static_cast<float>(a.y));
-    }
+    actions[i] = models::flat_actions(e);
     inputs.push_back({e.features, actions[i], e.num_steps()});
   }
   const auto zb = model.encode_behaviours(inputs);

@@ -7,6 +7,7 @@
 #include "common/progress.h"
 #include "models/optim/adamw.h"
 #include "models/policy/rollout.h"
+#include "models/train/episode_data.h"
 #include "sim/state.h"
 
 namespace clasp::caption {
@@ -71,10 +72,7 @@ std::vector<AuxEpisode> prepare_aux_episodes(const models::ClaspModel& model,
     const auto& e = data.episodes[i];
     CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
                 e.feature_dim, " but the model expects ", model.feature_dim());
-    for (const auto& a : e.actions) {
-      actions[i].push_back(static_cast<float>(a.x));
-      actions[i].push_back(static_cast<float>(a.y));
-    }
+    actions[i] = models::flat_actions(e);
     inputs.push_back({e.features, actions[i], e.num_steps()});
     texts.push_back(e.instruction);
   }
