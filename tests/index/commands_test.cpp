@@ -46,6 +46,7 @@ TEST(Commands, BuildInspectQueryBenchEval) {
     qo.ids = {5, 6};
     qo.k = 3;
     qo.score = "w2";
+    qo.ef = 300;  // ef >= N: the graph search reaches every item, so the self-match is exact
     query(qo, qout);
     std::istringstream lines(qout.str());
     std::string line;
