@@ -38,6 +38,19 @@ int parse_int(std::string_view text, std::string_view whole, const char* what, i
 
 }  // namespace
 
+Storage parse_flat_storage(std::string_view description) {
+  const auto parts = split(description);
+  CLASP_CHECK(!parts.empty() && parts[0] == "Flat", "index description '", description,
+              "' is not a Flat description");
+  CLASP_CHECK(parts.size() <= 2, "index description '", description, "': Flat takes one option (fp32, fp16, int8)");
+  if (parts.size() == 1) return Storage::kF32;
+  for (Storage s : {Storage::kF32, Storage::kF16, Storage::kI8})
+    if (parts[1] == storage_name(s)) return s;
+  CLASP_CHECK(false, "index description '", description, "': unknown Flat storage '", parts[1],
+              "' (known: fp32, fp16, int8)");
+  return Storage::kF32;
+}
+
 HnswParams parse_hnsw_description(std::string_view description) {
   const auto parts = split(description);
   CLASP_CHECK(!parts.empty() && parts[0].rfind("HNSW", 0) == 0, "index description '", description,
@@ -64,10 +77,10 @@ HnswParams parse_hnsw_description(std::string_view description) {
 
 std::unique_ptr<Index> make_index(std::string_view description, size_t dim) {
   const std::string_view d = trim(description);
-  if (d == "Flat") return std::make_unique<FlatIndex>(dim);
+  if (d == "Flat" || d.rfind("Flat,", 0) == 0) return std::make_unique<FlatIndex>(dim, parse_flat_storage(d));
   if (d.rfind("HNSW", 0) == 0) return std::make_unique<HnswIndex>(dim, parse_hnsw_description(d));
   CLASP_CHECK(false, "unknown index description '", description,
-              "' (known: Flat, HNSW<M>[,ef=<n>][,efC=<n>], e.g. HNSW32,ef=128)");
+              "' (known: Flat[,fp16|,int8], HNSW<M>[,ef=<n>][,efC=<n>], e.g. HNSW32,ef=128)");
   return nullptr;
 }
 

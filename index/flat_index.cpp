@@ -75,8 +75,12 @@ void epilogue(const QueryPlan& plan, const VectorStore& s, size_t row0, size_t n
 
 }  // namespace
 
-FlatIndex::FlatIndex(size_t dim) : store_(dim) {}
+FlatIndex::FlatIndex(size_t dim, Storage storage) : store_(dim, storage) {}
 FlatIndex::FlatIndex(VectorStore store) : store_(std::move(store)) {}
+
+std::string FlatIndex::description() const {
+  return store_.storage() == Storage::kF32 ? "Flat" : std::string("Flat,") + storage_name(store_.storage());
+}
 
 size_t FlatIndex::size() const {
   std::shared_lock lock(mu_);
@@ -157,6 +161,20 @@ std::vector<std::vector<Hit>> FlatIndex::search_locked(std::span<const GaussianV
   collectors.reserve(threads);
   for (int t = 0; t < threads; ++t) collectors.emplace_back(b, k_scan);
   const size_t dp_stride = store_.stride();
+  const Storage storage = store_.storage();
+  const size_t row_bytes = store_.row_bytes();
+
+  // Dots of one query against nr coded rows from r0 (the single-query path: fused decoding).
+  auto stream1 = [&](const float* q, const uint8_t* codes, const float* scales, size_t r0, size_t nr, float* out) {
+    const uint8_t* rows = codes + r0 * row_bytes;
+    switch (storage) {
+      case Storage::kF32: kernels::dots_1(q, reinterpret_cast<const float*>(rows), nr, dp_stride, dp, out); break;
+      case Storage::kF16: kernels::dots_1_f16(q, reinterpret_cast<const uint16_t*>(rows), nr, dp_stride, dp, out); break;
+      case Storage::kI8:
+        kernels::dots_1_i8(q, reinterpret_cast<const int8_t*>(rows), scales + r0, nr, dp_stride, dp, out);
+        break;
+    }
+  };
 
 #pragma omp parallel num_threads(threads)
   {
@@ -164,6 +182,10 @@ std::vector<std::vector<Hit>> FlatIndex::search_locked(std::span<const GaussianV
     Collector& c = collectors[t];
     const size_t pitch_max = std::max<size_t>(b, kTileQueries);
     AlignedFloats dots(kBlockRows * pitch_max), dots2(two ? kBlockRows * pitch_max : 0);
+    // Batches over fp16 / int8 rows: each block is decoded once into floats (L2-resident), then
+    // every query tile runs the fp32 kernels over it.
+    const bool decode = b > 1 && storage != Storage::kF32;
+    AlignedFloats dec_m(decode ? kBlockRows * dp : 0), dec_s(decode && two ? kBlockRows * dp : 0);
     auto add2 = [&](size_t count) {
       for (size_t i = 0; i < count; ++i) dots[i] += dots2[i];
     };
@@ -172,13 +194,21 @@ std::vector<std::vector<Hit>> FlatIndex::search_locked(std::span<const GaussianV
     for (size_t blk = blo; blk < bhi; ++blk) {
       const size_t r0 = blk * kBlockRows;
       const size_t nr = std::min(kBlockRows, n - r0);
-      const float* mrows = store_.mean(r0);
-      const float* srows = store_.sigma(r0);
       if (b == 1) {
-        kernels::dots_1(qm.data(), mrows, nr, dp_stride, dp, dots.data());
-        if (two) kernels::dots_1(qs.data(), srows, nr, dp_stride, dp, dots2.data()), add2(nr);
+        stream1(qm.data(), store_.mean_codes(), store_.mean_scales(), r0, nr, dots.data());
+        if (two) stream1(qs.data(), store_.sigma_codes(), store_.sigma_scales(), r0, nr, dots2.data()), add2(nr);
         epilogue(plans[0], store_, r0, nr, dots.data(), 1, 0, 1, filter, c);
         continue;
+      }
+      const float* mrows = nullptr;
+      const float* srows = nullptr;
+      if (decode) {
+        store_.decode_means(r0, nr, dec_m.data());
+        mrows = dec_m.data();
+        if (two) store_.decode_sigmas(r0, nr, dec_s.data()), srows = dec_s.data();
+      } else {
+        mrows = store_.mean(r0);
+        srows = two ? store_.sigma(r0) : nullptr;
       }
       for (size_t tile = 0; tile < tiles; ++tile) {
         kernels::dots_tile32(qtm.data() + tile * dp * kTileQueries, mrows, nr, dp_stride, dp, dots.data());

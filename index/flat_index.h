@@ -4,7 +4,9 @@
 //   b < 32      streaming multi-query kernel: each row is read once for all queries
 //   b >= 32     8x32-style register-blocked micro-kernel on transposed query tiles (compute-bound)
 // Every score is an inner product plus per-item constants (scoring.h), so distributional scores
-// cost the same scan. Locking: see index.h (shared_mutex; searches shared, add/remove exclusive).
+// cost the same scan. Rows may be stored as fp32, fp16 or int8 (row_codec.h; factory "Flat",
+// "Flat,fp16", "Flat,int8"): single queries stream the coded rows through fused decoding kernels
+// (2x / 4x fewer bytes than fp32), batches decode each L2-resident block once for all queries. Locking: see index.h (shared_mutex; searches shared, add/remove exclusive).
 #pragma once
 
 #include <shared_mutex>
@@ -16,13 +18,14 @@ namespace clasp::index {
 
 class FlatIndex final : public Index {
  public:
-  explicit FlatIndex(size_t dim);
+  explicit FlatIndex(size_t dim, Storage storage = Storage::kF32);
   /// Wraps a loaded store (index_io); the store may be memory-mapped.
   explicit FlatIndex(VectorStore store);
 
   size_t dim() const override { return store_.dim(); }
   size_t size() const override;
-  std::string description() const override { return "Flat"; }
+  /// "Flat" (fp32 rows), "Flat,fp16" or "Flat,int8".
+  std::string description() const override;
   void add(const Item& item) override;
   void add_batch(std::span<const Item> items) override;
   bool remove(uint64_t id) override;

@@ -176,6 +176,8 @@ std::unique_ptr<HnswIndex> HnswIndex::load(BinaryReader& r, const std::string& d
     throw Error(ErrorCode::kCorrupt, r.path() + ": " + e.what());
   }
   VectorStore store = VectorStore::load(r, map);
+  CLASP_CHECK_CODE(store.storage() == Storage::kF32, ErrorCode::kCorrupt, r.path(), ": HNSW snapshot with ",
+                   storage_name(store.storage()), " rows (the graph index stores fp32)");
   HnswGraph graph = HnswGraph::load(r, store.size());
   CLASP_CHECK_CODE(graph.params().M == p.M && graph.params().ef_construction == p.ef_construction,
                    ErrorCode::kCorrupt, r.path(), ": graph parameters disagree with '", description, "'");

@@ -1,8 +1,10 @@
 // Index snapshots: one file per index through common/binary_io (magic "CLASPIDX", versioned,
-// CRC-32C checked, written atomically). Payload:
-//   string description (the factory string, e.g. "Flat" or "HNSW32,ef=64")
+// CRC-32C checked, written atomically; version 2, version 1 files (fp32 rows) are still read).
+// Payload:
+//   string description (the factory string, e.g. "Flat", "Flat,int8" or "HNSW32,ef=64")
 //   u64    generation (which write-ahead log continues this snapshot, see durable_index.h)
-//   VectorStore (vector_store.cpp: dim, rows, per-item constants, ids, modalities, metadata)
+//   VectorStore (vector_store.cpp: dim, row storage (v2), rows (+ int8 scales), per-item
+//                constants, ids, modalities, metadata)
 //   then per type: HNSW adds its graph (hnsw_index.cpp).
 // Loading memory-maps the file; with `map` the row matrix is used in place (zero copy; copied on
 // the first add or remove), so opening a large index costs one checksum pass.

@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "index/row_codec.h"
+
 #if defined(__AVX512F__)
 // GCC 12 warns inside its own _mm512_reduce_add_ps (an undefined-vector idiom); not our code.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -26,34 +28,62 @@ float dot(const float* a, const float* b, size_t width) {
   return _mm512_reduce_add_ps(_mm512_add_ps(s0, s1));
 }
 
-void dots_1(const float* q, const float* rows, size_t n, size_t stride, size_t width, float* out) {
+namespace {
+
+// Software prefetch distance for the streaming kernels, in bytes ahead of the 4-row group being
+// read. Four rows read side by side are four short streams per 4 KiB page, which the hardware
+// prefetcher ramps up on too late; prefetching each line explicitly keeps the loads ahead.
+constexpr size_t kPrefetchBytes = 4096;
+
+// Row element loaders: 16 stored elements -> 16 floats.
+struct LoadF32 {
+  using Code = float;
+  static __m512 load(const float* p) { return _mm512_loadu_ps(p); }
+};
+struct LoadF16 {
+  using Code = uint16_t;
+  static __m512 load(const uint16_t* p) { return _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))); }
+};
+struct LoadI8 {
+  using Code = int8_t;
+  static __m512 load(const int8_t* p) {
+    return _mm512_cvtepi32_ps(_mm512_cvtepi8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))));
+  }
+};
+
+template <typename L>
+void dots_1_impl(const float* q, const typename L::Code* rows, size_t n, size_t stride, size_t width, float* out) {
   // Four rows at a time, two accumulators each: eight independent FMA chains hide the 4-cycle
   // latency, and the query (<= 8 KiB) stays in L1 while the rows stream from memory.
+  using C = typename L::Code;
+  const size_t group_bytes = 4 * stride * sizeof(C);
   size_t i = 0;
   for (; i + 4 <= n; i += 4) {
-    const float* r0 = rows + i * stride;
-    const float* r1 = r0 + stride;
-    const float* r2 = r1 + stride;
-    const float* r3 = r2 + stride;
+    const C* r0 = rows + i * stride;
+    const C* r1 = r0 + stride;
+    const C* r2 = r1 + stride;
+    const C* r3 = r2 + stride;
+    const char* pf = reinterpret_cast<const char*>(r0) + kPrefetchBytes;
+    for (size_t b = 0; b < group_bytes; b += 64) _mm_prefetch(pf + b, _MM_HINT_T0);
     __m512 a0 = _mm512_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, b0 = a0, b1 = a0, b2 = a0, b3 = a0;
     size_t k = 0;
     for (; k + 32 <= width; k += 32) {
       const __m512 qa = _mm512_loadu_ps(q + k), qb = _mm512_loadu_ps(q + k + 16);
-      a0 = _mm512_fmadd_ps(_mm512_loadu_ps(r0 + k), qa, a0);
-      a1 = _mm512_fmadd_ps(_mm512_loadu_ps(r1 + k), qa, a1);
-      a2 = _mm512_fmadd_ps(_mm512_loadu_ps(r2 + k), qa, a2);
-      a3 = _mm512_fmadd_ps(_mm512_loadu_ps(r3 + k), qa, a3);
-      b0 = _mm512_fmadd_ps(_mm512_loadu_ps(r0 + k + 16), qb, b0);
-      b1 = _mm512_fmadd_ps(_mm512_loadu_ps(r1 + k + 16), qb, b1);
-      b2 = _mm512_fmadd_ps(_mm512_loadu_ps(r2 + k + 16), qb, b2);
-      b3 = _mm512_fmadd_ps(_mm512_loadu_ps(r3 + k + 16), qb, b3);
+      a0 = _mm512_fmadd_ps(L::load(r0 + k), qa, a0);
+      a1 = _mm512_fmadd_ps(L::load(r1 + k), qa, a1);
+      a2 = _mm512_fmadd_ps(L::load(r2 + k), qa, a2);
+      a3 = _mm512_fmadd_ps(L::load(r3 + k), qa, a3);
+      b0 = _mm512_fmadd_ps(L::load(r0 + k + 16), qb, b0);
+      b1 = _mm512_fmadd_ps(L::load(r1 + k + 16), qb, b1);
+      b2 = _mm512_fmadd_ps(L::load(r2 + k + 16), qb, b2);
+      b3 = _mm512_fmadd_ps(L::load(r3 + k + 16), qb, b3);
     }
     for (; k < width; k += 16) {
       const __m512 qa = _mm512_loadu_ps(q + k);
-      a0 = _mm512_fmadd_ps(_mm512_loadu_ps(r0 + k), qa, a0);
-      a1 = _mm512_fmadd_ps(_mm512_loadu_ps(r1 + k), qa, a1);
-      a2 = _mm512_fmadd_ps(_mm512_loadu_ps(r2 + k), qa, a2);
-      a3 = _mm512_fmadd_ps(_mm512_loadu_ps(r3 + k), qa, a3);
+      a0 = _mm512_fmadd_ps(L::load(r0 + k), qa, a0);
+      a1 = _mm512_fmadd_ps(L::load(r1 + k), qa, a1);
+      a2 = _mm512_fmadd_ps(L::load(r2 + k), qa, a2);
+      a3 = _mm512_fmadd_ps(L::load(r3 + k), qa, a3);
     }
     out[i] = _mm512_reduce_add_ps(_mm512_add_ps(a0, b0));
     out[i + 1] = _mm512_reduce_add_ps(_mm512_add_ps(a1, b1));
@@ -61,11 +91,27 @@ void dots_1(const float* q, const float* rows, size_t n, size_t stride, size_t w
     out[i + 3] = _mm512_reduce_add_ps(_mm512_add_ps(a3, b3));
   }
   for (; i < n; ++i) {
-    const float* r = rows + i * stride;
+    const C* r = rows + i * stride;
     __m512 a = _mm512_setzero_ps();
-    for (size_t k = 0; k < width; k += 16) a = _mm512_fmadd_ps(_mm512_loadu_ps(r + k), _mm512_loadu_ps(q + k), a);
+    for (size_t k = 0; k < width; k += 16) a = _mm512_fmadd_ps(L::load(r + k), _mm512_loadu_ps(q + k), a);
     out[i] = _mm512_reduce_add_ps(a);
   }
+}
+
+}  // namespace
+
+void dots_1(const float* q, const float* rows, size_t n, size_t stride, size_t width, float* out) {
+  dots_1_impl<LoadF32>(q, rows, n, stride, width, out);
+}
+
+void dots_1_f16(const float* q, const uint16_t* rows, size_t n, size_t stride, size_t width, float* out) {
+  dots_1_impl<LoadF16>(q, rows, n, stride, width, out);
+}
+
+void dots_1_i8(const float* q, const int8_t* rows, const float* scales, size_t n, size_t stride, size_t width,
+               float* out) {
+  dots_1_impl<LoadI8>(q, rows, n, stride, width, out);
+  for (size_t i = 0; i < n; ++i) out[i] *= scales[i];
 }
 
 namespace {
@@ -204,6 +250,25 @@ void dots_1(const float* q, const float* rows, size_t n, size_t stride, size_t w
     float s = 0;
     for (size_t k = 0; k < width; ++k) s += q[k] * r[k];
     out[i] = s;
+  }
+}
+
+void dots_1_f16(const float* q, const uint16_t* rows, size_t n, size_t stride, size_t width, float* out) {
+  for (size_t i = 0; i < n; ++i) {
+    const uint16_t* r = rows + i * stride;
+    float s = 0;
+    for (size_t k = 0; k < width; ++k) s += q[k] * float_from_half(r[k]);
+    out[i] = s;
+  }
+}
+
+void dots_1_i8(const float* q, const int8_t* rows, const float* scales, size_t n, size_t stride, size_t width,
+               float* out) {
+  for (size_t i = 0; i < n; ++i) {
+    const int8_t* r = rows + i * stride;
+    float s = 0;
+    for (size_t k = 0; k < width; ++k) s += q[k] * r[k];
+    out[i] = s * scales[i];
   }
 }
 

@@ -1,6 +1,7 @@
 // Row storage shared by every index: two row-major matrices, means (N, padded_dim) and sigmas
-// (N, padded_dim), each row zero-padded to a multiple of 16 floats (one AVX-512 register) so
-// kernels never need a tail. Separate matrices keep mean-only scans (ip, cosine, csd) reading
+// (N, padded_dim), each row zero-padded to a multiple of 16 elements (one AVX-512 register) so
+// kernels never need a tail. Elements are stored as fp32, fp16 or int8 with a per-row scale
+// (row_codec.h; the graph index uses fp32 only). Separate matrices keep mean-only scans (ip, cosine, csd) reading
 // 4*N*padded_dim contiguous bytes; W2 adds the sigma matrix. Per row it also keeps the id,
 // modality, metadata and two precomputed constants:
 //   bias     = -(||mu||^2 + ||sigma||^2)   CSD and W2 rank as 2<q, x> + bias (see flat_index.cpp)
@@ -18,28 +19,35 @@
 
 #include "common/binary_io.h"
 #include "index/index.h"
+#include "index/row_codec.h"
 
 namespace clasp::index {
 
-/// 64-byte aligned float buffer (std::vector with an aligned allocator).
+/// Allocates `bytes` 64-byte aligned; buffers of 4 MiB and more are 2 MiB aligned and advised
+/// to use transparent huge pages (first touch ~10x faster in this VM, fewer TLB misses in scans).
+void* allocate_rows(size_t bytes);
+void free_rows(void* p, size_t bytes);
+
+/// 64-byte aligned buffer (std::vector with an aligned, huge-page-advised allocator).
 template <typename T>
 struct AlignedAllocator {
   using value_type = T;
   AlignedAllocator() = default;
   template <typename U>
   AlignedAllocator(const AlignedAllocator<U>&) {}
-  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
-  void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t(64)); }
+  T* allocate(size_t n) { return static_cast<T*>(allocate_rows(n * sizeof(T))); }
+  void deallocate(T* p, size_t n) { free_rows(p, n * sizeof(T)); }
   template <typename U>
   bool operator==(const AlignedAllocator<U>&) const { return true; }
 };
 using AlignedFloats = std::vector<float, AlignedAllocator<float>>;
+using AlignedBytes = std::vector<uint8_t, AlignedAllocator<uint8_t>>;
 
 inline size_t round_up16(size_t d) { return (d + 15) / 16 * 16; }
 
 class VectorStore {
  public:
-  explicit VectorStore(size_t dim);
+  explicit VectorStore(size_t dim, Storage storage = Storage::kF32);
   VectorStore(const VectorStore&) = delete;  // mean_/sigma_ point into owned_* or a mapping
   VectorStore& operator=(const VectorStore&) = delete;
   VectorStore(VectorStore&&) = default;      // moving a vector keeps its buffer: pointers stay valid
@@ -47,15 +55,26 @@ class VectorStore {
 
   size_t dim() const { return dim_; }
   size_t padded_dim() const { return dp_; }
-  size_t stride() const { return dp_; }  // floats from one row to the next, in both matrices
+  size_t stride() const { return dp_; }  // elements from one row to the next, in both matrices
+  Storage storage() const { return storage_; }
+  size_t row_bytes() const { return dp_ * code_bytes(storage_); }
   size_t size() const { return ids_.size(); }  // rows, tombstoned ones included
   size_t live() const { return row_of_.size(); }
 
-  /// Mean / sigma of row r (padded_dim floats each).
-  const float* mean(size_t r) const { return mean_ + r * dp_; }
-  const float* sigma(size_t r) const { return sigma_ + r * dp_; }
-  const float* means() const { return mean_; }
-  const float* sigmas() const { return sigma_; }
+  /// Mean / sigma of row r (padded_dim floats each); fp32 storage only.
+  const float* mean(size_t r) const { return means() + r * dp_; }
+  const float* sigma(size_t r) const { return sigmas() + r * dp_; }
+  const float* means() const;
+  const float* sigmas() const;
+  /// Coded rows in any storage (row r starts at r * row_bytes()); int8 per-row scales (nullptr
+  /// for fp32 / fp16).
+  const uint8_t* mean_codes() const { return mean_; }
+  const uint8_t* sigma_codes() const { return sigma_; }
+  const float* mean_scales() const { return storage_ == Storage::kI8 ? mean_scale_.data() : nullptr; }
+  const float* sigma_scales() const { return storage_ == Storage::kI8 ? sigma_scale_.data() : nullptr; }
+  /// Decodes rows [r0, r0 + n) of the mean / sigma matrix into floats padded_dim apart.
+  void decode_means(size_t r0, size_t n, float* out) const;
+  void decode_sigmas(size_t r0, size_t n, float* out) const;
   uint64_t id(size_t r) const { return ids_[r]; }
   Modality modality(size_t r) const { return static_cast<Modality>(modality_[r]); }
   const uint8_t* modalities() const { return modality_.data(); }
@@ -75,27 +94,32 @@ class VectorStore {
   void mark_dead(size_t r);
   bool dead(size_t r) const { return ids_[r] == kDeadId; }
   static constexpr uint64_t kDeadId = ~0ull;  // reserved; refused as an item id
-  /// The item stored at row r.
+  /// The item stored at row r (fp16 / int8: the decoded values).
   Item item(size_t r) const;
   void reserve(size_t n);
 
-  /// Serialises dim, rows, constants, ids, modalities and metadata.
+  /// Serialises dim, storage, rows, constants, ids, modalities and metadata (snapshot v2).
   void save(BinaryWriter& w) const;
-  /// Reads what save() wrote; the matrices are viewed in place (memory-mapped) when `map_rows`.
+  /// Reads what save() wrote (snapshot v1: fp32 rows, no storage field; v2: as written); the
+  /// matrices are viewed in place (memory-mapped) when `map_rows`.
   static VectorStore load(BinaryReader& r, bool map_rows);
 
-  /// Bytes held per item (rows + constants + id + modality; metadata strings excluded).
-  size_t bytes_per_item() const { return 2 * dp_ * 4 + 4 + 4 + 8 + 1; }
+  /// Bytes held per item (rows + int8 scales + constants + id + modality; metadata excluded).
+  size_t bytes_per_item() const {
+    return 2 * row_bytes() + (storage_ == Storage::kI8 ? 8 : 0) + 4 + 4 + 8 + 1;
+  }
 
  private:
   void make_owned();  // copy mapped matrices into owned memory before the first write
   void sync_data() { mean_ = owned_mean_.data(), sigma_ = owned_sigma_.data(); }
 
   size_t dim_, dp_;
-  AlignedFloats owned_mean_, owned_sigma_;
-  const float* mean_ = nullptr;
-  const float* sigma_ = nullptr;
+  Storage storage_;
+  AlignedBytes owned_mean_, owned_sigma_;
+  const uint8_t* mean_ = nullptr;
+  const uint8_t* sigma_ = nullptr;
   std::shared_ptr<const void> mapping_;  // set while rows are memory-mapped
+  std::vector<float> mean_scale_, sigma_scale_;  // int8 only
   std::vector<float> bias_, inv_norm_;
   std::vector<uint64_t> ids_;
   std::vector<uint8_t> modality_;

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   build_cmd->add_option("--model", b.model, "model file (with --data): encode a dataset");
   build_cmd->add_option("--data", b.data, "dataset directory (sim episode_io)");
   build_cmd->add_option("--output", b.output, "index snapshot to write")->required();
-  build_cmd->add_option("--type", b.description, "factory string: Flat, HNSW32, HNSW16,ef=128,...");
+  build_cmd->add_option("--type", b.description, "factory string: Flat, Flat,fp16, Flat,int8, HNSW32, HNSW16,ef=128,...");
   QueryOptions q;
   auto* query_cmd = app.add_subcommand("query", "top-k for query embeddings or stored items");
   query_cmd->add_option("--index", q.index, "index snapshot")->required();

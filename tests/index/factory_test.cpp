@@ -10,6 +10,10 @@ namespace {
 TEST(Factory, KnownDescriptions) {
   EXPECT_EQ(make_index("Flat", 8)->description(), "Flat");
   EXPECT_EQ(make_index(" Flat ", 8)->description(), "Flat");
+  EXPECT_EQ(make_index("Flat,fp32", 8)->description(), "Flat");
+  EXPECT_EQ(make_index("Flat, fp16", 8)->description(), "Flat,fp16");
+  EXPECT_EQ(make_index("Flat,int8", 8)->description(), "Flat,int8");
+  EXPECT_EQ(parse_flat_storage("Flat,int8"), Storage::kI8);
   EXPECT_EQ(make_index("HNSW32", 8)->description(), "HNSW32,ef=64,efC=200");
   EXPECT_EQ(make_index("HNSW16,ef=128", 8)->description(), "HNSW16,ef=128,efC=200");
   EXPECT_EQ(make_index("HNSW16, efC=100 ,ef=40", 8)->description(), "HNSW16,ef=40,efC=100");
@@ -22,7 +26,8 @@ TEST(Factory, KnownDescriptions) {
 
 TEST(Factory, UnknownOrMalformedDescriptionsAreRefused) {
   for (const char* bad : {"", "flat", "IVF100", "HNSW", "HNSWx", "HNSW1", "HNSW32,ef", "HNSW32,ef=0",
-                          "HNSW32,ef=12x", "HNSW32,foo=3", "Flat,fp16x", "HNSW99999"}) {
+                          "HNSW32,ef=12x", "HNSW32,foo=3", "Flat,fp16x", "Flat,int4", "Flat,fp16,int8", "Flat,",
+                          "HNSW99999"}) {
     try {
       make_index(bad, 8);
       ADD_FAILURE() << "accepted '" << bad << "'";

@@ -7,6 +7,8 @@
 #include <limits>
 
 #include "common/error.h"
+#include "common/rng.h"
+#include "index/eval.h"
 #include "tests/index/test_data.h"
 
 namespace clasp::index {
@@ -77,6 +79,132 @@ TEST(FlatIndex, MatchProbabilityOverAllItemsMatchesReference) {
   p.mc.scale = 2.0f;
   p.mc.shift = 2.0f;
   for (const auto& q : views(queries)) expect_matches(items, q, 5, p, index.search_one(q, 5, p), 1e-5);
+}
+
+// Bound on |score(stored item) - score(original item)| for a query: each coded element is off by
+// at most e_k (fp16: |x_k| 2^-11; int8: max|x| / 254), the dot by sum |q_k| e_k; csd and w2 take
+// 2x the dot, cosine divides by |q||x|. Plus float rounding.
+double codec_bound(Storage st, const GaussianView& q, const Item& x, Score s) {
+  auto dot_err = [&](std::span<const float> qv, const std::vector<float>& xv) {
+    float mx = 0;
+    for (float v : xv) mx = std::max(mx, std::fabs(v));
+    double e = 0;
+    for (size_t k = 0; k < xv.size(); ++k)
+      e += std::fabs(qv[k]) * (st == Storage::kF16 ? std::fabs(xv[k]) * 0x1p-11 : mx / 254.0);
+    return e;
+  };
+  double b = dot_err(q.mean, x.mean);
+  if (s == Score::kCosine) {
+    double qq = 0, xx = 0;
+    for (size_t k = 0; k < x.mean.size(); ++k) qq += double(q.mean[k]) * q.mean[k], xx += double(x.mean[k]) * x.mean[k];
+    b /= std::sqrt(qq * xx);
+  }
+  if (s == Score::kExpectedSqDist) b *= 2;
+  if (s == Score::kWasserstein2) b = 2 * (b + dot_err(q.sigma, x.sigma));
+  return b + 2e-4;
+}
+
+// Quantised rows: every reported score is within the codec bound of the exact score of that item,
+// and rank by rank the exact score of the hit is within twice the largest bound of the reference
+// top-k (only near-ties may swap).
+TEST(FlatIndex, QuantisedStorageWithinCodecErrorOfReference) {
+  for (Storage st : {Storage::kF16, Storage::kI8}) {
+    for (size_t d : {7, 32, 70}) {
+      const auto items = make_items(700, d, 11 + d, d > 8 ? 8 : 0);
+      const auto queries = make_items(40, d, 99 + d, d > 8 ? 8 : 0, 1000);
+      FlatIndex index(d, st);
+      index.add_batch(items);
+      for (Score s : {Score::kInnerProduct, Score::kCosine, Score::kExpectedSqDist, Score::kWasserstein2}) {
+        for (size_t b : {1, 5, 33}) {
+          SearchParams p;
+          p.score = s;
+          const auto qv = views(queries);
+          const auto res = index.search(std::span(qv.data(), b), 10, p);
+          for (size_t j = 0; j < b; ++j) {
+            const auto ref = naive_topk(items, qv[j], 10, p);
+            ASSERT_EQ(res[j].size(), ref.size());
+            double worst = 0;
+            for (const Item& it : items) worst = std::max(worst, codec_bound(st, qv[j], it, s));
+            for (size_t r = 0; r < ref.size(); ++r) {
+              const Item& it = items[res[j][r].id];
+              const double exact = score_reference(s, qv[j], it.view(), it.id, p.mc);
+              EXPECT_NEAR(res[j][r].score, exact, codec_bound(st, qv[j], it, s))
+                  << storage_name(st) << " " << score_name(s) << " d=" << d << " b=" << b << " rank " << r;
+              EXPECT_NEAR(exact, ref[r].first, 2 * worst) << storage_name(st) << " " << score_name(s) << " rank " << r;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+// On seeded low-rank data (like learned embeddings) the quantised top-10 is the fp32 top-10: recall
+// against fp32 and the retrieval R@k of noisy copies of stored items stay where fp32 has them.
+TEST(FlatIndex, QuantisedStorageKeepsRecallAndRk) {
+  const size_t n = 4000, d = 64;
+  const auto items = make_items(n, d, 5, 16);
+  std::vector<Item> queries = make_items(200, d, 6, 16, 1u << 20);
+  Rng rng(8);
+  for (size_t j = 0; j < queries.size(); ++j) {  // query j is a noisy copy of item 17 j
+    const Item& t = items[17 * j];
+    for (size_t k = 0; k < d; ++k) queries[j].mean[k] = t.mean[k] + static_cast<float>(0.1 * rng.normal());
+    queries[j].meta.label = t.meta.label;
+  }
+  FlatIndex exact(d);
+  exact.add_batch(items);
+  std::vector<EvalQuery> eq;
+  for (size_t j = 0; j < queries.size(); ++j) eq.push_back({queries[j].view(), 17 * j, queries[j].meta.label});
+  SearchParams p;
+  p.score = Score::kExpectedSqDist;
+  p.threads = 1;  // hundreds of small searches: one thread each is faster on a shared machine
+  const auto qv = views(queries);
+  const auto truth = exact.search(qv, 10, p);
+  const EvalResult base = evaluate(exact, eq, {1, 5, 10}, p);
+  for (Storage st : {Storage::kF16, Storage::kI8}) {
+    FlatIndex q(d, st);
+    q.add_batch(items);
+    const auto got = q.search(qv, 10, p);
+    size_t hit = 0;
+    for (size_t j = 0; j < qv.size(); ++j)
+      for (const Hit& h : got[j])
+        hit += std::count_if(truth[j].begin(), truth[j].end(), [&](const Hit& t) { return t.id == h.id; });
+    const double recall = double(hit) / (10.0 * qv.size());
+    EXPECT_GE(recall, st == Storage::kF16 ? 0.995 : 0.97) << storage_name(st);
+    const EvalResult r = evaluate(q, eq, {1, 5, 10}, p);
+    for (size_t i = 0; i < 3; ++i) {
+      EXPECT_NEAR(r.recall_strict[i], base.recall_strict[i], 0.011) << storage_name(st) << " R@" << r.ks[i];
+      EXPECT_NEAR(r.recall_semantic[i], base.recall_semantic[i], 0.011) << storage_name(st) << " R@" << r.ks[i];
+    }
+    EXPECT_GT(base.recall_strict[2], 0.5);  // the task is neither hopeless nor trivial
+    EXPECT_LT(base.recall_strict[0], 0.95);
+  }
+}
+
+TEST(FlatIndex, QuantisedStorageAddRemoveGetAndMatchProb) {
+  const size_t d = 24;
+  const auto items = make_items(60, d, 8);
+  for (Storage st : {Storage::kF16, Storage::kI8}) {
+    FlatIndex index(d, st);
+    EXPECT_EQ(index.description(), std::string("Flat,") + storage_name(st));
+    for (const Item& it : items) index.add(it);
+    EXPECT_TRUE(index.remove(3));
+    EXPECT_TRUE(index.remove(59));
+    EXPECT_EQ(index.size(), 58u);
+    const auto got = index.get(10);  // decoded: within the codec error of what was added
+    ASSERT_TRUE(got.has_value());
+    for (size_t k = 0; k < d; ++k) {
+      EXPECT_NEAR(got->mean[k], items[10].mean[k], st == Storage::kF16 ? 1e-3 : 1.0 / 254);
+      EXPECT_NEAR(got->sigma[k], items[10].sigma[k], st == Storage::kF16 ? 2e-4 : 0.3 / 254);
+    }
+    EXPECT_EQ(index.get(58)->meta, items[58].meta);  // moved into row 3 by the removal
+    for (const Hit& h : index.search_one(items[3].view(), 58)) EXPECT_NE(h.id, 3u);
+    SearchParams p;
+    p.score = Score::kMatchProb;
+    const auto hits = index.search_one(items[5].view(), 3, p);
+    ASSERT_EQ(hits.size(), 3u);
+    EXPECT_EQ(hits[0].id, 5u);  // an item matches itself best
+  }
 }
 
 TEST(FlatIndex, ModalityFilterAndSmallIndex) {

@@ -6,7 +6,9 @@
 #include <fstream>
 
 #include "common/error.h"
+#include "common/binary_io.h"
 #include "index/factory.h"
+#include "index/flat_index.h"
 #include "tests/index/temp_dir.h"
 #include "tests/index/test_data.h"
 
@@ -67,7 +69,7 @@ TEST_P(IndexIo, SaveLoadRoundTripMappedAndCopied) {
     EXPECT_TRUE((top[0].id == 10 && top[1].id == 6000) || (top[0].id == 6000 && top[1].id == 10));
   }
   const auto info = inspect_index(path);
-  EXPECT_EQ(info.items, index->size() + (std::string(GetParam()) == "Flat" ? 0 : 3));  // HNSW keeps tombstones
+  EXPECT_EQ(info.items, index->size() + (std::string(GetParam()).rfind("Flat", 0) == 0 ? 0 : 3));  // HNSW keeps tombstones
   EXPECT_EQ(info.dim, 40u);
   EXPECT_EQ(info.generation, 7u);
 }
@@ -107,7 +109,66 @@ TEST_P(IndexIo, RefusesTruncatedAndCorruptSnapshots) {
   expect_code(dir.file("missing.snap"), ErrorCode::kNotFound);
 }
 
-INSTANTIATE_TEST_SUITE_P(Types, IndexIo, ::testing::Values("Flat", "HNSW8,ef=32,efC=40"));
+INSTANTIATE_TEST_SUITE_P(Types, IndexIo, ::testing::Values("Flat", "Flat,fp16", "Flat,int8", "HNSW8,ef=32,efC=40"));
+
+// Snapshot v1 (before row storage was recorded: fp32 rows, no storage field) still loads.
+TEST(IndexIoVersions, ReadsVersion1Snapshots) {
+  TempDir dir;
+  const size_t d = 20, dp = 32;
+  const auto items = make_items(30, d, 4);
+  FlatIndex index(d);
+  index.add_batch(items);
+  BinaryWriter w;
+  w.put_string("Flat");
+  w.put<uint64_t>(3);
+  w.put<uint64_t>(d);
+  w.put<uint64_t>(items.size());
+  std::vector<float> means(items.size() * dp, 0.0f), sigmas(means.size(), 0.0f), bias, inv;
+  std::vector<uint64_t> ids;
+  std::vector<uint8_t> mods;
+  for (size_t i = 0; i < items.size(); ++i) {
+    std::copy(items[i].mean.begin(), items[i].mean.end(), means.begin() + i * dp);
+    std::copy(items[i].sigma.begin(), items[i].sigma.end(), sigmas.begin() + i * dp);
+    bias.push_back(index.store().biases()[i]);
+    inv.push_back(index.store().inv_norms()[i]);
+    ids.push_back(items[i].id);
+    mods.push_back(static_cast<uint8_t>(items[i].modality));
+  }
+  w.put_vector(means);
+  w.put_vector(sigmas);
+  w.put_vector(bias);
+  w.put_vector(inv);
+  w.put_vector(ids);
+  w.put_vector(mods);
+  for (const Item& it : items) w.put_string(it.meta.label), w.put_string(it.meta.text), w.put_string(it.meta.episode);
+  const std::string path = dir.file("v1.snap");
+  w.commit(path, "CLASPIDX", 1);
+  uint64_t gen = 0;
+  const auto loaded = load_index(path, {}, &gen);
+  EXPECT_EQ(gen, 3u);
+  expect_same_index(index, *loaded, make_items(4, d, 5, 0, 100));
+  EXPECT_EQ(inspect_index(path).items, items.size());
+}
+
+// A snapshot whose description and recorded row storage disagree is refused, not reinterpreted.
+TEST(IndexIoVersions, RefusesStorageThatContradictsTheDescription) {
+  TempDir dir;
+  FlatIndex index(16);
+  index.add_batch(make_items(10, 16, 4));
+  BinaryWriter w;
+  w.put_string("Flat,int8");
+  w.put<uint64_t>(0);
+  index.store().save(w);  // fp32 rows
+  const std::string path = dir.file("lie.snap");
+  w.commit(path, "CLASPIDX", 2);
+  try {
+    load_index(path);
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kCorrupt) << e.what();
+    EXPECT_NE(std::string(e.what()).find("int8"), std::string::npos) << e.what();
+  }
+}
 
 }  // namespace
 }  // namespace clasp::index
