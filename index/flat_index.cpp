@@ -25,6 +25,10 @@ namespace {
 // L2 while every query tile passes over it. 240 is a multiple of the kernels. 4- and 8-row steps.
 constexpr size_t kBlockRows = 240;
 constexpr size_t kTileQueries = 32;  // batches of >= 32 use the tiled micro-kernel
+// Threads take chunks of blocks dynamically: on a shared machine a thread whose core is busy with
+// another process does less of the scan instead of holding up the result. 16 blocks (3840 rows,
+// 3.75 MiB of fp32 rows at d = 256) keep each thread's reads long and sequential.
+constexpr size_t kChunkBlocks = 16;
 
 // Per-thread scan state: one top-k and a cached threshold per query.
 struct Collector {
@@ -38,7 +42,7 @@ struct Collector {
 };
 
 // Turns a block of dots (n rows x b queries, row-major with row pitch `pitch`) into keys and feeds
-// the ones that beat each query's threshold into its heap. Rows failing the modality filter are
+// the ones that reach each query's threshold into its heap (which breaks ties by row). Rows failing the modality filter are
 // skipped. The common case (nothing beats the threshold) is one fma + compare per 16 pairs.
 void epilogue(const QueryPlan& plan, const VectorStore& s, size_t row0, size_t n, const float* dots,
               size_t pitch, size_t j0, size_t b, int filter, Collector& c) {
@@ -57,18 +61,18 @@ void epilogue(const QueryPlan& plan, const VectorStore& s, size_t row0, size_t n
     const __m512 vs = _mm512_set1_ps(scale), va = _mm512_set1_ps(add);
     for (; j + 16 <= b; j += 16) {
       const __m512 key = _mm512_fmadd_ps(_mm512_loadu_ps(d + j), vs, va);
-      __mmask16 m = _mm512_cmp_ps_mask(key, _mm512_loadu_ps(c.thr.data() + j0 + j), _CMP_GT_OQ);
+      __mmask16 m = _mm512_cmp_ps_mask(key, _mm512_loadu_ps(c.thr.data() + j0 + j), _CMP_GE_OQ);
       while (m) {
         const int l = __builtin_ctz(m);
         m &= m - 1;
         const float kv = d[j + l] * scale + add;
-        if (kv > c.thr[j0 + j + l]) c.push(j0 + j + l, kv, static_cast<uint32_t>(r));
+        if (kv >= c.thr[j0 + j + l]) c.push(j0 + j + l, kv, static_cast<uint32_t>(r));
       }
     }
 #endif
     for (; j < b; ++j) {
       const float kv = d[j] * scale + add;
-      if (kv > c.thr[j0 + j]) c.push(j0 + j, kv, static_cast<uint32_t>(r));
+      if (kv >= c.thr[j0 + j]) c.push(j0 + j, kv, static_cast<uint32_t>(r));
     }
   }
 }
@@ -189,9 +193,8 @@ std::vector<std::vector<Hit>> FlatIndex::search_locked(std::span<const GaussianV
     auto add2 = [&](size_t count) {
       for (size_t i = 0; i < count; ++i) dots[i] += dots2[i];
     };
-    // Contiguous block ranges per thread keep each thread's reads sequential.
-    const size_t blo = blocks * t / threads, bhi = blocks * (t + 1) / threads;
-    for (size_t blk = blo; blk < bhi; ++blk) {
+#pragma omp for schedule(dynamic, kChunkBlocks) nowait
+    for (size_t blk = 0; blk < blocks; ++blk) {
       const size_t r0 = blk * kBlockRows;
       const size_t nr = std::min(kBlockRows, n - r0);
       if (b == 1) {

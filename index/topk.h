@@ -1,5 +1,7 @@
-// A bounded min-heap of (key, row) keeping the k largest keys: the partial top-k fused into every
-// scan. threshold() is the key a candidate must beat once the heap is full.
+// A bounded min-heap of (key, row) keeping the k best entries under the total order "larger key,
+// then smaller row": the partial top-k fused into every scan. Because ties are broken by row, the
+// result does not depend on the order rows arrive in (threads take blocks dynamically).
+// threshold() is the key a candidate must reach once the heap is full.
 #pragma once
 
 #include <algorithm>
@@ -18,12 +20,12 @@ class TopK {
   bool full() const { return heap_.size() >= k_; }
   size_t size() const { return heap_.size(); }
 
-  /// Inserts (key, row) if it beats the threshold; ties keep the earlier row.
+  /// Inserts (key, row) if it beats the worst kept entry (equal keys: the smaller row wins).
   void push(float key, uint32_t row) {
     if (!full()) {
       heap_.emplace_back(key, row);
       std::push_heap(heap_.begin(), heap_.end(), cmp);
-    } else if (key > heap_.front().first) {
+    } else if (cmp({key, row}, heap_.front())) {
       std::pop_heap(heap_.begin(), heap_.end(), cmp);
       heap_.back() = {key, row};
       std::push_heap(heap_.begin(), heap_.end(), cmp);
@@ -42,8 +44,9 @@ class TopK {
   }
 
  private:
+  // "a is better than b": the heap's front is the worst kept entry.
   static bool cmp(const std::pair<float, uint32_t>& a, const std::pair<float, uint32_t>& b) {
-    return a.first > b.first;  // min-heap on key
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
   }
   size_t k_;
   std::vector<std::pair<float, uint32_t>> heap_;

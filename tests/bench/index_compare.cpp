@@ -6,6 +6,7 @@
 #include <faiss/IndexFlat.h>
 #include <faiss/IndexHNSW.h>
 #include <hnswlib/hnswlib.h>  // defines non-inline functions: this is the only TU including it
+#include <immintrin.h>
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -19,6 +20,7 @@
 #include "index/factory.h"
 #include "index/flat_index.h"
 #include "index/hnsw_index.h"
+#include "index/kernels.h"
 #include "tests/bench/index_data.h"
 
 using namespace clasp::index;
@@ -67,6 +69,62 @@ std::vector<std::vector<int64_t>> ids_of(const std::vector<std::vector<Hit>>& r)
   return out;
 }
 
+// The bandwidth floor, measured beside every query: the same bytes streamed by a plain read on
+// all threads (one 64-byte load + add per line), optionally with the scan kernels' software
+// prefetch. Returns seconds.
+double stream_read(const uint8_t* p, size_t bytes, bool prefetch) {
+  const auto a = Clock::now();
+  int64_t sink = 0;
+#pragma omp parallel reduction(+ : sink)
+  {
+    const size_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const size_t lines = bytes / 256;
+    const uint8_t* lo = p + lines * t / nt * 256;
+    const uint8_t* hi = p + lines * (t + 1) / nt * 256;
+    __m512i a0 = _mm512_setzero_si512(), a1 = a0, a2 = a0, a3 = a0;
+    for (const uint8_t* x = lo; x < hi; x += 256) {
+      if (prefetch)
+        for (int l = 0; l < 4; ++l) _mm_prefetch(reinterpret_cast<const char*>(x) + 4096 + 64 * l, _MM_HINT_T0);
+      a0 = _mm512_add_epi32(a0, _mm512_loadu_si512(x));
+      a1 = _mm512_add_epi32(a1, _mm512_loadu_si512(x + 64));
+      a2 = _mm512_add_epi32(a2, _mm512_loadu_si512(x + 128));
+      a3 = _mm512_add_epi32(a3, _mm512_loadu_si512(x + 192));
+    }
+    sink += _mm512_reduce_add_epi32(_mm512_add_epi32(_mm512_add_epi32(a0, a1), _mm512_add_epi32(a2, a3)));
+  }
+  volatile int64_t keep = sink;
+  (void)keep;
+  return secs(a, Clock::now());
+}
+
+// The single-query kernel alone (no top-k, no epilogue) over every row, split like the search.
+double kernel_only(const VectorStore& st, const float* q, std::vector<float>& out) {
+  const auto a = Clock::now();
+  const size_t n = st.size(), dp = st.padded_dim();
+#pragma omp parallel
+  {
+    const size_t t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    for (size_t r = lo; r < hi; r += 240) {
+      const size_t nr = std::min<size_t>(240, hi - r);
+      const uint8_t* rows = st.mean_codes() + r * st.row_bytes();
+      switch (st.storage()) {
+        case Storage::kF32: kernels::dots_1(q, reinterpret_cast<const float*>(rows), nr, dp, dp, &out[r]); break;
+        case Storage::kF16: kernels::dots_1_f16(q, reinterpret_cast<const uint16_t*>(rows), nr, dp, dp, &out[r]); break;
+        case Storage::kI8:
+          kernels::dots_1_i8(q, reinterpret_cast<const int8_t*>(rows), st.mean_scales() + r, nr, dp, dp, &out[r]);
+          break;
+      }
+    }
+  }
+  return secs(a, Clock::now());
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,6 +136,7 @@ int main(int argc, char** argv) {
   int M = 16, efc = 200;
   bool exact = false, hnsw = false, faiss_hnsw = false, skip_faiss = false;
   std::string scores = "ip,csd,w2";
+  std::vector<std::string> storages{"fp32"};
   app.add_option("--n", n, "items");
   app.add_option("--d", d, "dimension");
   app.add_option("--data", data, "random | lowrank")->check(CLI::IsMember({"random", "lowrank"}));
@@ -87,6 +146,7 @@ int main(int argc, char** argv) {
   app.add_option("--M", M, "HNSW M");
   app.add_option("--efc", efc, "HNSW efConstruction");
   app.add_option("--scores", scores, "clasp exact scores: ip,csd,w2");
+  app.add_option("--storage", storages, "clasp Flat row storages: fp32 fp16 int8");
   app.add_flag("--exact", exact, "exact search: clasp Flat vs FAISS IndexFlatIP");
   app.add_flag("--hnsw", hnsw, "graph search: clasp HNSW vs hnswlib");
   app.add_flag("--faiss-hnsw", faiss_hnsw, "also FAISS IndexHNSWFlat (slow build)");
@@ -96,15 +156,21 @@ int main(int argc, char** argv) {
   std::printf("# n=%zu d=%zu data=%s threads=%d queries=%zu\n", n, d, data.c_str(), omp_get_max_threads(), nq);
   bench::DataGen gen(d, data == "lowrank", 7);
   FlatIndex flat(d);
+  std::vector<std::unique_ptr<FlatIndex>> coded;  // the other storages, same items
+  for (const std::string& sname : storages)
+    if (sname != "fp32") coded.push_back(std::make_unique<FlatIndex>(d, parse_storage(sname)));
   std::vector<float> means(n * d);
   auto t0 = Clock::now();
   for (size_t at = 0; at < n; at += 50000) {
     const auto items = gen.items(std::min<size_t>(50000, n - at), at);
     flat.add_batch(items);
+    for (auto& c : coded) c->add_batch(items);
     for (size_t i = 0; i < items.size(); ++i) std::copy(items[i].mean.begin(), items[i].mean.end(), &means[(at + i) * d]);
   }
-  std::printf("# data generated + clasp Flat add in %.1f s; clasp bytes/item %zu (fp32 mean+sigma)\n",
-              secs(t0, Clock::now()), flat.store().bytes_per_item());
+  std::printf("# data generated + clasp Flat add (%zu storages) in %.1f s\n", 1 + coded.size(), secs(t0, Clock::now()));
+  std::printf("# bytes per stored item (d=%zu, metadata excluded): Flat fp32 %zu", d, flat.store().bytes_per_item());
+  for (const auto& c : coded) std::printf(", %s %zu", c->description().c_str(), c->store().bytes_per_item());
+  std::printf("\n");
   bench::DataGen qgen(d, data == "lowrank", 99);
   const auto qitems = qgen.items(std::max<size_t>(nq, *std::max_element(batches.begin(), batches.end())), 1ull << 40);
   std::vector<GaussianView> qv;
@@ -115,41 +181,79 @@ int main(int argc, char** argv) {
   const auto truth = ids_of(flat.search(q_lat, k));
 
   if (exact) {
-    std::printf("\n| impl | score | single p50 ms | p99 ms | GB/s (share of %.1f) | GB per CPU-s |", kPeakGBs);
+    std::printf("\n| impl | score | single p50 ms | p99 ms | floor ms (p50 / floor) | GB/s (share of %.1f) | GB per CPU-s | "
+                "recall@%zu vs fp32 |", kPeakGBs, k);
     for (size_t b : batches) std::printf(" b%zu q/s (GFLOP/s, share; GFLOP per CPU-s, share of 1-core peak) |", b);
-    std::printf("\n|---|---|---|---|---|---|");
+    std::printf("\n|---|---|---|---|---|---|---|---|");
     for (size_t i = 0; i < batches.size(); ++i) std::printf("---|");
     std::printf("\n");
-    for (const std::string& sname : {std::string("ip"), std::string("csd"), std::string("w2")}) {
-      if (scores.find(sname) == std::string::npos) continue;
-      SearchParams p;
-      p.score = parse_score(sname);
-      const size_t width = p.score == Score::kWasserstein2 ? 2 * d : d;
-      std::vector<double> lat;
-      const double c0 = cpu_now();
-      for (size_t j = 0; j < nq; ++j) {
-        const auto a = Clock::now();
-        flat.search_one(qv[j], k, p);
-        lat.push_back(secs(a, Clock::now()));
+    std::vector<const FlatIndex*> flats{&flat};
+    for (const auto& c : coded) flats.push_back(c.get());
+    struct Anatomy {
+      std::string what;
+      double floor_plain, floor_pf, kernel, search, recall;
+    };
+    std::vector<Anatomy> anatomy;
+    for (const FlatIndex* fi : flats) {
+      const VectorStore& st = fi->store();
+      for (const std::string& sname : {std::string("ip"), std::string("csd"), std::string("w2")}) {
+        if (scores.find(sname) == std::string::npos) continue;
+        SearchParams p;
+        p.score = parse_score(sname);
+        const bool two = p.score == Score::kWasserstein2;
+        const size_t width = two ? 2 * d : d;
+        const size_t bytes = st.size() * st.row_bytes();  // per matrix
+        // Single queries, each beside a plain read of the same bytes (and, for ip, the kernel alone
+        // and a prefetched read), so the ratio to the floor is measured under the same conditions.
+        std::vector<double> lat, fl_plain, fl_pf, kern;
+        std::vector<std::vector<int64_t>> got;
+        std::vector<float> out(st.size());
+        AlignedFloats q(st.padded_dim(), 0.0f);
+        const double c0 = cpu_now();
+        double cpu_search = 0;
+        for (size_t j = 0; j < nq; ++j) {
+          fl_plain.push_back(stream_read(st.mean_codes(), bytes, false) +
+                             (two ? stream_read(st.sigma_codes(), bytes, false) : 0.0));
+          if (p.score == Score::kInnerProduct) {
+            fl_pf.push_back(stream_read(st.mean_codes(), bytes, true));
+            std::copy(qv[j].mean.begin(), qv[j].mean.end(), q.begin());
+            kern.push_back(kernel_only(st, q.data(), out));
+          }
+          const double cs = cpu_now();
+          const auto a = Clock::now();
+          const auto hits = fi->search_one(qv[j], k, p);
+          lat.push_back(secs(a, Clock::now()));
+          cpu_search += cpu_now() - cs;
+          got.emplace_back();
+          for (const Hit& h : hits) got.back().push_back(int64_t(h.id));
+        }
+        (void)c0;
+        const double cpu1 = cpu_search / nq;
+        const Lat L = percentiles(lat);
+        const double floor_ms = median(fl_plain) * 1e3;
+        const double gbs = double(bytes) * (two ? 2 : 1) / L.mean / 1e9;
+        // Recall@k against fp32 exact for the same score (the truth above is ip).
+        std::vector<std::vector<int64_t>> ref = ids_of(flat.search(q_lat, k, p));
+        const double rec = recall(got, ref);
+        std::printf("| clasp %s | %s | %.2f | %.2f | %.2f (%.2fx) | %.1f (%.0f%%) | %.1f | %.4f |", fi->description().c_str(),
+                    sname.c_str(), L.p50 * 1e3, L.p99 * 1e3, floor_ms, L.p50 * 1e3 / floor_ms, gbs, 100 * gbs / kPeakGBs,
+                    double(bytes) * (two ? 2 : 1) / cpu1 / 1e9, rec);
+        if (p.score == Score::kInnerProduct)
+          anatomy.push_back({fi->description(), floor_ms, median(fl_pf) * 1e3, median(kern) * 1e3, L.p50 * 1e3, rec});
+        for (size_t b : batches) {
+          const size_t reps = std::max<size_t>(1, std::min<size_t>(8, 2000000000ull / (n * width * b / 16 + 1)));
+          const auto a = Clock::now();
+          const double cb = cpu_now();
+          for (size_t r = 0; r < reps; ++r) fi->search(std::span(qv.data(), b), k, p);
+          const double t = secs(a, Clock::now()) / reps;
+          const double ct = (cpu_now() - cb) / reps;
+          const double gf = 2.0 * n * width * b / t / 1e9, gfc = 2.0 * n * width * b / ct / 1e9;
+          std::printf(" %.0f (%.0f, %.0f%%; %.0f, %.0f%%) |", b / t, gf, 100 * gf / kPeakGflops, gfc,
+                      100 * gfc / (kPeakGflops / 2));
+        }
+        std::printf("\n");
+        std::fflush(stdout);
       }
-      const double cpu1 = (cpu_now() - c0) / nq;
-      const Lat L = percentiles(lat);
-      const double gbs = 4.0 * n * width / L.mean / 1e9;
-      std::printf("| clasp Flat | %s | %.2f | %.2f | %.1f (%.0f%%) | %.1f |", sname.c_str(), L.p50 * 1e3, L.p99 * 1e3,
-                  gbs, 100 * gbs / kPeakGBs, 4.0 * n * width / cpu1 / 1e9);
-      for (size_t b : batches) {
-        const size_t reps = std::max<size_t>(1, std::min<size_t>(8, 2000000000ull / (n * width * b / 16 + 1)));
-        const auto a = Clock::now();
-        const double cb = cpu_now();
-        for (size_t r = 0; r < reps; ++r) flat.search(std::span(qv.data(), b), k, p);
-        const double t = secs(a, Clock::now()) / reps;
-        const double ct = (cpu_now() - cb) / reps;
-        const double gf = 2.0 * n * width * b / t / 1e9, gfc = 2.0 * n * width * b / ct / 1e9;
-        std::printf(" %.0f (%.0f, %.0f%%; %.0f, %.0f%%) |", b / t, gf, 100 * gf / kPeakGflops, gfc,
-                    100 * gfc / (kPeakGflops / 2));
-      }
-      std::printf("\n");
-      std::fflush(stdout);
     }
     if (!skip_faiss) {
       faiss::IndexFlatIP fx(d);
@@ -171,8 +275,9 @@ int main(int argc, char** argv) {
       const double cpu1 = (cpu_now() - c0) / nqf;
       const Lat L = percentiles(lat);
       const double gbs = 4.0 * n * d / L.mean / 1e9;
-      std::printf("| FAISS IndexFlatIP | ip | %.2f | %.2f | %.1f (%.0f%%) | %.1f |", L.p50 * 1e3, L.p99 * 1e3, gbs,
-                  100 * gbs / kPeakGBs, 4.0 * n * d / cpu1 / 1e9);
+      std::vector<std::vector<int64_t>> tr(truth.begin(), truth.begin() + nqf);
+      std::printf("| FAISS IndexFlatIP | ip | %.2f | %.2f | — | %.1f (%.0f%%) | %.1f | %.4f |", L.p50 * 1e3, L.p99 * 1e3, gbs,
+                  100 * gbs / kPeakGBs, 4.0 * n * d / cpu1 / 1e9, recall(fids, tr));
       for (size_t b : batches) {
         const auto a = Clock::now();
         const double cb = cpu_now();
@@ -182,8 +287,19 @@ int main(int argc, char** argv) {
         std::printf(" %.0f (%.0f, %.0f%%; %.0f, %.0f%%) |", b / t, gf, 100 * gf / kPeakGflops, gfc,
                     100 * gfc / (kPeakGflops / 2));
       }
-      std::vector<std::vector<int64_t>> tr(truth.begin(), truth.begin() + nqf);
       std::printf("\n# FAISS add %.2f s; FAISS vs clasp top-%zu agreement %.4f\n", add_s, k, recall(fids, tr));
+    }
+    if (!anatomy.empty()) {
+      std::printf("\n# single-query anatomy (ip, medians over %zu queries, %d threads): where the time goes\n", nq,
+                  omp_get_max_threads());
+      std::printf("| storage | plain read of the bytes ms | prefetched read ms | kernel only ms | search p50 ms | "
+                  "search / plain read | search / prefetched read | search / fp32 plain read | recall@%zu vs fp32 |\n",
+                  k);
+      std::printf("|---|---|---|---|---|---|---|---|---|\n");
+      for (const Anatomy& an : anatomy)
+        std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.4f |\n", an.what.c_str(), an.floor_plain,
+                    an.floor_pf, an.kernel, an.search, an.search / an.floor_plain, an.search / an.floor_pf,
+                    an.search / anatomy[0].floor_plain, an.recall);
     }
   }
 

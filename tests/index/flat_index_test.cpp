@@ -207,6 +207,27 @@ TEST(FlatIndex, QuantisedStorageAddRemoveGetAndMatchProb) {
   }
 }
 
+// Threads take blocks dynamically; exact ties are still broken by row (= insertion order here), so
+// results never depend on the schedule: 5000 identical items, the query is one of them.
+TEST(FlatIndex, TiesAreBrokenByRowWhateverTheSchedule) {
+  const size_t d = 16;
+  Item base = make_items(1, d, 3).front();
+  std::vector<Item> items(5000, base);
+  for (size_t i = 0; i < items.size(); ++i) items[i].id = 100000 - i;  // row i holds id 100000 - i
+  for (Storage st : {Storage::kF32, Storage::kI8}) {
+    FlatIndex index(d, st);
+    index.add_batch(items);
+    for (int threads : {1, 2, 3})
+      for (size_t b : {1, 3, 40}) {
+        SearchParams p;
+        p.threads = threads;
+        std::vector<GaussianView> qs(b, base.view());
+        for (const auto& hits : index.search(qs, 10, p))
+          for (size_t r = 0; r < 10; ++r) ASSERT_EQ(hits[r].id, 100000 - r) << threads << " threads, b=" << b;
+      }
+  }
+}
+
 TEST(FlatIndex, ModalityFilterAndSmallIndex) {
   const auto items = make_items(9, 16, 3);
   FlatIndex index(16);
