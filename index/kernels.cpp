@@ -1,6 +1,9 @@
 #include "index/kernels.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "index/row_codec.h"
 
@@ -108,8 +111,76 @@ void dots_1_f16(const float* q, const uint16_t* rows, size_t n, size_t stride, s
   dots_1_impl<LoadF16>(q, rows, n, stride, width, out);
 }
 
+#if defined(__AVX512VNNI__) && defined(__AVX512BW__)
+namespace {
+
+// int8 rows against the query rounded to int16 (per-query scale max|q| / 32767, a relative error
+// of 1.5e-5: negligible beside the rows' own 1/254). vpdpwssd multiplies 32 int16 pairs and adds
+// them into 16 int32 lanes: per 32 elements one load, one sign extension and one instruction,
+// instead of two conversions and two FMAs per 16 in the float path. A lane gains at most
+// 2 * 127 * 32767 per step, so it cannot overflow for widths up to 8192.
+constexpr size_t kMaxVnniWidth = 8192;
+
+void dots_1_i8_vnni(const float* q, const int8_t* rows, const float* scales, size_t n, size_t stride,
+                    size_t width, float* out) {
+  const size_t w32 = (width + 31) / 32 * 32;
+  thread_local std::vector<int16_t> q16;
+  q16.assign(w32, 0);
+  float mx = 0;
+  for (size_t k = 0; k < width; ++k) mx = std::max(mx, std::fabs(q[k]));
+  const float inv = mx > 0 ? 32767.0f / mx : 0.0f, qscale = mx / 32767.0f;
+  for (size_t k = 0; k < width; ++k) q16[k] = static_cast<int16_t>(std::nearbyint(q[k] * inv));
+  const int16_t* qq = q16.data();
+  const size_t full = width / 32 * 32;            // whole 32-element steps
+  const __mmask32 tail = width > full ? 0xFFFF : 0;  // width is a multiple of 16: 0 or 16 left
+  auto row16 = [](const int8_t* p) { return _mm512_cvtepi8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))); };
+  auto tail16 = [&](const int8_t* p) { return _mm512_cvtepi8_epi16(_mm256_maskz_loadu_epi8(tail, p)); };
+  auto finish = [&](__m512i acc, size_t i) {
+    out[i] = _mm512_reduce_add_ps(_mm512_cvtepi32_ps(acc)) * qscale * scales[i];
+  };
+  size_t i = 0;
+  const size_t group_bytes = 4 * stride;
+  for (; i + 4 <= n; i += 4) {
+    const int8_t* r0 = rows + i * stride;
+    const int8_t* r1 = r0 + stride;
+    const int8_t* r2 = r1 + stride;
+    const int8_t* r3 = r2 + stride;
+    const char* pf = reinterpret_cast<const char*>(r0) + kPrefetchBytes;
+    for (size_t b = 0; b < group_bytes; b += 64) _mm_prefetch(pf + b, _MM_HINT_T0);
+    __m512i a0 = _mm512_setzero_si512(), a1 = a0, a2 = a0, a3 = a0;
+    for (size_t k = 0; k < full; k += 32) {
+      const __m512i qk = _mm512_loadu_si512(qq + k);
+      a0 = _mm512_dpwssd_epi32(a0, row16(r0 + k), qk);
+      a1 = _mm512_dpwssd_epi32(a1, row16(r1 + k), qk);
+      a2 = _mm512_dpwssd_epi32(a2, row16(r2 + k), qk);
+      a3 = _mm512_dpwssd_epi32(a3, row16(r3 + k), qk);
+    }
+    if (tail) {
+      const __m512i qk = _mm512_loadu_si512(qq + full);
+      a0 = _mm512_dpwssd_epi32(a0, tail16(r0 + full), qk);
+      a1 = _mm512_dpwssd_epi32(a1, tail16(r1 + full), qk);
+      a2 = _mm512_dpwssd_epi32(a2, tail16(r2 + full), qk);
+      a3 = _mm512_dpwssd_epi32(a3, tail16(r3 + full), qk);
+    }
+    finish(a0, i), finish(a1, i + 1), finish(a2, i + 2), finish(a3, i + 3);
+  }
+  for (; i < n; ++i) {
+    const int8_t* r = rows + i * stride;
+    __m512i a = _mm512_setzero_si512();
+    for (size_t k = 0; k < full; k += 32) a = _mm512_dpwssd_epi32(a, row16(r + k), _mm512_loadu_si512(qq + k));
+    if (tail) a = _mm512_dpwssd_epi32(a, tail16(r + full), _mm512_loadu_si512(qq + full));
+    finish(a, i);
+  }
+}
+
+}  // namespace
+#endif
+
 void dots_1_i8(const float* q, const int8_t* rows, const float* scales, size_t n, size_t stride, size_t width,
                float* out) {
+#if defined(__AVX512VNNI__) && defined(__AVX512BW__)
+  if (width <= kMaxVnniWidth) return dots_1_i8_vnni(q, rows, scales, n, stride, width, out);
+#endif
   dots_1_impl<LoadI8>(q, rows, n, stride, width, out);
   for (size_t i = 0; i < n; ++i) out[i] *= scales[i];
 }

@@ -82,15 +82,19 @@ TEST(FlatIndex, MatchProbabilityOverAllItemsMatchesReference) {
 }
 
 // Bound on |score(stored item) - score(original item)| for a query: each coded element is off by
-// at most e_k (fp16: |x_k| 2^-11; int8: max|x| / 254), the dot by sum |q_k| e_k; csd and w2 take
+// at most e_k (fp16: |x_k| 2^-11; int8: max|x| / 254), the dot by sum |q_k| e_k (int8: plus the
+// query's int16 rounding); csd and w2 take
 // 2x the dot, cosine divides by |q||x|. Plus float rounding.
 double codec_bound(Storage st, const GaussianView& q, const Item& x, Score s) {
   auto dot_err = [&](std::span<const float> qv, const std::vector<float>& xv) {
     float mx = 0;
     for (float v : xv) mx = std::max(mx, std::fabs(v));
+    float qmax = 0;  // the int8 kernel also rounds the query to int16 (step max|q| / 32767)
+    for (float v : qv) qmax = std::max(qmax, std::fabs(v));
     double e = 0;
     for (size_t k = 0; k < xv.size(); ++k)
-      e += std::fabs(qv[k]) * (st == Storage::kF16 ? std::fabs(xv[k]) * 0x1p-11 : mx / 254.0);
+      e += st == Storage::kF16 ? std::fabs(qv[k]) * std::fabs(xv[k]) * 0x1p-11
+                               : std::fabs(qv[k]) * mx / 254.0 + 1.01 * std::fabs(xv[k]) * qmax / 65534.0;
     return e;
   };
   double b = dot_err(q.mean, x.mean);

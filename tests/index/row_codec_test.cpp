@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -97,10 +98,14 @@ TEST(RowCodec, StreamingKernelsOverCodedRowsMatchDecodedDots) {
     else
       kernels::dots_1_i8(q.data(), reinterpret_cast<const int8_t*>(codes.data()), scales.data(), n, stride, dp,
                          out.data());
+    // The int8 kernel rounds the query to int16 (step max|q| / 32767): allow that rounding too.
+    float qmax = 0;
+    for (float v : q) qmax = std::max(qmax, std::fabs(v));
     for (size_t i = 0; i < n; ++i) {
-      double ref = 0;
-      for (size_t k = 0; k < dp; ++k) ref += double(q[k]) * decoded[i * dp + k];
-      EXPECT_NEAR(out[i], ref, 1e-4) << storage_name(s) << " row " << i;
+      double ref = 0, xabs = 0;
+      for (size_t k = 0; k < dp; ++k) ref += double(q[k]) * decoded[i * dp + k], xabs += std::fabs(decoded[i * dp + k]);
+      const double q_round = s == Storage::kI8 ? xabs * qmax / 65534.0 : 0.0;
+      EXPECT_NEAR(out[i], ref, 1e-4 + q_round) << storage_name(s) << " row " << i;
     }
   }
 }
