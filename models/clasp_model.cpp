@@ -96,19 +96,22 @@ MatF ClaspModel::step_rows(std::span<const float> features, std::span<const floa
               "behaviour: features hold ", n, " values, expected T x ", fd, " or (T+1) x ", fd,
               " for T = ", T);
   const int rows = static_cast<int>(n / fd);
-  MatF x = MatF::Zero(rows, fd + 2);
+  const bool deltas = config_.behaviour_deltas;
+  const int action_col = deltas ? 2 * fd : fd;
+  MatF x = MatF::Zero(rows, config_.behaviour_row_width(fd));
   const float inv = static_cast<float>(1.0 / sim::kOracleMaxStep);
   for (int t = 0; t < rows; ++t) {
     for (int k = 0; k < fd; ++k) {
       const float v = features[static_cast<size_t>(t) * fd + k];
       CLASP_CHECK(std::isfinite(v), "behaviour: non-finite feature at step ", t, ", column ", k);
       x(t, k) = v;
+      if (deltas) x(t, fd + k) = v - x(0, k);
     }
     if (t < T)
       for (int k = 0; k < 2; ++k) {
         const float a = actions[static_cast<size_t>(t) * 2 + k];
         CLASP_CHECK(std::isfinite(a), "behaviour: non-finite action at step ", t);
-        x(t, fd + k) = a * inv;
+        x(t, action_col + k) = a * inv;
       }
   }
   return x;

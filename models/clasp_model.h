@@ -9,7 +9,8 @@
 // Behaviour input: `actions` is T x 2 (metres, row-major); `features` is either (T+1) x
 // feature_dim (an Episode's layout: the state after the last action included) or T x
 // feature_dim. Each step row is [features[t], actions[t] / sim::kOracleMaxStep]; the extra final
-// state row gets a zero action. Empty, NaN/Inf, wrong widths or longer than max_steps ->
+// state row gets a zero action; with behaviour.deltas the row is [features[t], features[t] -
+// features[0], action]. Empty, NaN/Inf, wrong widths or longer than max_steps ->
 // clasp::Error (kInvalidArgument).
 #pragma once
 
@@ -65,9 +66,9 @@ class ClaspModel {
   const ClaspNetT<float>& net() const { return net_; }
   /// Token ids of `text` (bos/eos, truncated to max_tokens).
   std::vector<int> tokens(std::string_view text) const;
-  /// Validated step rows for one trajectory: (rows, feature_dim + 2).
+  /// Validated step rows for one trajectory: (rows, config().behaviour_row_width(feature_dim)).
   MatF step_rows(std::span<const float> features, std::span<const float> actions, int T) const;
-  /// Packs step matrices into a padded batch (B*Tmax, feature_dim + 2) and its layout.
+  /// Packs step matrices into a padded batch (B*Tmax, row width) and its layout.
   static void pack_steps(const std::vector<const MatF*>& steps, MatF& packed, SeqLayout& layout);
   /// Train state JSON saved with the model (empty object if none).
   const nlohmann::json& train_state() const;

@@ -28,8 +28,12 @@ void read(const json& j, const char* key, T& out) {
 }
 
 TransformerConfig read_tf(const json& j, const char* where, TransformerConfig t, int* extra,
-                          const char* extra_key) {
-  check_keys(j, where, {"d_model", "layers", "heads", "ffn", "dropout", extra_key});
+                          const char* extra_key, const char* flag_key = nullptr,
+                          bool* flag = nullptr) {
+  std::set<std::string> keys{"d_model", "layers", "heads", "ffn", "dropout", extra_key};
+  if (flag_key) keys.insert(flag_key);
+  check_keys(j, where, keys);
+  if (flag_key) read(j, flag_key, *flag);
   read(j, "d_model", t.d_model);
   read(j, "layers", t.layers);
   read(j, "heads", t.heads);
@@ -59,7 +63,7 @@ ClaspNetConfig ClaspConfig::net_config(int vocab, int feature_dim) const {
   c.text.vocab = vocab;
   c.text.transformer = text;
   c.text.head = h;
-  c.behaviour.in_dim = feature_dim + 2;
+  c.behaviour.in_dim = behaviour_row_width(feature_dim);
   c.behaviour.transformer = behaviour;
   c.behaviour.head = h;
   c.distributional = distributional();
@@ -81,7 +85,8 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
   CLASP_CHECK(c.embed_dim > 0 && c.embed_dim <= 4096, "config: bad embed_dim ", c.embed_dim);
   if (j.contains("text")) c.text = read_tf(j["text"], "text", c.text, &c.max_tokens, "max_tokens");
   if (j.contains("behaviour"))
-    c.behaviour = read_tf(j["behaviour"], "behaviour", c.behaviour, &c.max_steps, "max_steps");
+    c.behaviour = read_tf(j["behaviour"], "behaviour", c.behaviour, &c.max_steps, "max_steps",
+                          "deltas", &c.behaviour_deltas);
   CLASP_CHECK(c.max_tokens >= 3 && c.max_steps >= 1, "config: max_tokens/max_steps too small");
   if (j.contains("head")) {
     const json& h = j["head"];
@@ -105,7 +110,8 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
   if (j.contains("train")) {
     const json& t = j["train"];
     check_keys(t, "train", {"epochs", "batch_size", "lr", "min_lr_ratio", "warmup_steps", "decay",
-                            "weight_decay", "clip_norm", "threads", "seed", "checkpoint_every"});
+                            "weight_decay", "clip_norm", "threads", "seed", "checkpoint_every",
+                            "length_buckets"});
     TrainConfig& tc = c.train;
     read(t, "epochs", tc.epochs);
     read(t, "batch_size", tc.batch_size);
@@ -118,9 +124,10 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
     read(t, "threads", tc.threads);
     read(t, "seed", tc.seed);
     read(t, "checkpoint_every", tc.checkpoint_every);
+    read(t, "length_buckets", tc.length_buckets);
     parse_decay(tc.decay);
     CLASP_CHECK(tc.epochs >= 1 && tc.batch_size >= 2 && tc.lr > 0 && tc.threads >= 1 &&
-                    tc.checkpoint_every >= 1 && tc.warmup_steps >= 0,
+                    tc.checkpoint_every >= 1 && tc.warmup_steps >= 0 && tc.length_buckets >= 0,
                 "config: bad train values");
   }
   return c;
@@ -143,6 +150,7 @@ json ClaspConfig::to_json() const {
   t["max_tokens"] = max_tokens;
   json b = tf_json(behaviour);
   b["max_steps"] = max_steps;
+  b["deltas"] = behaviour_deltas;
   return {{"variant", variant},
           {"embed_dim", embed_dim},
           {"text", t},
@@ -158,7 +166,8 @@ json ClaspConfig::to_json() const {
             {"min_lr_ratio", train.min_lr_ratio}, {"warmup_steps", train.warmup_steps},
             {"decay", train.decay}, {"weight_decay", train.weight_decay},
             {"clip_norm", train.clip_norm}, {"threads", train.threads}, {"seed", train.seed},
-            {"checkpoint_every", train.checkpoint_every}}}};
+            {"checkpoint_every", train.checkpoint_every},
+            {"length_buckets", train.length_buckets}}}};
 }
 
 }  // namespace clasp::models

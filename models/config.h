@@ -4,12 +4,13 @@
 //     "variant": "distributional" | "deterministic",
 //     "embed_dim": 64,                       // D of mu and sigma (paper: 512)
 //     "text":      {"d_model":64, "layers":2, "heads":2, "ffn":128, "dropout":0.1, "max_tokens":32},
-//     "behaviour": {"d_model":64, "layers":2, "heads":2, "ffn":128, "dropout":0.1, "max_steps":512},
+//     "behaviour": {"d_model":64, "layers":2, "heads":2, "ffn":128, "dropout":0.1, "max_steps":512,
+//                   "deltas":false},     // also feed each step's change since the first state
 //     "head": {"hidden":128, "sigma":"softplus"|"exp", "normalize_mean":true, "sigma_init_raw":-3},
 //     "loss": {"temperature":0.07, "learn_temperature":true, "kl_weight":0.0},
 //     "train": {"epochs":40, "batch_size":64, "lr":1e-3, "min_lr_ratio":0.05, "warmup_steps":100,
 //               "decay":"cosine", "weight_decay":0.01, "clip_norm":1.0, "threads":2,
-//               "seed":1, "checkpoint_every":5}
+//               "seed":1, "checkpoint_every":5, "length_buckets":0}
 //   }
 #pragma once
 
@@ -35,6 +36,10 @@ struct TrainConfig {
   int threads = 2;           // Eigen/OpenMP threads: results are deterministic per count
   uint64_t seed = 1;
   int checkpoint_every = 5;  // epochs between checkpoints (and the last epoch)
+  // > 0: batches are cut from runs of length_buckets * batch_size shuffled episodes sorted by
+  // length (then the batches are shuffled), so a batch pads to a similar length, not to its
+  // longest outlier. 0: plain shuffled batches.
+  int length_buckets = 0;
 };
 
 struct ClaspConfig {
@@ -44,6 +49,9 @@ struct ClaspConfig {
   int max_tokens = 32;
   TransformerConfig behaviour{64, 2, 2, 128, 0.1};
   int max_steps = 512;       // longest accepted trajectory (steps)
+  // Behaviour input rows [f_t, f_t - f_0, a_t] instead of [f_t, a_t]: what moved, and how far, is
+  // then a linear read-out of every row rather than something attention must learn to subtract.
+  bool behaviour_deltas = false;
   int head_hidden = 128;
   std::string sigma = "softplus";
   bool normalize_mean = true;
@@ -56,6 +64,10 @@ struct ClaspConfig {
   bool distributional() const { return variant == "distributional"; }
   /// The network configuration for a vocabulary and a per-step feature width.
   ClaspNetConfig net_config(int vocab, int feature_dim) const;
+  /// Width of one behaviour input row for a per-step feature width.
+  int behaviour_row_width(int feature_dim) const {
+    return (behaviour_deltas ? 2 * feature_dim : feature_dim) + 2;
+  }
 
   /// Parses and validates (unknown keys and bad values -> clasp::Error naming the key).
   static ClaspConfig from_json(const nlohmann::json& j);

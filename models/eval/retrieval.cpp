@@ -81,9 +81,29 @@ MatF score_matrix(const MatF& q, const MatF& c, const Eigen::VectorXf& sq,
   return m;
 }
 
+// A label key "family:block:target..." cut into family, pushed block and the rest (the target).
+struct LabelFields {
+  std::string family, block, target;
+};
+LabelFields split_key(const std::string& key) {
+  LabelFields f;
+  const size_t a = key.find(':');
+  f.family = key.substr(0, a);
+  if (a == std::string::npos) return f;
+  const size_t b = key.find(':', a + 1);
+  f.block = key.substr(a + 1, b == std::string::npos ? std::string::npos : b - a - 1);
+  if (b != std::string::npos) f.target = key.substr(b + 1);
+  return f;
+}
+
 struct Counter {
   double strict[3] = {0, 0, 0}, semantic[3] = {0, 0, 0};
+  double family = 0, block = 0, target = 0;  // top-1 agreements per label field
   double queries = 0;
+  FieldAgreement fields() const {
+    const double n = std::max(queries, 1.0);
+    return {100.0 * family / n, 100.0 * block / n, 100.0 * target / n};
+  }
   RecallAtK get(bool sem) const {
     const double* a = sem ? semantic : strict;
     const double n = std::max(queries, 1.0);
@@ -93,7 +113,8 @@ struct Counter {
 
 // Ranks the gallery members for each query member and counts hits.
 void count(const MatF& scores, const std::vector<int>& gallery,
-           const std::vector<std::string>& labels, Counter& c) {
+           const std::vector<std::string>& labels, const std::vector<LabelFields>& fields,
+           Counter& c) {
   static constexpr int kKs[3] = {1, 5, 10};
   std::vector<int> order(gallery.size());
   for (int qi : gallery) {
@@ -109,6 +130,10 @@ void count(const MatF& scores, const std::vector<int>& gallery,
       if (j == qi) strict_rank = std::min(strict_rank, r);
       if (labels[j] == labels[qi]) semantic_rank = std::min(semantic_rank, r);
     }
+    const LabelFields &want = fields[qi], &got = fields[gallery[order[0]]];
+    c.family += got.family == want.family;
+    c.block += got.block == want.block;
+    c.target += got.target == want.target;
     for (int k = 0; k < 3; ++k) {
       c.strict[k] += strict_rank < kKs[k];
       c.semantic[k] += semantic_rank < kKs[k];
@@ -138,19 +163,23 @@ RetrievalReport evaluate_retrieval(const SplitEmbeddings& e, const RetrievalOpti
   r.galleries = whole ? 1 : o.galleries;
   std::vector<int> all(n);
   std::iota(all.begin(), all.end(), 0);
+  std::vector<LabelFields> fields;
+  for (const auto& key : e.labels) fields.push_back(split_key(key));
   for (int g = 0; g < r.galleries; ++g) {
     std::vector<int> gallery = all;
     if (!whole) {
       rng.shuffle(gallery);
       gallery.resize(static_cast<size_t>(r.gallery));
     }
-    count(t2b, gallery, e.labels, ct);
-    count(b2t, gallery, e.labels, cb);
+    count(t2b, gallery, e.labels, fields, ct);
+    count(b2t, gallery, e.labels, fields, cb);
   }
   r.text_to_behaviour_strict = ct.get(false);
   r.text_to_behaviour_semantic = ct.get(true);
   r.behaviour_to_text_strict = cb.get(false);
   r.behaviour_to_text_semantic = cb.get(true);
+  r.text_to_behaviour_fields = ct.fields();
+  r.behaviour_to_text_fields = cb.fields();
   return r;
 }
 
@@ -158,14 +187,21 @@ nlohmann::json RetrievalReport::to_json() const {
   auto rk = [](const RecallAtK& x) {
     return nlohmann::json{{"R@1", x.r1}, {"R@5", x.r5}, {"R@10", x.r10}};
   };
+  auto fa = [](const FieldAgreement& x) {
+    return nlohmann::json{{"family", x.family}, {"block", x.block}, {"target", x.target}};
+  };
   return {{"gallery", gallery},
           {"galleries", galleries},
           {"items", items},
           {"score", score},
           {"text_to_behaviour",
-           {{"strict", rk(text_to_behaviour_strict)}, {"semantic", rk(text_to_behaviour_semantic)}}},
+           {{"strict", rk(text_to_behaviour_strict)},
+            {"semantic", rk(text_to_behaviour_semantic)},
+            {"top1_fields", fa(text_to_behaviour_fields)}}},
           {"behaviour_to_text",
-           {{"strict", rk(behaviour_to_text_strict)}, {"semantic", rk(behaviour_to_text_semantic)}}}};
+           {{"strict", rk(behaviour_to_text_strict)},
+            {"semantic", rk(behaviour_to_text_semantic)},
+            {"top1_fields", fa(behaviour_to_text_fields)}}}};
 }
 
 }  // namespace clasp::models

@@ -32,6 +32,12 @@ struct RecallAtK {
   double r1 = 0, r5 = 0, r10 = 0;  // percent
 };
 
+/// How often the top-1 item's label agrees with the query's, field by field (percent): which part
+/// of a task (family, pushed block, target block/location) the model gets wrong.
+struct FieldAgreement {
+  double family = 0, block = 0, target = 0;
+};
+
 struct RetrievalReport {
   int gallery = 0;    // items per gallery (the split size when whole)
   int galleries = 0;  // random galleries averaged (1 for the whole split)
@@ -39,6 +45,7 @@ struct RetrievalReport {
   std::string score;
   RecallAtK text_to_behaviour_strict, text_to_behaviour_semantic;
   RecallAtK behaviour_to_text_strict, behaviour_to_text_semantic;
+  FieldAgreement text_to_behaviour_fields, behaviour_to_text_fields;
 
   nlohmann::json to_json() const;
 };

@@ -52,6 +52,13 @@ int main(int argc, char** argv) {
     line("text->behaviour semantic", r.text_to_behaviour_semantic);
     line("behaviour->text strict", r.behaviour_to_text_strict);
     line("behaviour->text semantic", r.behaviour_to_text_semantic);
+    auto fields = [](const char* name, const FieldAgreement& f) {
+      std::printf("  %-28s family %5.1f  block %5.1f  target %5.1f\n", name, f.family, f.block,
+                  f.target);
+    };
+    std::printf("  top-1 label fields that agree with the query's (%%):\n");
+    fields("text->behaviour", r.text_to_behaviour_fields);
+    fields("behaviour->text", r.behaviour_to_text_fields);
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -39,7 +39,9 @@ int main(int argc, char** argv) {
       model = ClaspModel::create(config, Tokenizer::build(corpus), data.episodes[0].feature_dim,
                                  config.train.seed);
     }
-    const auto train = prepare_episodes(model, data);
+    const auto train = prepare_episodes(model, data, /*successful_only=*/true);
+    if (train.size() < data.episodes.size())
+      spdlog::info("left out {} failed demonstrations", data.episodes.size() - train.size());
     std::vector<PreparedEpisode> val;
     if (!val_dir.empty()) val = prepare_episodes(model, clasp::sim::load_dataset(val_dir));
     spdlog::info("{} variant, vocab {}, {} train episodes, embed_dim {}", model.config().variant,

@@ -12,10 +12,12 @@ std::vector<float> flat_actions(const sim::Episode& e) {
   return a;
 }
 
-std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim::Dataset& data) {
+std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim::Dataset& data,
+                                              bool successful_only) {
   std::vector<PreparedEpisode> out;
   out.reserve(data.episodes.size());
   for (const auto& e : data.episodes) {
+    if (successful_only && !e.success) continue;
     CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
                 e.feature_dim, " but the model expects ", model.feature_dim());
     PreparedEpisode p;

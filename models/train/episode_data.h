@@ -11,7 +11,7 @@
 namespace clasp::models {
 
 struct PreparedEpisode {
-  MatF steps;                                // (T+1, feature_dim + 2)
+  MatF steps;                                // (T+1, ClaspConfig::behaviour_row_width)
   std::vector<std::vector<int>> phrasings;   // token ids of every phrasing
   std::string instruction;                   // the episode's own text
   std::string label_key;                     // SemanticLabel::key()
@@ -20,7 +20,11 @@ struct PreparedEpisode {
 /// Actions of an episode as a flat T x 2 float array (metres).
 std::vector<float> flat_actions(const sim::Episode& e);
 /// Prepares every episode for `model` (feature width checked; bad episodes -> clasp::Error).
-std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim::Dataset& data);
+/// With `successful_only`, failed demonstrations are left out: their instruction names a task the
+/// behaviour did not achieve, so as a training pair it is mislabelled (and it runs to the step
+/// limit, padding its whole batch to 200 rows).
+std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim::Dataset& data,
+                                              bool successful_only = false);
 /// Every phrasing in the dataset (the tokenizer's training corpus).
 std::vector<std::string> all_phrasings(const sim::Dataset& data);
 

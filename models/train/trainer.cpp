@@ -28,6 +28,32 @@ ClaspBatch<float> make_batch(const std::vector<PreparedEpisode>& data,
   return b;
 }
 
+// The epoch's episode order: shuffled, then (with buckets > 0) sorted by length inside runs of
+// buckets * bs episodes, with the resulting batches shuffled again.
+std::vector<size_t> epoch_order(const std::vector<PreparedEpisode>& data, size_t bs, int buckets,
+                                Rng& rng) {
+  std::vector<size_t> order(data.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  rng.shuffle(order);
+  if (buckets <= 0) return order;
+  const size_t run = bs * static_cast<size_t>(buckets);
+  for (size_t s = 0; s < order.size(); s += run) {
+    const auto end = order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), s + run));
+    std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(s), end, [&](size_t a, size_t b) {
+      return data[a].steps.rows() < data[b].steps.rows();
+    });
+  }
+  std::vector<size_t> batches(order.size() / bs);
+  std::iota(batches.begin(), batches.end(), size_t{0});
+  rng.shuffle(batches);
+  std::vector<size_t> out;
+  out.reserve(order.size());
+  for (size_t b : batches)
+    out.insert(out.end(), order.begin() + static_cast<std::ptrdiff_t>(b * bs),
+               order.begin() + static_cast<std::ptrdiff_t>((b + 1) * bs));
+  return out;
+}
+
 void set_threads(int n) {
   Eigen::setNbThreads(n);
   omp_set_num_threads(n);
@@ -105,9 +131,7 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
   for (int epoch = start_epoch; epoch < tc.epochs; ++epoch) {
     if (run.stop_after_epochs > 0 && epoch - start_epoch >= run.stop_after_epochs) break;
     Rng rng = Rng::stream(tc.seed, static_cast<uint64_t>(epoch));
-    std::vector<size_t> order(train.size());
-    std::iota(order.begin(), order.end(), size_t{0});
-    rng.shuffle(order);
+    const std::vector<size_t> order = epoch_order(train, bs, tc.length_buckets, rng);
     std::vector<size_t> phrasing(train.size());
     for (auto& p : phrasing) p = rng.below(1u << 30);
     EpochStats es;
@@ -118,6 +142,9 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
       std::vector<size_t> ph;
       for (size_t i : idx) ph.push_back(phrasing[i]);
       const ClaspBatch<float> batch = make_batch(train, idx, ph);
+      es.fill += static_cast<double>(std::accumulate(batch.layout.lengths.begin(),
+                                                     batch.layout.lengths.end(), 0)) /
+                 std::max(batch.layout.rows(), 1);
       zero_grads(params);
       const ClaspLosses l = model.net().compute(batch, rng.next_u64(), true, true);
       const double lr = sched.at(opt.steps());
@@ -142,6 +169,7 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
     es.clip /= n;
     es.kl /= n;
     es.grad_norm /= n;
+    es.fill /= n;
     es.step = opt.steps();
     es.seconds = elapsed() - t0;
     if (val && val->size() >= 2) es.val_loss = evaluate_loss(model, *val, static_cast<int>(bs), 7);
@@ -151,7 +179,8 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
                                 {"loss", es.loss},           {"clip", es.clip},
                                 {"kl", es.kl},               {"temperature", es.temperature},
                                 {"grad_norm", es.grad_norm}, {"lr", es.lr},
-                                {"val_loss", es.val_loss},   {"seconds", es.seconds}};
+                                {"val_loss", es.val_loss},   {"seconds", es.seconds},
+                                {"fill", es.fill}};
     if (log.is_open()) log << rec.dump() << "\n" << std::flush;
     const bool last = es.epoch == tc.epochs ||
                       (run.stop_after_epochs > 0 && epoch + 1 - start_epoch == run.stop_after_epochs);

@@ -22,6 +22,7 @@ struct EpochStats {
   double loss = 0, clip = 0, kl = 0, temperature = 0, grad_norm = 0, lr = 0;
   double val_loss = -1;  // on the validation set (deterministic forward), -1 if none
   double seconds = 0;
+  double fill = 0;  // mean share of a batch's padded behaviour rows that are real steps
 };
 
 struct TrainRun {

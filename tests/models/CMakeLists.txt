@@ -19,7 +19,7 @@ foreach(aux_dir caption prior policy)
 endforeach()
 clasp_test(models_nets_test LIBS clasp_gradcheck SOURCES nets/nets_test.cpp)
 clasp_test(models_core_test LIBS clasp_models SOURCES core/checkpoint_test.cpp
-  optim/adamw_test.cpp text/tokenizer_test.cpp)
+  optim/adamw_test.cpp text/tokenizer_test.cpp config_test.cpp)
 if(TARGET clasp_models_train)
   clasp_test(models_retrieval_test LIBS clasp_models_train SOURCES train/retrieval_test.cpp)
   # Trains small models for a few dozen epochs: ~25 s of CPU.

@@ -41,6 +41,22 @@ TEST(Retrieval, CsdPenalisesUncertainCandidates) {
   EXPECT_THROW(parse_score("cosine"), Error);
 }
 
+TEST(Retrieval, TopOneFieldAgreement) {
+  // Text 0 retrieves behaviour 1: same family and block, other target. Text 1 retrieves
+  // behaviour 2: other family, same block, no target. Text 2 is right.
+  SplitEmbeddings e;
+  e.behaviour = {emb({1, 0, 0}, 0.1f), emb({0, 1, 0}, 0.1f), emb({0, 0, 1}, 0.1f)};
+  e.text = {emb({0, 1, 0}, 0.1f), emb({0, 0, 1}, 0.1f), emb({0, 0, 1}, 0.1f)};
+  e.labels = {"block2block:red_moon:blue_cube", "block2block:red_moon:green_star",
+              "block2relativelocation:red_moon:left"};
+  RetrievalOptions o;
+  o.gallery = 0;
+  const auto r = evaluate_retrieval(e, o);
+  EXPECT_NEAR(r.text_to_behaviour_fields.family, 200.0 / 3, 1e-9);
+  EXPECT_NEAR(r.text_to_behaviour_fields.block, 100.0, 1e-9);
+  EXPECT_NEAR(r.text_to_behaviour_fields.target, 100.0 / 3, 1e-9);
+}
+
 TEST(Retrieval, RandomGalleriesNearChance) {
   SplitEmbeddings e;
   Rng rng(3);

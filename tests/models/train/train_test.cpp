@@ -7,6 +7,7 @@
 
 #include "models/eval/retrieval.h"
 #include "models/train/trainer.h"
+#include "sim/board.h"
 #include "sim/generate.h"
 
 namespace clasp::models {
@@ -79,27 +80,81 @@ TEST(Train, LossFallsBothVariants) {
 }
 
 TEST(Train, DeterministicAndResumable) {
-  const ClaspConfig c = small_config("distributional", 3);
-  const std::string dir = temp_dir();
-  ClaspModel a = fresh(c), b = fresh(c);
-  const auto data = prepare_episodes(a, small_train());
-  TrainRun run;
-  run.progress = false;
-  train_clasp(a, data, nullptr, run);
-  train_clasp(b, data, nullptr, run);
-  EXPECT_EQ(flat_params(a), flat_params(b));
+  // Plain batches, and length-bucketed batches over delta-augmented behaviour rows.
+  for (const bool bucketed : {false, true}) {
+    ClaspConfig c = small_config("distributional", 3);
+    c.behaviour_deltas = bucketed;
+    c.train.length_buckets = bucketed ? 2 : 0;
+    const std::string dir = temp_dir();
+    ClaspModel a = fresh(c), b = fresh(c);
+    const auto data = prepare_episodes(a, small_train());
+    TrainRun run;
+    run.progress = false;
+    const auto stats = train_clasp(a, data, nullptr, run);
+    train_clasp(b, data, nullptr, run);
+    EXPECT_EQ(flat_params(a), flat_params(b));
+    for (const auto& s : stats) EXPECT_TRUE(s.fill > 0.0 && s.fill <= 1.0) << s.fill;
 
-  // 1 epoch, save, reload, 2 more: equals the 3-epoch run.
-  ClaspModel part = fresh(c);
-  TrainRun first = run;
-  first.out_path = dir + "/part.model";
-  first.stop_after_epochs = 1;
-  train_clasp(part, data, nullptr, first);
-  ClaspModel resumed = ClaspModel::load(first.out_path);
-  resumed.restore_moments(first.out_path);
-  EXPECT_EQ(resumed.train_state().value("epoch", 0), 1);
-  train_clasp(resumed, data, nullptr, run);
-  EXPECT_EQ(flat_params(resumed), flat_params(a));
+    // 1 epoch, save, reload, 2 more: equals the 3-epoch run.
+    ClaspModel part = fresh(c);
+    TrainRun first = run;
+    first.out_path = dir + "/part.model";
+    first.stop_after_epochs = 1;
+    train_clasp(part, data, nullptr, first);
+    ClaspModel resumed = ClaspModel::load(first.out_path);
+    resumed.restore_moments(first.out_path);
+    EXPECT_EQ(resumed.train_state().value("epoch", 0), 1);
+    EXPECT_EQ(resumed.config().behaviour_deltas, bucketed);
+    train_clasp(resumed, data, nullptr, run);
+    EXPECT_EQ(flat_params(resumed), flat_params(a)) << "bucketed " << bucketed;
+  }
+}
+
+TEST(Train, LengthBucketsPadLess) {
+  // Batches cut from length-sorted runs pad less than plain shuffled ones: the episodes' lengths
+  // differ (the families take from a handful to dozens of steps).
+  double fill[2];
+  for (const int buckets : {0, 4}) {
+    ClaspConfig c = small_config("deterministic", 1);
+    c.train.length_buckets = buckets;
+    ClaspModel m = fresh(c);
+    TrainRun run;
+    run.progress = false;
+    fill[buckets ? 1 : 0] = train_clasp(m, prepare_episodes(m, small_train()), nullptr, run)[0].fill;
+  }
+  EXPECT_GT(fill[1], fill[0]);
+}
+
+TEST(Train, SuccessfulOnlyLeavesOutFailedDemonstrations) {
+  sim::Dataset d = small_train();
+  d.episodes[0].success = false;
+  d.episodes[5].success = false;
+  ClaspModel m = fresh(small_config("deterministic", 1));
+  EXPECT_EQ(prepare_episodes(m, d).size(), d.episodes.size());
+  size_t failed = 0;
+  for (const auto& e : d.episodes) failed += !e.success;
+  EXPECT_EQ(prepare_episodes(m, d, true).size(), d.episodes.size() - failed);
+}
+
+TEST(ClaspModelApi, DeltaRowsHoldTheChangeSinceTheFirstState) {
+  ClaspConfig c = small_config("distributional", 1);
+  c.behaviour_deltas = true;
+  ClaspModel m = fresh(c);
+  const sim::Episode& e = small_train().episodes[2];
+  const int fd = e.feature_dim, T = e.num_steps();
+  const MatF rows = m.step_rows(e.features, flat_actions(e), T);
+  ASSERT_EQ(rows.cols(), 2 * fd + 2);
+  ASSERT_EQ(rows.rows(), T + 1);
+  for (int t = 0; t <= T; ++t)
+    for (int k = 0; k < fd; ++k) {
+      const float f = e.features[static_cast<size_t>(t) * fd + k];
+      ASSERT_EQ(rows(t, k), f);
+      ASSERT_EQ(rows(t, fd + k), f - e.features[static_cast<size_t>(k)]);
+    }
+  EXPECT_EQ(rows(T, 2 * fd), 0.0f);  // the final state row has no action
+  EXPECT_NEAR(rows(0, 2 * fd), e.actions[0].x / sim::kOracleMaxStep, 1e-6);
+  const auto b = m.encode_behaviour(e.features, flat_actions(e), T);
+  EXPECT_EQ(b.mean.size(), 16u);
 }
 
 TEST(ClaspModelApi, SaveLoadEncodeAndValidate) {

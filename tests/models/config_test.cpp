@@ -1,0 +1,48 @@
+// The model/training config: the shipped files parse, JSON round-trips, bad input is refused.
+#include "models/config.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+namespace clasp::models {
+namespace {
+
+const std::string kConfigs = std::string(CLASP_SOURCE_DIR) + "/deploy/configs/";
+
+TEST(ClaspConfig, ShippedConfigsParseAndRoundTrip) {
+  for (const char* name : {"clasp-distributional", "clasp-deterministic", "clasp-paper"}) {
+    const ClaspConfig c = ClaspConfig::load(kConfigs + name + ".json");
+    const ClaspConfig back = ClaspConfig::from_json(c.to_json());
+    EXPECT_EQ(back.to_json(), c.to_json()) << name;
+  }
+  EXPECT_TRUE(ClaspConfig::load(kConfigs + "clasp-distributional.json").distributional());
+  EXPECT_FALSE(ClaspConfig::load(kConfigs + "clasp-deterministic.json").distributional());
+}
+
+TEST(ClaspConfig, BehaviourDeltasWidenTheInputRow) {
+  ClaspConfig c;
+  EXPECT_EQ(c.behaviour_row_width(42), 44);
+  EXPECT_EQ(c.net_config(10, 42).behaviour.in_dim, 44);
+  c = ClaspConfig::from_json({{"behaviour", {{"deltas", true}}}, {"train", {{"length_buckets", 8}}}});
+  EXPECT_TRUE(c.behaviour_deltas);
+  EXPECT_EQ(c.train.length_buckets, 8);
+  EXPECT_EQ(c.behaviour_row_width(42), 86);
+  EXPECT_EQ(c.net_config(10, 42).behaviour.in_dim, 86);
+  EXPECT_TRUE(ClaspConfig::from_json(c.to_json()).behaviour_deltas);
+}
+
+TEST(ClaspConfig, RefusesUnknownKeysAndBadValues) {
+  using nlohmann::json;
+  EXPECT_THROW(ClaspConfig::from_json({{"bogus", 1}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"delta", true}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"deltas", "yes"}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"variant", "bayesian"}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"text", {{"d_model", 30}, {"heads", 4}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"train", {{"length_buckets", -1}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"train", {{"epochs", 0}}}}), Error);
+  EXPECT_THROW(ClaspConfig::load(kConfigs + "missing.json"), Error);
+}
+
+}  // namespace
+}  // namespace clasp::models
