@@ -12,8 +12,10 @@ add_library(clasp_caption STATIC
 target_link_libraries(clasp_caption PUBLIC clasp_models clasp_sim)
 
 # clasp_aux: the heads as one artefact (captioner + prior + policy), their trainer on a frozen
-# CLASP encoder and the Table II/III evaluations; clasp-eval-aux is its thin CLI.
-add_library(clasp_aux STATIC aux_heads.cpp aux_train.cpp aux_eval.cpp)
-target_link_libraries(clasp_aux PUBLIC clasp_caption clasp_prior clasp_policy clasp_models clasp_models_train clasp_sim)
+# CLASP encoder, joint training, the Table I-III evaluations and `all` (contact sheets through
+# clasp_render); clasp-eval-aux is its thin CLI.
+add_library(clasp_aux STATIC aux_heads.cpp aux_train.cpp joint_train.cpp aux_eval.cpp tables.cpp)
+target_link_libraries(clasp_aux PUBLIC clasp_caption clasp_prior clasp_policy clasp_models clasp_models_train
+                                       clasp_sim clasp_render spdlog::spdlog)
 add_executable(clasp-eval-aux tools/clasp_eval_aux.cpp)
 target_link_libraries(clasp-eval-aux PRIVATE clasp_aux CLI11::CLI11 spdlog::spdlog)

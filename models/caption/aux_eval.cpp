@@ -1,5 +1,11 @@
 #include "models/caption/aux_eval.h"
 
+#include <algorithm>
+#include <map>
+#include <functional>
+#include <numeric>
+
+#include "models/caption/aux_train.h"
 #include "models/caption/captioner.h"
 #include "models/policy/rollout.h"
 #include "models/train/episode_data.h"
@@ -12,13 +18,46 @@ namespace clasp::caption {
 
 using nlohmann::json;
 
+namespace {
+// The best hypothesis judged against the true instruction.
+CaptionExample judged(const models::Tokenizer& tok, const std::vector<Hypothesis>& hyps,
+                      const std::string& truth) {
+  CaptionExample ex;
+  ex.truth = truth;
+  if (hyps.empty()) return ex;
+  const auto j = judge_caption(tok, hyps[0].tokens, truth);
+  ex.caption = j.text;
+  ex.well_formed = j.well_formed;
+  ex.correct = j.correct;
+  ex.family = j.family;
+  ex.block = j.block;
+  ex.target = j.target;
+  ex.log_prob = hyps[0].log_prob;
+  return ex;
+}
+}  // namespace
+
 json CaptionEval::to_json(size_t max_examples) const {
   json ex = json::array();
   for (size_t i = 0; i < examples.size() && i < max_examples; ++i)
     ex.push_back({{"truth", examples[i].truth}, {"caption", examples[i].caption},
-                  {"well_formed", examples[i].well_formed}, {"correct", examples[i].correct}});
-  return {{"episodes", episodes}, {"accuracy", accuracy()},
-          {"well_formed", well_formed_share()}, {"examples", ex}};
+                  {"well_formed", examples[i].well_formed}, {"correct", examples[i].correct},
+                  {"family", examples[i].family}, {"block", examples[i].block},
+                  {"target", examples[i].target}});
+  return {{"episodes", episodes},          {"accuracy", accuracy()},
+          {"well_formed", well_formed_share()}, {"family", share(family)},
+          {"block", share(block)},         {"target", share(target)},
+          {"examples", ex}};
+}
+
+void CaptionEval::add(CaptionExample ex) {
+  episodes += 1;
+  correct += ex.correct;
+  well_formed += ex.well_formed;
+  family += ex.family;
+  block += ex.block;
+  target += ex.target;
+  examples.push_back(std::move(ex));
 }
 
 CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& heads,
@@ -43,21 +82,122 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
     models::MatF z(1, static_cast<Eigen::Index>(zb[i].mean.size()));
     for (size_t d = 0; d < zb[i].mean.size(); ++d) z(0, static_cast<Eigen::Index>(d)) = zb[i].mean[d];
     const auto hyps = caption_beam(heads.lm, heads.mapper, z, o);
-    CaptionExample ex;
-    ex.truth = data.episodes[i].instruction;
-    if (!hyps.empty()) {
-      const auto j = judge_caption(model.tokenizer(), hyps[0].tokens, ex.truth);
-      ex.caption = j.text;
-      ex.well_formed = j.well_formed;
-      ex.correct = j.correct;
-      ex.log_prob = hyps[0].log_prob;
-    }
-    ev.episodes += 1;
-    ev.correct += ex.correct;
-    ev.well_formed += ex.well_formed;
-    ev.examples.push_back(std::move(ex));
+    ev.add(judged(model.tokenizer(), hyps, data.episodes[i].instruction));
   }
   return ev;
+}
+
+namespace {
+
+// Row-stacked behaviour-embedding means of every episode.
+models::MatF behaviour_means(const models::ClaspModel& model, const sim::Dataset& data) {
+  std::vector<std::vector<float>> actions(data.episodes.size());
+  std::vector<models::BehaviourInput> inputs;
+  for (size_t i = 0; i < data.episodes.size(); ++i) {
+    const auto& e = data.episodes[i];
+    CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
+                e.feature_dim, " but the model expects ", model.feature_dim());
+    actions[i] = models::flat_actions(e);
+    inputs.push_back({e.features, actions[i], e.num_steps()});
+  }
+  const auto zb = model.encode_behaviours(inputs);
+  models::MatF m(static_cast<Eigen::Index>(zb.size()), model.embed_dim());
+  for (size_t i = 0; i < zb.size(); ++i)
+    for (int d = 0; d < model.embed_dim(); ++d)
+      m(static_cast<Eigen::Index>(i), d) = zb[i].mean[static_cast<size_t>(d)];
+  return m;
+}
+
+// The label fields the caption judgement compares, as strings.
+std::array<std::string, 4> label_fields(const sim::SemanticLabel& l) {
+  sim::SemanticLabel rest = l;
+  rest.family = sim::TaskFamily::kBlockToBlock;
+  rest.block = -1;
+  return {l.key(), std::string(sim::family_name(l.family)), std::to_string(l.block), rest.key()};
+}
+
+// The oracle embedding of a label (width D): normalised sum of one fixed random vector per field.
+models::MatF oracle_embedding(const sim::SemanticLabel& l, int D) {
+  const auto f = label_fields(l);
+  models::MatF v = models::MatF::Zero(1, D);
+  for (size_t k = 1; k < 4; ++k) {
+    Rng r = Rng::stream(0x0CA11ull, std::hash<std::string>{}(std::to_string(k) + f[k]));
+    for (int d = 0; d < D; ++d) v(0, d) += static_cast<float>(r.normal());
+  }
+  return v / v.norm();
+}
+
+}  // namespace
+
+CaptionEval oracle_captions(const AuxConfig& config, const sim::Dataset& train,
+                            const sim::Dataset& test, int beam, int max_length) {
+  CLASP_CHECK(!train.episodes.empty() && !test.episodes.empty(), "oracle captions: empty dataset");
+  const auto tok = models::Tokenizer::build(models::all_phrasings(train));
+  constexpr int D = 64;
+  AuxHeads h = AuxHeads::create(config, tok.size(), D);
+  std::vector<AuxEpisode> eps;
+  for (const auto& e : train.episodes) {
+    AuxEpisode a;
+    a.z_b_mu = oracle_embedding(e.label, D);
+    a.z_b_sigma = models::MatF::Zero(1, D);
+    a.caption = tok.encode(e.instruction, false, false);
+    eps.push_back(std::move(a));
+  }
+  std::vector<std::vector<int>> corpus;
+  for (const auto& e : train.episodes)
+    for (const auto& p : e.phrasings) corpus.push_back(tok.encode(p, false, false));
+  pretrain_lm(h, corpus, nullptr, false);
+  train_caption_head(h, false, eps, nullptr, false);
+  BeamOptions o;
+  o.beam_width = beam;
+  o.max_length = max_length;
+  o.n_best = 1;
+  CaptionEval ev;
+  for (const auto& e : test.episodes) {
+    const auto hyps = caption_beam(h.lm, h.mapper, oracle_embedding(e.label, D), o);
+    ev.add(judged(tok, hyps, e.instruction));
+  }
+  return ev;
+}
+
+json LabelProbe::to_json() const {
+  return {{"episodes", episodes}, {"k", k},         {"label", label},
+          {"family", family},     {"block", block}, {"target", target}};
+}
+
+LabelProbe probe_labels(const models::ClaspModel& model, const sim::Dataset& train,
+                        const sim::Dataset& test, int k) {
+  CLASP_CHECK(k >= 1 && static_cast<size_t>(k) <= train.episodes.size(),
+              "label probe: k must be in [1, training episodes], got ", k);
+  CLASP_CHECK(!test.episodes.empty(), "label probe: no test episodes");
+  const models::MatF a = behaviour_means(model, train), b = behaviour_means(model, test);
+  const models::MatF sim = b * a.transpose();  // (test, train) cosines: means are unit length
+  std::vector<std::array<std::string, 4>> fields;
+  for (const auto& e : train.episodes) fields.push_back(label_fields(e.label));
+  std::array<int, 4> hits{};
+  std::vector<int> order(train.episodes.size());
+  for (Eigen::Index i = 0; i < sim.rows(); ++i) {
+    std::iota(order.begin(), order.end(), 0);
+    std::partial_sort(order.begin(), order.begin() + k, order.end(),
+                      [&](int x, int y) { return sim(i, x) > sim(i, y); });
+    const auto truth = label_fields(test.episodes[static_cast<size_t>(i)].label);
+    for (size_t f = 0; f < 4; ++f) {
+      std::map<std::string, double> votes;  // ties go to the nearer neighbour (larger sum)
+      for (int n = 0; n < k; ++n) votes[fields[static_cast<size_t>(order[n])][f]] += 1.0 + 1e-3 * sim(i, order[n]);
+      const auto best = std::max_element(votes.begin(), votes.end(),
+                                         [](auto& x, auto& y) { return x.second < y.second; });
+      hits[f] += best->first == truth[f];
+    }
+  }
+  LabelProbe p;
+  p.episodes = static_cast<int>(test.episodes.size());
+  p.k = k;
+  const double n = p.episodes;
+  p.label = hits[0] / n;
+  p.family = hits[1] / n;
+  p.block = hits[2] / n;
+  p.target = hits[3] / n;
+  return p;
 }
 
 GenerationMode parse_generation_mode(const std::string& name) {
@@ -98,12 +238,10 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
     const sim::Task task = sim::setup_episode(gc, static_cast<uint64_t>(i), world, e);
     const sim::BoardState start = world.state();
     bool success = false;
-    sim::BoardState end = start;
+    std::vector<sim::BoardState> states;
     if (o.mode == GenerationMode::kDemonstrator) {
-      std::vector<sim::BoardState> states;
       std::vector<sim::Vec2> actions;
       success = sim::run_demonstration(world, task, o.horizon, 0, states, actions, gc.demonstrator);
-      end = states.back();
     } else {
       policy::Trajectory tr;
       if (o.mode == GenerationMode::kRandom) {
@@ -121,11 +259,13 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
         tr = policy::rollout_policy(world, heads->policy, z, o.horizon);
       }
       for (const auto& s : tr.states) success = success || task.succeeded(s);
-      end = tr.states.back();
+      states = std::move(tr.states);
     }
     const int f = static_cast<int>(task.label().family);
+    const bool useful = policy::useful_trajectory(start, states.back());
+    if (o.on_episode) o.on_episode(i, e.instruction, states, useful, success);
     ev.episodes += 1;
-    ev.useful += policy::useful_trajectory(start, end);
+    ev.useful += useful;
     ev.success += success;
     ev.family_episodes[static_cast<size_t>(f)] += 1;
     ev.family_success[static_cast<size_t>(f)] += success;

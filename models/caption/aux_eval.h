@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,18 +24,40 @@ namespace clasp::caption {
 struct CaptionExample {
   std::string truth, caption;
   bool well_formed = false, correct = false;
+  bool family = false, block = false, target = false;  // per-field judgement (CaptionJudgement)
   double log_prob = 0;
 };
 struct CaptionEval {
   int episodes = 0, correct = 0, well_formed = 0;
+  int family = 0, block = 0, target = 0;  // captions with that label field right
   std::vector<CaptionExample> examples;  // every episode, in dataset order
-  double accuracy() const { return episodes ? double(correct) / episodes : 0; }
-  double well_formed_share() const { return episodes ? double(well_formed) / episodes : 0; }
+  double accuracy() const { return share(correct); }
+  double well_formed_share() const { return share(well_formed); }
+  double share(int n) const { return episodes ? double(n) / episodes : 0; }
+  void add(CaptionExample ex);
   nlohmann::json to_json(size_t max_examples = 20) const;
 };
 /// Captions every episode of `data` (beam `beam`, max `max_length` tokens).
 CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& heads,
                               const sim::Dataset& data, int beam, int max_length);
+
+/// How much of each label field the behaviour embedding carries, independent of any head: each
+/// test episode takes the majority field value of its k nearest training embeddings (cosine of
+/// the means). A diagnostic for the captioner, whose accuracy cannot exceed what z_b holds.
+struct LabelProbe {
+  int episodes = 0, k = 0;
+  double label = 0, family = 0, block = 0, target = 0;  // shares of test episodes
+  nlohmann::json to_json() const;
+};
+LabelProbe probe_labels(const models::ClaspModel& model, const sim::Dataset& train,
+                        const sim::Dataset& test, int k);
+
+/// The captioner's ceiling with a perfect encoder: each label is embedded as the normalised sum
+/// of fixed random vectors of its three fields (family, pushed block, target), the LM and the
+/// mapper train on those embeddings of `train` (config.train, as train_aux's stages 1-2), and the
+/// captions of `test` decoded from its episodes' oracle embeddings are judged as above.
+CaptionEval oracle_captions(const AuxConfig& config, const sim::Dataset& train,
+                            const sim::Dataset& test, int beam, int max_length);
 
 enum class GenerationMode { kRandom, kText, kPrior, kDemonstrator };
 /// "random" | "text" | "prior" | "demonstrator"; anything else -> clasp::Error.
@@ -53,6 +76,11 @@ struct GenerationOptions {
   uint64_t seed = 1;         // episode layouts (sim::setup_episode) and sampling noise
   std::string split = "unseen";
   int horizon = 100;         // control steps per generated behaviour
+  /// Called after each episode with its command, the states visited (start first) and the
+  /// outcome (for contact sheets); may be empty.
+  std::function<void(int index, const std::string& instruction,
+                     const std::vector<sim::BoardState>& states, bool useful, bool success)>
+      on_episode;
 };
 /// Runs `options.episodes` generated behaviours (heads/model unused for random/demonstrator).
 GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHeads* heads,

@@ -70,7 +70,8 @@ AuxConfig AuxConfig::from_json(const json& j) {
   if (j.contains("train")) {
     const auto& s = j["train"];
     only_keys(s, "train", {"lm_steps", "caption_steps", "prior_steps", "policy_steps",
-                           "batch_size", "lr", "seed", "beta_caption", "beta_policy"});
+                           "batch_size", "lr", "seed", "beta_align", "beta_caption",
+                           "beta_policy", "policy_pairs"});
     auto& t = c.train;
     get(s, "train", "lm_steps", t.lm_steps);
     get(s, "train", "caption_steps", t.caption_steps);
@@ -79,14 +80,16 @@ AuxConfig AuxConfig::from_json(const json& j) {
     get(s, "train", "batch_size", t.batch_size);
     get(s, "train", "lr", t.lr);
     get(s, "train", "seed", t.seed);
+    get(s, "train", "beta_align", t.beta_align);
     get(s, "train", "beta_caption", t.beta_caption);
+    get(s, "train", "policy_pairs", t.policy_pairs);
     get(s, "train", "beta_policy", t.beta_policy);
   }
   const auto& t = c.train;
   CLASP_CHECK(t.lm_steps >= 0 && t.caption_steps >= 0 && t.prior_steps >= 0 &&
-                  t.policy_steps >= 0 && t.batch_size >= 1 && t.lr > 0 && t.beta_caption >= 0 &&
-                  t.beta_policy >= 0,
-              "aux config: train steps, betas must be >= 0, batch_size >= 1, lr > 0");
+                  t.policy_steps >= 0 && t.batch_size >= 1 && t.lr > 0 && t.beta_align >= 0 &&
+                  t.beta_caption >= 0 && t.beta_policy >= 0 && t.policy_pairs >= 1,
+              "aux config: train steps, betas must be >= 0, batch_size, policy_pairs >= 1, lr > 0");
   return c;
 }
 
@@ -102,7 +105,8 @@ json AuxConfig::to_json() const {
       {"train", {{"lm_steps", train.lm_steps}, {"caption_steps", train.caption_steps},
                  {"prior_steps", train.prior_steps}, {"policy_steps", train.policy_steps},
                  {"batch_size", train.batch_size}, {"lr", train.lr}, {"seed", train.seed},
-                 {"beta_caption", train.beta_caption}, {"beta_policy", train.beta_policy}}}};
+                 {"beta_align", train.beta_align}, {"beta_caption", train.beta_caption},
+                 {"beta_policy", train.beta_policy}, {"policy_pairs", train.policy_pairs}}}};
 }
 
 AuxHeads AuxHeads::create(AuxConfig c, int vocab, int z_dim) {
@@ -133,27 +137,61 @@ models::ParamList<float> AuxHeads::params() {
   return p;
 }
 
+namespace {
+json heads_meta(const AuxConfig& config) {
+  return json{{"kind", "clasp-aux"},
+              {"config", config.to_json()},
+              {"vocab", config.lm.vocab},
+              {"z_dim", config.mapper.z_dim}};
+}
+
+json parse_meta(const models::Checkpoint& ck, const std::string& path) {
+  try {
+    return json::parse(ck.meta_json);
+  } catch (const json::exception& e) {
+    throw Error(ErrorCode::kCorrupt, detail::concat(path, ": bad metadata: ", e.what()));
+  }
+}
+}  // namespace
+
 void AuxHeads::save(const std::string& path) const {
   models::Checkpoint ck;
-  ck.meta_json = json{{"kind", "clasp-aux"},
-                      {"config", config.to_json()},
-                      {"vocab", config.lm.vocab},
-                      {"z_dim", config.mapper.z_dim}}
-                     .dump();
+  ck.meta_json = heads_meta(config).dump();
   ck.add_params(const_cast<AuxHeads*>(this)->params(), false);
+  ck.save(path);
+}
+
+bool AuxHeads::bundled(const std::string& path) {
+  const json meta = parse_meta(models::Checkpoint::load(path), path);
+  return meta.is_object() && meta.value("format", "") == "clasp-model" && meta.contains("aux");
+}
+
+void save_bundle(const models::ClaspModel& model, const AuxHeads& heads, const std::string& path) {
+  CLASP_CHECK(heads.config.lm.vocab == model.tokenizer().size() &&
+                  heads.config.mapper.z_dim == model.embed_dim(),
+              "bundle: heads for vocabulary ", heads.config.lm.vocab, " / width ",
+              heads.config.mapper.z_dim, " do not match the model (", model.tokenizer().size(),
+              " / ", model.embed_dim(), ")");
+  model.save(path);  // the model's own format, then the heads added to the same file
+  models::Checkpoint ck = models::Checkpoint::load(path);
+  json meta = parse_meta(ck, path);
+  meta["aux"] = heads_meta(heads.config);
+  ck.meta_json = meta.dump();
+  ck.add_params(const_cast<AuxHeads&>(heads).params(), false);
   ck.save(path);
 }
 
 AuxHeads AuxHeads::load(const std::string& path) {
   const models::Checkpoint ck = models::Checkpoint::load(path);
-  json meta;
-  try {
-    meta = json::parse(ck.meta_json);
-  } catch (const json::exception& e) {
-    throw Error(ErrorCode::kCorrupt, detail::concat(path, ": bad metadata: ", e.what()));
+  json meta = parse_meta(ck, path);
+  if (meta.is_object() && meta.value("format", "") == "clasp-model") {
+    CLASP_CHECK_CODE(meta.contains("aux"), ErrorCode::kCorrupt, path,
+                     ": a model file without auxiliary heads");
+    meta = meta["aux"];
   }
-  CLASP_CHECK_CODE(meta.value("kind", "") == "clasp-aux", ErrorCode::kCorrupt, path,
-                   ": not an auxiliary-heads file (kind '", meta.value("kind", ""), "')");
+  CLASP_CHECK_CODE(meta.is_object() && meta.value("kind", "") == "clasp-aux", ErrorCode::kCorrupt,
+                   path, ": not an auxiliary-heads file (kind '",
+                   meta.is_object() ? meta.value("kind", "") : "", "')");
   AuxHeads h = create(AuxConfig::from_json(meta.at("config")), meta.at("vocab").get<int>(),
                       meta.at("z_dim").get<int>());
   ck.load_params(h.params(), false);

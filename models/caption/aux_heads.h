@@ -7,7 +7,8 @@
 //     "prior":  {"couplings":4, "hidden":128, "hidden_layers":2},
 //     "policy": {"hidden":128, "layers":6},
 //     "train":  {"lm_steps":800, "caption_steps":1500, "prior_steps":1500, "policy_steps":3000,
-//                "batch_size":32, "lr":1e-3, "seed":1, "beta_caption":1.0, "beta_policy":1.0}
+//                "batch_size":32, "lr":1e-3, "seed":1, "beta_align":1.0, "beta_caption":1.0,
+//                "beta_policy":1.0, "policy_pairs":4}
 //   }
 #pragma once
 
@@ -16,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "models/caption/mapper.h"
+#include "models/clasp_model.h"
 #include "models/policy/policy.h"
 #include "models/prior/real_nvp.h"
 
@@ -29,11 +31,15 @@ struct AuxTrainConfig {
   int batch_size = 32;
   double lr = 1e-3;
   uint64_t seed = 1;
-  // The paper's beta2, beta3. On a frozen encoder the heads share no parameters, so a beta only
-  // scales its head's gradient (Adam makes that nearly a no-op); 0 turns the head's training off
-  // (the ablations). They matter once the heads train jointly with the encoders.
+  // The paper's total loss b1 L_align + b2 L_caption + b3 L_pi. In joint training
+  // (joint_train.h) all three reach the encoders; 0 turns a term off (the ablations; b1 = 0 with
+  // b3 = 0 is the Seq2Seq baseline). On a frozen encoder (train_aux) the heads share no
+  // parameters, so a beta would only rescale its head's gradient, which Adam undoes: there b2,
+  // b3 only switch a head off (0).
+  double beta_align = 1.0;
   double beta_caption = 1.0;
   double beta_policy = 1.0;
+  int policy_pairs = 4;  // joint training: state-action pairs per episode per step for L_pi
 };
 
 struct AuxConfig {
@@ -58,10 +64,18 @@ struct AuxHeads {
   /// Fresh heads for a vocabulary of `vocab` tokens and embeddings of width `z_dim`.
   static AuxHeads create(AuxConfig config, int vocab, int z_dim);
   void save(const std::string& path) const;
-  /// Loads a file written by save(); foreign, corrupt or mismatched files -> clasp::Error.
+  /// Loads a file written by save() or a model bundle (save_bundle); foreign, corrupt or
+  /// mismatched files, or a model file without heads -> clasp::Error.
   static AuxHeads load(const std::string& path);
+  /// True when `path` is a model file that carries heads (save_bundle); I/O errors -> Error.
+  static bool bundled(const std::string& path);
   /// Every parameter (for checkpointing), names prefixed "aux.lm", "aux.mapper", ...
   models::ParamList<float> params();
 };
+
+/// Writes `model` and `heads` as ONE model file: models::ClaspModel::load reads it as the plain
+/// model (it ignores the heads' "aux.*" tensors and the meta key "aux"), AuxHeads::load reads the
+/// heads from it. The heads must match the model (vocabulary, embedding width).
+void save_bundle(const models::ClaspModel& model, const AuxHeads& heads, const std::string& path);
 
 }  // namespace clasp::caption

@@ -95,121 +95,158 @@ std::vector<AuxEpisode> prepare_aux_episodes(const models::ClaspModel& model,
   return out;
 }
 
+namespace {
+
+// A progress bar for one stage (or nothing), updated every 20 steps.
+struct StageBar {
+  std::optional<ProgressBar> bar;
+  int total = 0;
+  StageBar(bool on, const char* label, int steps) : total(steps) {
+    if (on && steps > 0) bar.emplace(label, static_cast<uint64_t>(steps));
+  }
+  void tick(int step, double value) {
+    if (bar && ((step + 1) % 20 == 0 || step + 1 == total))
+      bar->update(static_cast<uint64_t>(step + 1), detail::concat("loss ", value));
+  }
+  ~StageBar() {
+    if (bar) bar->finish();
+  }
+};
+
+}  // namespace
+
+void pretrain_lm(AuxHeads& h, const std::vector<std::vector<int>>& corpus, AuxTrainStats* stats,
+                 bool progress) {
+  CLASP_CHECK(!corpus.empty(), "aux training: empty LM corpus");
+  const auto& t = h.config.train;
+  Rng rng = Rng::stream(t.seed, 11);
+  Tail tail;
+  models::ParamList<float> p;
+  h.lm.collect(p);
+  models::AdamW opt({.lr = t.lr, .weight_decay = 0.01, .clip_norm = 1.0});
+  StageBar bar(progress, "lm", t.lm_steps);
+  for (int s = 0; s < t.lm_steps; ++s) {
+    std::vector<std::vector<int>> batch;
+    for (int i = 0; i < t.batch_size; ++i) batch.push_back(corpus[rng.below(corpus.size())]);
+    models::zero_grads(p);
+    Rng drop = Rng::stream(t.seed, 1000000u + static_cast<uint64_t>(s));
+    tail.add(lm_loss(h.lm, make_lm_batch(batch, 0), true, &drop));
+    opt.step(p, lr_at(t, s, t.lm_steps));
+    bar.tick(s, tail.mean_last());
+  }
+  if (stats) {
+    stats->lm_loss = tail.mean_last();
+    stats->lm_loss_first = tail.mean_first();
+  }
+}
+
+void train_prior(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episodes,
+                 AuxTrainStats* stats, bool progress) {
+  CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
+  const auto& t = h.config.train;
+  Rng rng = Rng::stream(t.seed, 13);
+  Tail tail;
+  models::ParamList<float> p;
+  h.prior.collect(p);
+  models::AdamW opt({.lr = t.lr, .weight_decay = 0.0, .clip_norm = 5.0});
+  const Eigen::Index B = t.batch_size, D = episodes[0].z_b_mu.cols();
+  StageBar bar(progress, "prior", t.prior_steps);
+  for (int s = 0; s < t.prior_steps; ++s) {
+    models::MatF z(B, D), c(B, sim::kStateDim);
+    for (Eigen::Index i = 0; i < B; ++i) {
+      const auto& e = episodes[rng.below(episodes.size())];
+      z.row(i) = draw(e.z_b_mu, e.z_b_sigma, sample, rng);
+      c.row(i) = e.s0;
+    }
+    models::zero_grads(p);
+    tail.add(prior::nll_loss<float>(h.prior, z, c, nullptr));
+    opt.step(p, lr_at(t, s, t.prior_steps));
+    bar.tick(s, tail.mean_last());
+  }
+  if (stats) {
+    stats->prior_nll = tail.mean_last();
+    stats->prior_nll_first = tail.mean_first();
+  }
+}
+
+void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episodes,
+                        AuxTrainStats* stats, bool progress) {
+  CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
+  const auto& t = h.config.train;
+  Rng rng = Rng::stream(t.seed, 12);
+  Tail tail;
+  models::ParamList<float> mp, lp;
+  h.mapper.collect(mp);
+  h.lm.collect(lp);
+  models::AdamW opt({.lr = t.lr, .weight_decay = 0.01, .clip_norm = 1.0});
+  const Eigen::Index B = t.batch_size, D = episodes[0].z_b_mu.cols();
+  StageBar bar(progress, "caption", t.caption_steps);
+  for (int s = 0; s < t.caption_steps; ++s) {
+    models::MatF z(B, D);
+    std::vector<std::vector<int>> caps;
+    for (Eigen::Index i = 0; i < B; ++i) {
+      const auto& e = episodes[rng.below(episodes.size())];
+      z.row(i) = draw(e.z_b_mu, e.z_b_sigma, sample, rng);
+      caps.push_back(e.caption);
+    }
+    models::zero_grads(mp);
+    const double loss = caption_loss<float>(h.lm, h.mapper, z, caps, nullptr);
+    models::zero_grads(lp);  // the decoder is frozen: its accumulated gradients are dropped
+    tail.add(loss);
+    opt.step(mp, lr_at(t, s, t.caption_steps));
+    bar.tick(s, tail.mean_last());
+  }
+  if (stats) {
+    stats->caption_loss = tail.mean_last();
+    stats->caption_loss_first = tail.mean_first();
+  }
+}
+
+void train_policy_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episodes,
+                       AuxTrainStats* stats, bool progress) {
+  CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
+  const auto& t = h.config.train;
+  Rng rng = Rng::stream(t.seed, 14);
+  Tail tail;
+  models::ParamList<float> p;
+  h.policy.collect(p);
+  models::AdamW opt({.lr = t.lr, .weight_decay = 0.0, .clip_norm = 1.0});
+  const Eigen::Index rows = static_cast<Eigen::Index>(t.batch_size) * 4;  // pairs per step
+  const Eigen::Index D = episodes[0].z_l_mu.cols();
+  StageBar bar(progress, "policy", t.policy_steps);
+  for (int s = 0; s < t.policy_steps; ++s) {
+    models::MatF z(rows, D), st_rows(rows, sim::kStateDim), act(rows, 2);
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      const auto& e = episodes[rng.below(episodes.size())];
+      const auto k = static_cast<Eigen::Index>(rng.below(static_cast<uint64_t>(e.states.rows())));
+      z.row(r) = draw(e.z_l_mu, e.z_l_sigma, sample, rng);
+      st_rows.row(r) = e.states.row(k);
+      act.row(r) = e.actions.row(k);
+    }
+    models::zero_grads(p);
+    tail.add(policy::policy_loss<float>(h.policy, z, st_rows, act, nullptr));
+    opt.step(p, lr_at(t, s, t.policy_steps));
+    bar.tick(s, tail.mean_last());
+  }
+  if (stats) {
+    stats->policy_loss = tail.mean_last();
+    stats->policy_loss_first = tail.mean_first();
+  }
+}
+
 AuxHeads train_aux(const AuxConfig& config, const models::ClaspModel& model,
                    const std::vector<AuxEpisode>& episodes,
                    const std::vector<std::vector<int>>& corpus, AuxTrainStats* stats,
                    bool progress) {
   CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
-  CLASP_CHECK(!corpus.empty(), "aux training: empty LM corpus");
   const auto& t = config.train;
   AuxHeads h = AuxHeads::create(config, model.tokenizer().size(), model.embed_dim());
   const bool sample = model.distributional();
-  Rng rng(t.seed);
-  const size_t B = static_cast<size_t>(t.batch_size);
   AuxTrainStats st;
-  const int total = t.lm_steps + (t.beta_caption > 0 ? t.caption_steps : 0) + t.prior_steps +
-                    (t.beta_policy > 0 ? t.policy_steps : 0);
-  std::optional<ProgressBar> bar;
-  if (progress) bar.emplace("aux heads", static_cast<uint64_t>(std::max(total, 1)));
-  uint64_t done = 0;
-  auto tick = [&](const char* what, double v) {
-    ++done;
-    if (bar && (done % 20 == 0 || done == static_cast<uint64_t>(total)))
-      bar->update(done, detail::concat(what, " ", v));
-  };
-  Tail tail;
-
-  // 1. LM pre-training, then frozen.
-  {
-    models::ParamList<float> p;
-    h.lm.collect(p);
-    models::AdamW opt({.lr = t.lr, .weight_decay = 0.01, .clip_norm = 1.0});
-    for (int s = 0; s < t.lm_steps; ++s) {
-      std::vector<std::vector<int>> batch;
-      for (size_t i = 0; i < B; ++i) batch.push_back(corpus[rng.below(corpus.size())]);
-      models::zero_grads(p);
-      Rng drop = Rng::stream(t.seed, 1000000u + static_cast<uint64_t>(s));
-      tail.add(lm_loss(h.lm, make_lm_batch(batch, 0), true, &drop));
-      opt.step(p, lr_at(t, s, t.lm_steps));
-      tick("lm", tail.mean_last());
-    }
-    st.lm_loss = tail.mean_last();
-    st.lm_loss_first = tail.mean_first();
-  }
-  // 2. Caption loss: only the mapper steps.
-  if (t.beta_caption > 0) {
-    tail = {};
-    models::ParamList<float> mp, lp;
-    h.mapper.collect(mp);
-    h.lm.collect(lp);
-    models::AdamW opt({.lr = t.lr, .weight_decay = 0.01, .clip_norm = 1.0});
-    for (int s = 0; s < t.caption_steps; ++s) {
-      models::MatF z(static_cast<Eigen::Index>(B), model.embed_dim());
-      std::vector<std::vector<int>> caps;
-      for (size_t i = 0; i < B; ++i) {
-        const auto& e = episodes[rng.below(episodes.size())];
-        z.row(static_cast<Eigen::Index>(i)) = draw(e.z_b_mu, e.z_b_sigma, sample, rng);
-        caps.push_back(e.caption);
-      }
-      models::zero_grads(mp);
-      const double loss = caption_loss<float>(h.lm, h.mapper, z, caps, nullptr);
-      models::zero_grads(lp);  // the decoder is frozen: its accumulated gradients are dropped
-      for (auto* q : mp) q->grad *= static_cast<float>(t.beta_caption);
-      tail.add(loss);
-      opt.step(mp, lr_at(t, s, t.caption_steps));
-      tick("caption", tail.mean_last());
-    }
-    st.caption_loss = tail.mean_last();
-    st.caption_loss_first = tail.mean_first();
-  }
-  // 3. The prior on behaviour embeddings given s_0.
-  {
-    tail = {};
-    models::ParamList<float> p;
-    h.prior.collect(p);
-    models::AdamW opt({.lr = t.lr, .weight_decay = 0.0, .clip_norm = 5.0});
-    for (int s = 0; s < t.prior_steps; ++s) {
-      models::MatF z(static_cast<Eigen::Index>(B), model.embed_dim()),
-          c(static_cast<Eigen::Index>(B), sim::kStateDim);
-      for (size_t i = 0; i < B; ++i) {
-        const auto& e = episodes[rng.below(episodes.size())];
-        z.row(static_cast<Eigen::Index>(i)) = draw(e.z_b_mu, e.z_b_sigma, sample, rng);
-        c.row(static_cast<Eigen::Index>(i)) = e.s0;
-      }
-      models::zero_grads(p);
-      tail.add(prior::nll_loss<float>(h.prior, z, c, nullptr));
-      opt.step(p, lr_at(t, s, t.prior_steps));
-      tick("prior_nll", tail.mean_last());
-    }
-    st.prior_nll = tail.mean_last();
-    st.prior_nll_first = tail.mean_first();
-  }
-  // 4. The policy from sampled text embeddings.
-  if (t.beta_policy > 0) {
-    tail = {};
-    models::ParamList<float> p;
-    h.policy.collect(p);
-    models::AdamW opt({.lr = t.lr, .weight_decay = 0.0, .clip_norm = 1.0});
-    const Eigen::Index rows = static_cast<Eigen::Index>(B) * 4;  // state-action pairs per step
-    for (int s = 0; s < t.policy_steps; ++s) {
-      models::MatF z(rows, model.embed_dim()), st_rows(rows, sim::kStateDim), act(rows, 2);
-      for (Eigen::Index r = 0; r < rows; ++r) {
-        const auto& e = episodes[rng.below(episodes.size())];
-        const Eigen::Index k = static_cast<Eigen::Index>(rng.below(static_cast<uint64_t>(e.states.rows())));
-        z.row(r) = draw(e.z_l_mu, e.z_l_sigma, sample, rng);
-        st_rows.row(r) = e.states.row(k);
-        act.row(r) = e.actions.row(k);
-      }
-      models::zero_grads(p);
-      tail.add(policy::policy_loss<float>(h.policy, z, st_rows, act, nullptr));
-      for (auto* q : p) q->grad *= static_cast<float>(t.beta_policy);
-      opt.step(p, lr_at(t, s, t.policy_steps));
-      tick("policy", tail.mean_last());
-    }
-    st.policy_loss = tail.mean_last();
-    st.policy_loss_first = tail.mean_first();
-  }
-  if (bar) bar->finish();
+  pretrain_lm(h, corpus, &st, progress);                                      // 1. then frozen
+  if (t.beta_caption > 0) train_caption_head(h, sample, episodes, &st, progress);  // 2. mapper only
+  train_prior(h, sample, episodes, &st, progress);                            // 3.
+  if (t.beta_policy > 0) train_policy_head(h, sample, episodes, &st, progress);    // 4.
   if (stats) *stats = st;
   return h;
 }

@@ -1,7 +1,7 @@
-// Training the auxiliary heads on a FROZEN, already trained CLASP encoder (models::ClaspModel).
-// The paper trains b1 L_align + b2 L_caption + b3 L_pi jointly; the models core's training loop
-// has no hook for extra losses, so this trainer runs after it, in four stages on embeddings the
-// frozen encoders produce once:
+// Training the auxiliary heads on a FROZEN, already trained CLASP encoder (models::ClaspModel):
+// post-hoc heads for a model trained by the models core alone, and the heads an ablation switched
+// off in joint training (joint_train.h trains the paper's total loss). Four stages on embeddings
+// the frozen encoders produce once:
 //   1. LM pre-training on every phrasing of the training episodes (next-token cross-entropy);
 //      the LM is then frozen, as the paper's GPT-2.
 //   2. L_caption: mapper only (prefix tuning), z_b = mu_b + eps * sigma_b sampled every step
@@ -36,6 +36,22 @@ struct AuxTrainStats {
   double lm_loss = 0, caption_loss = 0, prior_nll = 0, policy_loss = 0;  // last-100-step means
   double lm_loss_first = 0, caption_loss_first = 0, prior_nll_first = 0, policy_loss_first = 0;
 };
+
+/// Stage 1 alone: pre-trains heads.lm on `corpus` (token ids, no BOS/EOS); the caller then keeps
+/// it frozen. Seeded by heads.config.train.seed.
+void pretrain_lm(AuxHeads& heads, const std::vector<std::vector<int>>& corpus,
+                 AuxTrainStats* stats, bool progress);
+/// Stage 3 alone: fits heads.prior to the behaviour embeddings of `episodes` (sampled when
+/// `sample`, the distributional model; the means otherwise) given their start states.
+void train_prior(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& episodes,
+                 AuxTrainStats* stats, bool progress);
+
+/// Stage 2 alone: the mapper on the caption loss through the frozen LM (z_b sampled when `sample`).
+void train_caption_head(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& episodes,
+                        AuxTrainStats* stats, bool progress);
+/// Stage 4 alone: the policy on L_pi from text embeddings z_l (sampled when `sample`).
+void train_policy_head(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& episodes,
+                       AuxTrainStats* stats, bool progress);
 
 /// Trains fresh heads (config.train) on `episodes`; `corpus` are the LM's sentences (token ids,
 /// no BOS/EOS). Deterministic for a fixed seed and thread count. `progress` prints a bar.

@@ -1,5 +1,6 @@
 #include "models/caption/captioner.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/instructions.h"
@@ -76,6 +77,16 @@ CaptionJudgement judge_caption(const models::Tokenizer& tokenizer, const std::ve
   const auto label = sim::parse_instruction(j.text);
   j.well_formed = label.has_value();
   j.correct = j.well_formed && *label == *truth;
+  if (j.well_formed) {
+    j.family = label->family == truth->family;
+    j.block = label->block == truth->block;
+    auto sorted = [](std::vector<int8_t> v) {
+      std::sort(v.begin(), v.end());
+      return v;
+    };
+    j.target = label->target_block == truth->target_block && label->location == truth->location &&
+               sorted(label->avoid_blocks) == sorted(truth->avoid_blocks);
+  }
   return j;
 }
 

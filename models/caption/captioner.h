@@ -31,6 +31,9 @@ struct CaptionJudgement {
   std::string text;     // decoded caption
   bool well_formed = false;  // parses to a label under the instruction grammar
   bool correct = false;      // ... and that label equals the true one
+  // Per field of the label (false when not well-formed): the task family, the pushed block, and
+  // the rest of the label (anchor block, location or direction, avoid set: "target").
+  bool family = false, block = false, target = false;
 };
 /// Decodes `tokens` with `tokenizer` and parses both it and `true_instruction` with the
 /// instruction grammar; an unparseable true instruction is a caller error.

@@ -21,6 +21,13 @@ ClaspNetT<S>::ClaspNetT(const ClaspNetConfig& c, Rng& rng)
 template <typename S>
 ClaspLosses ClaspNetT<S>::compute(const ClaspBatch<S>& batch, uint64_t seed, bool train,
                                   bool backward) {
+  return compute(batch, seed, train, backward, AuxLoss<S>{});
+}
+
+template <typename S>
+ClaspLosses ClaspNetT<S>::compute(const ClaspBatch<S>& batch, uint64_t seed, bool train,
+                                  bool backward, const AuxLoss<S>& aux) {
+  CLASP_CHECK(aux.align_weight >= 0, "CLASP batch: negative alignment weight");
   CLASP_CHECK(static_cast<int>(batch.tokens.size()) == batch.layout.batch,
               "CLASP batch: ", batch.tokens.size(), " texts for ", batch.layout.batch,
               " behaviours");
@@ -45,18 +52,29 @@ ClaspLosses ClaspNetT<S>::compute(const ClaspBatch<S>& batch, uint64_t seed, boo
   ClipLossCache<S> cc;
   ClaspLosses l;
   l.clip = clip_loss_forward(zt, zb, log_scale_.value(0, 0), cc);
-  const S w = static_cast<S>(config_.kl_weight);
+  const S b1 = static_cast<S>(aux.align_weight);
+  const S w = static_cast<S>(config_.kl_weight) * b1;
   Mat<S> dmt = Mat<S>::Zero(gt.mu.rows(), gt.mu.cols()), dst = dmt;
   Mat<S> dmb = Mat<S>::Zero(gb.mu.rows(), gb.mu.cols()), dsb = dmb;
   l.kl_text = kl_standard_normal<S>(gt.mu, gt.sigma, backward ? w : S(0), &dmt, &dst);
   l.kl_behaviour = kl_standard_normal<S>(gb.mu, gb.sigma, backward ? w : S(0), &dmb, &dsb);
-  l.total = l.clip + config_.kl_weight * (l.kl_text + l.kl_behaviour);
+  l.total = aux.align_weight * (l.clip + config_.kl_weight * (l.kl_text + l.kl_behaviour));
+  Mat<S> dxt = Mat<S>::Zero(zt.rows(), zt.cols()), dxb = Mat<S>::Zero(zb.rows(), zb.cols());
+  if (aux.terms) {
+    l.extra = aux.terms(zt, zb, dxt, dxb);
+    CLASP_CHECK(dxt.rows() == zt.rows() && dxt.cols() == zt.cols() && dxb.rows() == zb.rows() &&
+                    dxb.cols() == zb.cols(),
+                "CLASP batch: extra-loss gradients have the wrong shape");
+    l.total += l.extra;
+  }
   l.temperature = std::exp(-static_cast<double>(log_scale_.value(0, 0)));
   if (!backward) return l;
   Mat<S> dzt, dzb;
   S dls = 0;
   clip_loss_backward(cc, dzt, dzb, dls);
-  if (config_.learn_temperature) log_scale_.grad(0, 0) += dls;
+  dzt = dzt * b1 + dxt;
+  dzb = dzb * b1 + dxb;
+  if (config_.learn_temperature) log_scale_.grad(0, 0) += b1 * dls;
   if (config_.distributional) {
     reparam_backward(et, dzt, dmt, dst);
     reparam_backward(eb, dzb, dmb, dsb);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,22 @@ struct ClaspBatch {
 
 struct ClaspLosses {
   double total = 0, clip = 0, kl_text = 0, kl_behaviour = 0;
+  double extra = 0;        // the weighted extra terms (AuxLoss), 0 without
   double temperature = 0;  // 1 / exp(log_scale)
+};
+
+/// Extra loss terms on the batch's embeddings, for joint training with the auxiliary heads (the
+/// paper's total loss b1 L_align + b2 L_caption + b3 L_pi). `terms` gets the samples z_text,
+/// z_behaviour (B, D) the alignment loss sees (the means for the deterministic variant), returns
+/// the (already weighted) extra loss and writes its gradients dz_text, dz_behaviour (B, D); they
+/// flow back into both encoders with the alignment gradients. align_weight is b1 (it scales the
+/// CLIP and KL terms; 0 trains the encoders on the extra terms alone).
+template <typename S>
+struct AuxLoss {
+  double align_weight = 1.0;
+  std::function<double(const Mat<S>& z_text, const Mat<S>& z_behaviour, Mat<S>& dz_text,
+                       Mat<S>& dz_behaviour)>
+      terms;
 };
 
 template <typename S>
@@ -48,6 +64,9 @@ class ClaspNetT {
   /// so the same call gives the same value (gradient checks rely on this). With `backward`,
   /// ACCUMULATES every parameter gradient (call zero_grads first).
   ClaspLosses compute(const ClaspBatch<S>& batch, uint64_t seed, bool train, bool backward);
+  /// As above, plus the extra terms of `aux` (see AuxLoss); total = b1 (clip + KL) + extra.
+  ClaspLosses compute(const ClaspBatch<S>& batch, uint64_t seed, bool train, bool backward,
+                      const AuxLoss<S>& aux);
 
   void collect(ParamList<S>& out);
   /// Clamps the learnable scale to at most max_scale (call after each optimiser step).

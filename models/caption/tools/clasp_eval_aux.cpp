@@ -1,7 +1,12 @@
 // clasp-eval-aux: trains the auxiliary heads on a frozen CLASP model and measures them.
 //   clasp-eval-aux train    --model M --data DIR --out AUX [--config FILE] [--seed N]
-//   clasp-eval-aux caption  --model M --aux AUX --data DIR [--beam N] [--max-length L] [--json]
-//   clasp-eval-aux generate [--model M --aux AUX] --mode random|text|prior|demonstrator
+//   clasp-eval-aux joint    --config CLASP.json --data DIR --out MODEL [--aux-config FILE] [--seed N]
+//   clasp-eval-aux all      --spec deploy/configs/tables.json --out DIR [--no-reuse] [--threads N]
+//   clasp-eval-aux bundle   --model M --aux AUX --out MODEL
+//   clasp-eval-aux caption  --model M [--aux AUX] --data DIR [--beam N] [--max-length L] [--json]
+//   clasp-eval-aux probe    --model M --train DIR --data DIR [--k K] [--json]
+//   clasp-eval-aux oracle   --train DIR --data DIR [--config FILE] [--beam N] [--json]
+//   clasp-eval-aux generate [--model M [--aux AUX]] --mode random|text|prior|demonstrator
 //                           [--episodes N] [--split unseen|train] [--seed S] [--horizon H] [--json]
 #include <CLI/CLI.hpp>
 #include <fstream>
@@ -11,6 +16,9 @@
 
 #include "models/caption/aux_eval.h"
 #include "models/caption/aux_train.h"
+#include "models/caption/joint_train.h"
+#include "models/caption/tables.h"
+#include "models/train/episode_data.h"
 
 using namespace clasp;
 
@@ -31,13 +39,54 @@ int main(int argc, char** argv) {
   train->add_option("--seed", seed, "training seed (overrides the config)")
       ->each([&](const std::string&) { seed_given = true; });
 
+  std::string clasp_config_path;
+  int threads = 1;
+  auto* joint = app.add_subcommand("joint", "train CLASP and the heads jointly into one model file");
+  joint->add_option("--config", clasp_config_path, "CLASP model/training config JSON")->required();
+  joint->add_option("--aux-config", config_path, "aux config JSON (betas; defaults if omitted)");
+  joint->add_option("--data", data_dir, "training dataset directory")->required();
+  joint->add_option("--out", out_path, "output model file (model + heads)")->required();
+  joint->add_option("--seed", seed, "training seed (overrides both configs)")
+      ->each([&](const std::string&) { seed_given = true; });
+  joint->add_option("--threads", threads, "Eigen/OpenMP threads")->check(CLI::Range(1, 64));
+
+  std::string spec_path;
+  bool no_reuse = false;
+  auto* all = app.add_subcommand("all", "every table of docs/results.md from a spec (Tables I-III)");
+  all->add_option("--spec", spec_path, "tables spec JSON (deploy/configs/tables.json)")->required();
+  all->add_option("--out", out_path, "output directory (data/, runs/, results.md, PNGs)")->required();
+  all->add_flag("--no-reuse", no_reuse, "regenerate data and retrain runs even if present");
+  all->add_option("--threads", threads, "Eigen/OpenMP threads for training")->check(CLI::Range(1, 64));
+
+  auto* bundle = app.add_subcommand("bundle", "write a model and its heads as one model file");
+  bundle->add_option("--model", model_path)->required();
+  bundle->add_option("--aux", aux_path)->required();
+  bundle->add_option("--out", out_path)->required();
+
   auto* caption = app.add_subcommand("caption", "caption accuracy (Table II)");
   caption->add_option("--model", model_path)->required();
-  caption->add_option("--aux", aux_path)->required();
+  caption->add_option("--aux", aux_path, "heads file (default: the heads bundled in --model)");
   caption->add_option("--data", data_dir, "dataset to caption (the unseen split)")->required();
   caption->add_option("--beam", beam, "beam width")->check(CLI::Range(1, 64));
   caption->add_option("--max-length", max_length)->check(CLI::Range(1, 64));
   caption->add_flag("--json", as_json);
+
+  std::string train_dir;
+  int k = 10;
+  auto* probe = app.add_subcommand("probe", "label fields a k-NN reads off behaviour embeddings");
+  probe->add_option("--model", model_path)->required();
+  probe->add_option("--train", train_dir, "labelled reference episodes")->required();
+  probe->add_option("--data", data_dir, "episodes to classify")->required();
+  probe->add_option("--k", k, "neighbours")->check(CLI::Range(1, 1000));
+  probe->add_flag("--json", as_json);
+
+  auto* oracle = app.add_subcommand(
+      "oracle", "captioner ceiling: LM + mapper trained on perfect label embeddings");
+  oracle->add_option("--train", train_dir, "training episodes")->required();
+  oracle->add_option("--data", data_dir, "episodes to caption")->required();
+  oracle->add_option("--config", config_path, "aux config JSON (LM and caption steps)");
+  oracle->add_option("--beam", beam)->check(CLI::Range(1, 64));
+  oracle->add_flag("--json", as_json);
 
   auto* gen = app.add_subcommand("generate", "useful-trajectory and success rates (Table III)");
   gen->add_option("--model", model_path);
@@ -51,15 +100,53 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (*train) {
-      caption::AuxConfig cfg;
-      cfg.lm.max_len = 40;
+    auto aux_config = [&] {
+      caption::AuxConfig cfg = caption::AuxConfig::from_json(nullptr);
       if (!config_path.empty()) {
         std::ifstream in(config_path);
         CLASP_CHECK_CODE(in.good(), ErrorCode::kNotFound, "cannot open config ", config_path);
         cfg = caption::AuxConfig::from_json(nlohmann::json::parse(in));
       }
       if (seed_given) cfg.train.seed = seed;
+      return cfg;
+    };
+    // --aux defaults to the heads bundled in the model file.
+    auto load_heads = [&] { return caption::AuxHeads::load(aux_path.empty() ? model_path : aux_path); };
+    if (*joint) {
+      const caption::AuxConfig cfg = aux_config();
+      auto cc = models::ClaspConfig::load(clasp_config_path);
+      if (seed_given) cc.train.seed = seed;
+      cc.train.threads = threads;
+      const auto data = sim::load_dataset(data_dir);
+      CLASP_CHECK(!data.episodes.empty(), "dataset '", data_dir, "' has no episodes");
+      auto model = models::ClaspModel::create(cc, models::Tokenizer::build(models::all_phrasings(data)),
+                                              data.episodes[0].feature_dim, cc.train.seed);
+      spdlog::info("{} variant, betas align {} caption {} policy {}, {} episodes, seed {}",
+                   cc.variant, cfg.train.beta_align, cfg.train.beta_caption, cfg.train.beta_policy,
+                   data.episodes.size(), cc.train.seed);
+      caption::JointRun run;
+      run.log_path = out_path + ".log.jsonl";
+      std::vector<caption::JointEpoch> epochs;
+      caption::AuxTrainStats st;
+      const auto heads = caption::train_joint(model, cfg, data, run, &epochs, &st);
+      caption::save_bundle(model, heads, out_path);
+      const auto& e = epochs.back();
+      spdlog::info("epoch {}: align {:.3f} caption {:.3f} policy {:.4f}; lm {:.3f}, prior nll "
+                   "{:.2f}; wrote {}",
+                   e.epoch, e.align, e.caption, e.policy, st.lm_loss, st.prior_nll, out_path);
+    } else if (*all) {
+      caption::TablesOptions o;
+      o.out_dir = out_path;
+      o.reuse = !no_reuse;
+      o.threads = threads;
+      const auto r = caption::run_tables(caption::TablesSpec::load(spec_path), o);
+      std::cout << caption::tables_markdown(r);
+    } else if (*bundle) {
+      caption::save_bundle(models::ClaspModel::load(model_path), caption::AuxHeads::load(aux_path),
+                           out_path);
+      spdlog::info("wrote {}", out_path);
+    } else if (*train) {
+      const caption::AuxConfig cfg = aux_config();
       const auto model = models::ClaspModel::load(model_path);
       const auto data = sim::load_dataset(data_dir);
       const auto eps = caption::prepare_aux_episodes(model, data);
@@ -76,14 +163,38 @@ int main(int argc, char** argv) {
                    st.prior_nll_first, st.prior_nll, st.policy_loss_first, st.policy_loss, out_path);
     } else if (*caption) {
       const auto model = models::ClaspModel::load(model_path);
-      const auto heads = caption::AuxHeads::load(aux_path);
+      const auto heads = load_heads();
       const auto ev = caption::evaluate_captions(model, heads, sim::load_dataset(data_dir), beam,
                                                  max_length);
       if (as_json) {
         std::cout << ev.to_json().dump() << "\n";
       } else {
-        std::printf("caption accuracy %.1f%%  well-formed %.1f%%  (%d episodes, beam %d)\n",
-                    100 * ev.accuracy(), 100 * ev.well_formed_share(), ev.episodes, beam);
+        std::printf("caption accuracy %.1f%%  well-formed %.1f%%  family %.1f%%  block %.1f%%  "
+                    "target %.1f%%  (%d episodes, beam %d)\n",
+                    100 * ev.accuracy(), 100 * ev.well_formed_share(), 100 * ev.share(ev.family),
+                    100 * ev.share(ev.block), 100 * ev.share(ev.target), ev.episodes, beam);
+      }
+    } else if (*oracle) {
+      const auto ev = caption::oracle_captions(aux_config(), sim::load_dataset(train_dir),
+                                               sim::load_dataset(data_dir), beam, max_length);
+      if (as_json) {
+        std::cout << ev.to_json().dump() << "\n";
+      } else {
+        std::printf("oracle embeddings: caption accuracy %.1f%%  well-formed %.1f%%  family %.1f%%  "
+                    "block %.1f%%  target %.1f%%  (%d episodes, beam %d)\n",
+                    100 * ev.accuracy(), 100 * ev.well_formed_share(), 100 * ev.share(ev.family),
+                    100 * ev.share(ev.block), 100 * ev.share(ev.target), ev.episodes, beam);
+      }
+    } else if (*probe) {
+      const auto model = models::ClaspModel::load(model_path);
+      const auto p = caption::probe_labels(model, sim::load_dataset(train_dir),
+                                           sim::load_dataset(data_dir), k);
+      if (as_json) {
+        std::cout << p.to_json().dump() << "\n";
+      } else {
+        std::printf("%d-NN on z_b: label %.1f%%  family %.1f%%  block %.1f%%  target %.1f%%  (%d "
+                    "episodes)\n",
+                    k, 100 * p.label, 100 * p.family, 100 * p.block, 100 * p.target, p.episodes);
       }
     } else if (*gen) {
       caption::GenerationOptions o;
@@ -95,7 +206,8 @@ int main(int argc, char** argv) {
       std::optional<models::ClaspModel> model;
       std::optional<caption::AuxHeads> heads;
       if (!model_path.empty()) model = models::ClaspModel::load(model_path);
-      if (!aux_path.empty()) heads = caption::AuxHeads::load(aux_path);
+      if (!aux_path.empty() || (!model_path.empty() && caption::AuxHeads::bundled(model_path)))
+        heads = load_heads();
       const auto ev = caption::evaluate_generation(model ? &*model : nullptr,
                                                    heads ? &*heads : nullptr, o);
       if (as_json) {

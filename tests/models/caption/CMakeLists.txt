@@ -10,6 +10,8 @@ clasp_test(models_caption_test LIBS clasp_caption clasp_gradcheck SOURCES
   captioner_test.cpp)
 clasp_test(models_aux_test LIBS clasp_aux SOURCES aux_test.cpp)
 set_tests_properties(models_aux_test PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+clasp_test(models_joint_test LIBS clasp_aux clasp_gradcheck SOURCES joint_test.cpp)
+set_tests_properties(models_joint_test PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 # Tiny matrices: OpenMP/Eigen threads only add spin-wait overhead on the shared 2-core machine
 # (measured: the cloning test takes 59 s with default threads, 1.2 s with one).
 set_tests_properties(models_caption_test PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")

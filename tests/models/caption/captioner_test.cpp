@@ -40,6 +40,36 @@ TEST(Captioner, JudgesCaptionsWithTheInstructionGrammar) {
   EXPECT_THROW(judge_caption(tok, cut, "dance a little jig"), Error);
 }
 
+TEST(Captioner, JudgesEachFieldOfTheLabel) {
+  const auto tok = instruction_tokenizer();
+  const auto& labels = sim::all_labels();
+  // Two labels of one family and pushed block that differ in the rest, and one of another family.
+  const sim::SemanticLabel* a = &labels[0];
+  const sim::SemanticLabel *same_block = nullptr, *other_family = nullptr;
+  for (const auto& l : labels) {
+    if (!same_block && l.family == a->family && l.block == a->block && !(l == *a)) same_block = &l;
+    if (!other_family && l.family != a->family && l.block != a->block) other_family = &l;
+  }
+  ASSERT_TRUE(same_block && other_family);
+  const std::string truth = sim::all_phrasings(*a)[0];
+  auto judge = [&](const sim::SemanticLabel& l) {
+    return judge_caption(tok, tok.encode(sim::all_phrasings(l)[0], false, false), truth);
+  };
+  auto j = judge(*a);
+  EXPECT_TRUE(j.correct && j.family && j.block && j.target);
+  j = judge(*same_block);
+  EXPECT_FALSE(j.correct);
+  EXPECT_TRUE(j.family && j.block);
+  EXPECT_FALSE(j.target) << j.text;
+  j = judge(*other_family);
+  EXPECT_FALSE(j.correct || j.family || j.block) << j.text;
+  // An ill-formed caption gets no field right.
+  auto cut = tok.encode(truth, false, false);
+  cut.resize(cut.size() - 1);
+  j = judge_caption(tok, cut, truth);
+  EXPECT_FALSE(j.well_formed || j.family || j.block || j.target) << j.text;
+}
+
 TEST(Captioner, RejectsBadEmbeddings) {
   Rng rng(1);
   CausalLmConfig lc;
