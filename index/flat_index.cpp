@@ -42,8 +42,9 @@ struct Collector {
 };
 
 // Turns a block of dots (n rows x b queries, row-major with row pitch `pitch`) into keys and feeds
-// the ones that reach each query's threshold into its heap (which breaks ties by row). Rows failing the modality filter are
-// skipped. The common case (nothing beats the threshold) is one fma + compare per 16 pairs.
+// the ones that reach each query's threshold into its heap (which breaks ties by row). Rows
+// failing the modality filter are skipped. The common case (nothing beats the threshold) is one
+// fma + compare per 16 pairs.
 void epilogue(const QueryPlan& plan, const VectorStore& s, size_t row0, size_t n, const float* dots,
               size_t pitch, size_t j0, size_t b, int filter, Collector& c) {
   const uint8_t* mod = s.modalities();
@@ -75,6 +76,36 @@ void epilogue(const QueryPlan& plan, const VectorStore& s, size_t row0, size_t n
       if (kv >= c.thr[j0 + j]) c.push(j0 + j, kv, static_cast<uint32_t>(r));
     }
   }
+}
+
+// The single-query epilogue, 16 rows per step: keys, the threshold test and the modality filter
+// are vector masks, so a row that loses (almost all of them) costs a fraction of an instruction.
+void epilogue_1(const QueryPlan& plan, const VectorStore& s, size_t row0, size_t n, const float* dots, int filter,
+                Collector& c) {
+  size_t i = 0;
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
+  const uint8_t* mod = s.modalities() + row0;
+  const float* bias = s.biases() + row0;
+  const float* inv = s.inv_norms() + row0;
+  alignas(64) float keys[16];
+  for (; i + 16 <= n; i += 16) {
+    __m512 key = _mm512_loadu_ps(dots + i);
+    if (plan.key == QueryPlan::Key::kInvNorm) key = _mm512_mul_ps(key, _mm512_loadu_ps(inv + i));
+    if (plan.key == QueryPlan::Key::kBiased) key = _mm512_fmadd_ps(key, _mm512_set1_ps(2.0f), _mm512_loadu_ps(bias + i));
+    __mmask16 m = _mm512_cmp_ps_mask(key, _mm512_set1_ps(c.thr[0]), _CMP_GE_OQ);
+    if (filter >= 0)
+      m &= _mm_cmpeq_epi8_mask(_mm_loadu_si128(reinterpret_cast<const __m128i*>(mod + i)),
+                               _mm_set1_epi8(static_cast<char>(filter)));
+    if (!m) continue;
+    _mm512_store_ps(keys, key);
+    while (m) {
+      const int l = __builtin_ctz(m);
+      m &= m - 1;
+      if (keys[l] >= c.thr[0]) c.push(0, keys[l], static_cast<uint32_t>(row0 + i + l));
+    }
+  }
+#endif
+  if (i < n) epilogue(plan, s, row0 + i, n - i, dots + i, 1, 0, 1, filter, c);
 }
 
 }  // namespace
@@ -200,7 +231,7 @@ std::vector<std::vector<Hit>> FlatIndex::search_locked(std::span<const GaussianV
       if (b == 1) {
         stream1(qm.data(), store_.mean_codes(), store_.mean_scales(), r0, nr, dots.data());
         if (two) stream1(qs.data(), store_.sigma_codes(), store_.sigma_scales(), r0, nr, dots2.data()), add2(nr);
-        epilogue(plans[0], store_, r0, nr, dots.data(), 1, 0, 1, filter, c);
+        epilogue_1(plans[0], store_, r0, nr, dots.data(), filter, c);
         continue;
       }
       const float* mrows = nullptr;

@@ -56,12 +56,15 @@ TEST(FlatIndex, ExactForEveryScoreAndBatchSize) {
     ASSERT_EQ(index.size(), items.size());
     for (Score s : {Score::kInnerProduct, Score::kCosine, Score::kExpectedSqDist, Score::kWasserstein2}) {
       for (size_t b : {1, 5, 16, 33, 70}) {
-        SearchParams p;
-        p.score = s;
-        const auto qv = views(queries);
-        const auto res = index.search(std::span(qv.data(), b), 10, p);
-        ASSERT_EQ(res.size(), b);
-        for (size_t j = 0; j < b; ++j) expect_matches(items, qv[j], 10, p, res[j], 2e-4);
+        for (bool filtered : {false, true}) {  // with a modality filter: every other row only
+          SearchParams p;
+          p.score = s;
+          if (filtered) p.modality = Modality::kText;
+          const auto qv = views(queries);
+          const auto res = index.search(std::span(qv.data(), b), 10, p);
+          ASSERT_EQ(res.size(), b);
+          for (size_t j = 0; j < b; ++j) expect_matches(items, qv[j], 10, p, res[j], 2e-4);
+        }
       }
     }
   }
