@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--index", eo.index, "index snapshot")->required();
   eval_cmd->add_option("--queries", eo.queries, "query JSONL with target and label");
   eval_cmd->add_option("--stored-queries", eo.stored_queries, "text|behaviour: stored items query the other modality");
+  eval_cmd->add_option("--query-index", eo.query_index, "with --stored-queries: take the queries from this snapshot");
   eval_cmd->add_option("--score", eo.score, "ip, cosine, csd, w2 or mc");
   eval_cmd->add_option("--modality", eo.modality, "only text or behaviour items");
   eval_cmd->add_option("--ks", eo.ks, "k values");

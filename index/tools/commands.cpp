@@ -197,13 +197,21 @@ void eval(const EvalOptions& o, std::ostream& out) {
   if (!o.stored_queries.empty()) {
     CLASP_CHECK(o.queries.empty(), "eval: give --queries or --stored-queries, not both");
     const Modality qm = parse_modality(o.stored_queries);
-    for (uint64_t id : index->ids()) {
-      auto it = index->get(id);
+    std::unique_ptr<Index> other;
+    if (!o.query_index.empty()) {
+      other = load_index(o.query_index);
+      CLASP_CHECK(other->dim() == index->dim(), "eval: --query-index ", o.query_index, " has dimension ",
+                  other->dim(), ", the index ", index->dim());
+    }
+    const Index& source = other ? *other : *index;
+    for (uint64_t id : source.ids()) {
+      auto it = source.get(id);
       if (it->modality != qm) continue;
       recs.push_back({std::move(*it), id ^ 1ull});
     }
     modality = qm == Modality::kText ? "behaviour" : "text";
   } else {
+    CLASP_CHECK(o.query_index.empty(), "eval: --query-index needs --stored-queries");
     recs = read_jsonl(o.queries);
   }
   CLASP_CHECK(!recs.empty(), "eval: no queries");

@@ -62,6 +62,9 @@ struct EvalOptions {
   // Instead of a query file: every stored item of this modality queries the other modality, its
   // strict target being its pair (id ^ 1, the layout of build --model --data).
   std::string stored_queries;
+  // With stored_queries: take the query items from this snapshot instead (e.g. the fp32 index of
+  // the same items when evaluating its fp16 / int8 copy, so the queries are not quantised too).
+  std::string query_index;
   std::vector<size_t> ks{1, 5, 10};
   size_t depth = 100;
   bool diffusion = false;  // also evaluate diffusion re-ranking (Flat indexes)

@@ -99,6 +99,16 @@ TEST(Commands, BuildInspectQueryBenchEval) {
   const auto s1 = json::parse(sout.str());
   EXPECT_EQ(s1["queries"], 150);
   EXPECT_GE(s1["R@10_strict"].get<double>(), 0.0);
+  // The same queries taken from another snapshot of the same items (an int8 copy is evaluated
+  // with the fp32 queries): same query count, and against itself the same result.
+  EvalOptions qo = so;
+  qo.query_index = so.index;
+  std::ostringstream qout;
+  eval(qo, qout);
+  EXPECT_EQ(json::parse(qout.str()), s1);
+  qo.stored_queries.clear();
+  qo.queries = dir.file("q.jsonl");
+  EXPECT_THROW(eval(qo, qout), Error);  // --query-index without --stored-queries
   so.queries = dir.file("q.jsonl");
   EXPECT_THROW(eval(so, sout), Error);
 }
