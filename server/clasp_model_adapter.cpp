@@ -58,6 +58,21 @@ std::string file_version(const std::string& path) {
 }
 
 api::Embedding to_api(models::GaussianEmbedding&& g) { return {std::move(g.mean), std::move(g.sigma)}; }
+
+// One OpenMP thread for a request's model work, on the calling worker thread only (restored on
+// exit). A request's matrices are tiny (a text is ~12 tokens x 64), yet some of Eigen's products
+// are big enough for it to open a parallel region, which on a loaded 2-core machine waits for a
+// second core to be scheduled: a text encode took p50 44 ms with the default thread count and
+// 42 us with one (server_load's BM_InProcessEncodeText*, load ~6, docs/service.md); captioning,
+// 7.4 s vs 0.15 s for server_clasp_model_adapter_test's ~10 beam-5 captions. The daemon
+// parallelises across requests (its worker pool), not inside one.
+struct OneOmpThread {
+#ifdef _OPENMP
+  int saved = omp_get_max_threads();
+  OneOmpThread() { omp_set_num_threads(1); }
+  ~OneOmpThread() { omp_set_num_threads(saved); }
+#endif
+};
 }  // namespace
 
 ClaspModelAdapter::ClaspModelAdapter(const std::string& path, const std::string& captioner_path)
@@ -85,10 +100,14 @@ ClaspModelAdapter::ClaspModelAdapter(const std::string& path, const std::string&
 
 ClaspModelAdapter::~ClaspModelAdapter() = default;
 
-api::Embedding ClaspModelAdapter::encode_text(std::string_view text) { return to_api(model_.encode_text(text)); }
+api::Embedding ClaspModelAdapter::encode_text(std::string_view text) {
+  const OneOmpThread one;
+  return to_api(model_.encode_text(text));
+}
 
 api::Embedding ClaspModelAdapter::encode_behaviour(std::span<const float> features, std::span<const float> actions,
                                                    uint32_t steps) {
+  const OneOmpThread one;
   return to_api(model_.encode_behaviour(features, actions, static_cast<int>(steps)));
 }
 
@@ -111,17 +130,7 @@ std::vector<api::Caption> ClaspModelAdapter::caption(const api::Embedding& z, ui
   o.n_best = static_cast<int>(std::min(n_best, beam));
   o.max_length = static_cast<int>(std::min<uint32_t>(max_length, aux.config.lm.max_len - aux.config.mapper.prefix_len));
   o.length_penalty = 1;
-  // One OpenMP thread for the decode, on this worker thread only (restored after): the beam's
-  // matrices are tiny (beam x ~35 tokens x 64) and Eigen's parallel regions cost far more than
-  // they save: on the shared 2-core machine server_clasp_model_adapter_test's ~10 beam-5 captions
-  // took 7.4 s with the default thread count and 0.15 s with OMP_NUM_THREADS=1.
-#ifdef _OPENMP
-  struct OneThread {
-    int saved = omp_get_max_threads();
-    OneThread() { omp_set_num_threads(1); }
-    ~OneThread() { omp_set_num_threads(saved); }
-  } one_thread;
-#endif
+  const OneOmpThread one;
   auto hyps = caption::caption_beam(aux.lm, aux.mapper, zm, o);
   std::stable_sort(hyps.begin(), hyps.end(),
                    [](const caption::Hypothesis& a, const caption::Hypothesis& b) { return a.log_prob > b.log_prob; });
