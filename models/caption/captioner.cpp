@@ -2,14 +2,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
 
 #include "sim/instructions.h"
 
 namespace clasp::caption {
 
-StepFn prefix_step(const CausalLm& lm, const models::MatF& prefix) {
+namespace {
+void check_prefix(const CausalLm& lm, const models::MatF& prefix) {
   CLASP_CHECK(prefix.rows() > 0 && prefix.cols() == lm.config().dim, "prefix step: prefix is ",
               prefix.rows(), "x", prefix.cols(), ", decoder width ", lm.config().dim);
+}
+
+// out.row(r) = log_softmax(logits.row(i)).
+void log_softmax_row(const models::MatF& logits, Eigen::Index i, models::MatF& out, Eigen::Index r) {
+  const auto row = logits.row(i);
+  const float mx = row.maxCoeff();
+  const float lse = mx + std::log((row.array() - mx).exp().sum());
+  out.row(r) = row.array() - lse;
+}
+}  // namespace
+
+StepFn prefix_step(const CausalLm& lm, const models::MatF& prefix) {
+  check_prefix(lm, prefix);
   return [&lm, &prefix](const std::vector<std::vector<int>>& prefixes, models::MatF& out) {
     const int K = static_cast<int>(prefix.rows()), C = lm.config().dim;
     std::vector<int> lengths;
@@ -29,12 +45,64 @@ StepFn prefix_step(const CausalLm& lm, const models::MatF& prefix) {
     typename CausalLm::Cache cache;
     lm.forward(x, layout, logits, cache, nullptr);
     out.resize(static_cast<Eigen::Index>(prefixes.size()), C > 0 ? logits.cols() : 0);
-    for (size_t b = 0; b < prefixes.size(); ++b) {
-      const auto row = logits.row(static_cast<Eigen::Index>(b) * T + lengths[b] - 1);
-      const float mx = row.maxCoeff();
-      const float lse = mx + std::log((row.array() - mx).exp().sum());
-      out.row(static_cast<Eigen::Index>(b)) = row.array() - lse;
+    for (size_t b = 0; b < prefixes.size(); ++b)
+      log_softmax_row(logits, static_cast<Eigen::Index>(b) * T + lengths[b] - 1, out, static_cast<Eigen::Index>(b));
+  };
+}
+
+StepFn cached_prefix_step(const CausalLm& lm, const models::MatF& prefix) {
+  check_prefix(lm, prefix);
+  struct Memo {
+    CausalLm::DecodeState root;  // after [prefix; BOS]
+    models::MatF root_logits;    // (1, V): the last row of the root
+    std::map<std::vector<int>, CausalLm::DecodeState> last;  // the previous call's prefixes
+  };
+  auto memo = std::make_shared<Memo>();
+  return [&lm, &prefix, memo](const std::vector<std::vector<int>>& prefixes, models::MatF& out) {
+    models::MatF x, logits;
+    if (memo->root.len == 0) {
+      const int K = static_cast<int>(prefix.rows());
+      const int bos = kBosToken;
+      lm.embed(std::span<const int>(&bos, 1), x);
+      models::MatF in(K + 1, prefix.cols());
+      in.topRows(K) = prefix;
+      in.row(K) = x.row(0);
+      lm.forward_append(in, memo->root, logits);
+      memo->root_logits = logits.bottomRows(1);
     }
+    // How often each cached parent is still needed in this call: the last use may take it.
+    std::map<std::vector<int>, int> uses;
+    for (const auto& p : prefixes)
+      if (!p.empty()) ++uses[std::vector<int>(p.begin(), p.end() - 1)];
+    std::map<std::vector<int>, CausalLm::DecodeState> next;
+    out.resize(static_cast<Eigen::Index>(prefixes.size()), memo->root_logits.cols());
+    for (size_t b = 0; b < prefixes.size(); ++b) {
+      const auto& p = prefixes[b];
+      const auto r = static_cast<Eigen::Index>(b);
+      if (p.empty()) {
+        log_softmax_row(memo->root_logits, 0, out, r);
+        next.emplace(p, memo->root);
+        continue;
+      }
+      const std::vector<int> parent(p.begin(), p.end() - 1);
+      CausalLm::DecodeState state;
+      auto it = memo->last.find(parent);
+      if (it != memo->last.end()) {
+        if (--uses[parent] == 0) state = std::move(it->second);
+        else state = it->second;
+      } else {  // not an extension of the last call's prefixes: rebuild from the root
+        state = memo->root;
+        if (!parent.empty()) {
+          lm.embed(parent, x);
+          lm.forward_append(x, state, logits);
+        }
+      }
+      lm.embed(std::span<const int>(&p.back(), 1), x);
+      lm.forward_append(x, state, logits);
+      log_softmax_row(logits, 0, out, r);
+      next.insert_or_assign(p, std::move(state));
+    }
+    memo->last = std::move(next);
   };
 }
 
@@ -53,13 +121,13 @@ std::vector<Hypothesis> caption_beam(const CausalLm& lm, const Mapper& mapper,
   const models::MatF prefix = prefix_of(mapper, z);
   BeamOptions o = options;
   o.end_token = kEosToken;
-  return beam_search(prefix_step(lm, prefix), o);
+  return beam_search(cached_prefix_step(lm, prefix), o);
 }
 
 Hypothesis caption_greedy(const CausalLm& lm, const Mapper& mapper, const models::MatF& z,
                           int max_length) {
   const models::MatF prefix = prefix_of(mapper, z);
-  return greedy_decode(prefix_step(lm, prefix), max_length, kEosToken);
+  return greedy_decode(cached_prefix_step(lm, prefix), max_length, kEosToken);
 }
 
 CaptionJudgement judge_caption(const models::Tokenizer& tokenizer, const std::vector<int>& tokens,

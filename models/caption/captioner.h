@@ -18,6 +18,12 @@ namespace clasp::caption {
 /// t_1..t_n (no BOS) become inputs [prefix; BOS, t_1..t_n] and the last row's log-softmax is
 /// returned. The LM and prefix must outlive the callback.
 StepFn prefix_step(const CausalLm& lm, const models::MatF& prefix);
+/// The same step with a key/value cache (CausalLm::forward_append): it keeps the decoder state of
+/// every prefix it was last called with, so a prefix that extends one of them by a token costs one
+/// new position instead of the whole sequence (any other prefix is rebuilt from the fixed prefix).
+/// Log-probabilities equal prefix_step's up to float round-off. Used by caption_beam and
+/// caption_greedy; prefix_step stays as the reference it is tested against.
+StepFn cached_prefix_step(const CausalLm& lm, const models::MatF& prefix);
 
 /// Beam-search captions (token ids, EOS included when finished) for one embedding z (1, Dz).
 std::vector<Hypothesis> caption_beam(const CausalLm& lm, const Mapper& mapper,

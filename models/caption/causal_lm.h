@@ -52,6 +52,13 @@ class CausalLmT {
     typename models::LinearT<S>::Cache head;
   };
 
+  /// Incremental decoding of ONE sequence: every layer's keys and values of the positions
+  /// consumed so far (their count is `len`).
+  struct DecodeState {
+    std::vector<typename models::MultiHeadAttentionT<S>::KvCache> layers;
+    int len = 0;
+  };
+
   CausalLmT() = default;
   CausalLmT(const std::string& name, const CausalLmConfig& config, Rng& rng);
 
@@ -60,6 +67,10 @@ class CausalLmT {
   /// x (B*T, C) -> logits (B*T, V). rng == nullptr: inference (no dropout).
   void forward(const Mat<S>& x, const models::SeqLayout& layout, Mat<S>& logits, Cache& cache,
                Rng* rng) const;
+  /// Inference: x (m, C) holds the next m input embeddings of the sequence in `state`; writes
+  /// their logits (m, V), equal to the matching rows of forward() over the whole sequence, and
+  /// appends them to the state. Each step costs O(m) rows instead of recomputing the prefix.
+  void forward_append(const Mat<S>& x, DecodeState& state, Mat<S>& logits) const;
   /// dlogits (B*T, V) -> dx (B*T, C); accumulates into every decoder parameter (a frozen
   /// decoder's gradients are simply never applied).
   void backward(const Cache& cache, const Mat<S>& dlogits, Mat<S>& dx);

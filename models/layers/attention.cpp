@@ -1,5 +1,6 @@
 #include "models/layers/attention.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -52,6 +53,42 @@ void MultiHeadAttentionT<S>::forward(const Mat<S>& x, const SeqLayout& layout, b
     att.block(b * T, h * dh, T, dh).noalias() = p * v;
   }
   out_.forward(att, y, cache.out_cache);
+}
+
+template <typename S>
+void MultiHeadAttentionT<S>::forward_append(const Mat<S>& x, KvCache& kv, Mat<S>& y) const {
+  CLASP_CHECK(x.cols() == dim_ && x.rows() >= 1, "attention: appending ", x.rows(), "x", x.cols(),
+              " to a cache of width ", dim_);
+  CLASP_CHECK(kv.len >= 0 && kv.len <= kv.k.rows() && kv.k.rows() == kv.v.rows(), "attention: inconsistent KV cache");
+  const int m = static_cast<int>(x.rows()), n = kv.len + m, H = heads_, dh = dim_ / heads_;
+  const S scale = static_cast<S>(1.0 / std::sqrt(static_cast<double>(dh)));
+  if (kv.k.rows() < n) {  // grow geometrically, keeping the cached rows
+    const int cap = std::max(n, 2 * static_cast<int>(kv.k.rows()));
+    kv.k.conservativeResize(cap, dim_);
+    kv.v.conservativeResize(cap, dim_);
+  }
+  Mat<S> qkv;
+  qkv_.apply(x, qkv);
+  kv.k.middleRows(kv.len, m) = qkv.middleCols(dim_, dim_);
+  kv.v.middleRows(kv.len, m) = qkv.rightCols(dim_);
+  Mat<S> att(m, dim_), p(m, n);
+  for (int h = 0; h < H; ++h) {
+    const auto q = qkv.block(0, h * dh, m, dh);
+    const auto k = kv.k.block(0, h * dh, n, dh);
+    const auto v = kv.v.block(0, h * dh, n, dh);
+    p.noalias() = (q * k.transpose()) * scale;
+    for (int i = 0; i < m; ++i) {  // the same softmax as forward(): position len + i sees keys [0, len + i]
+      const int visible = kv.len + i + 1;
+      const S mx = p.row(i).head(visible).maxCoeff();
+      S sum = 0;
+      for (int j = 0; j < visible; ++j) sum += (p(i, j) = std::exp(p(i, j) - mx));
+      p.row(i).head(visible) /= sum;
+      p.row(i).tail(n - visible).setZero();
+    }
+    att.block(0, h * dh, m, dh).noalias() = p * v;
+  }
+  kv.len = n;
+  out_.apply(att, y);
 }
 
 template <typename S>

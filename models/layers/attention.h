@@ -26,11 +26,23 @@ class MultiHeadAttentionT {
     bool causal = false;
   };
 
+  /// Keys and values of the positions one sequence has consumed so far (rows [0, len) of k and
+  /// v, each (capacity, C), head h in columns h*dh ..), for decoding a few positions at a time.
+  struct KvCache {
+    Mat<S> k, v;
+    int len = 0;
+  };
+
   MultiHeadAttentionT() = default;
   MultiHeadAttentionT(const std::string& name, int dim, int heads, Rng& rng);
 
   void forward(const Mat<S>& x, const SeqLayout& layout, bool causal, Mat<S>& y,
                Cache& cache) const;
+  /// Inference, causal: x (m, C) holds the next m positions of ONE sequence; they attend to the
+  /// kv.len cached positions and causally to each other, and their keys and values are appended
+  /// to kv (grown as needed). y (m, C) equals rows [len, len + m) of a causal forward() over the
+  /// whole sequence, at O(m * (len + m)) attention cost instead of recomputing every position.
+  void forward_append(const Mat<S>& x, KvCache& kv, Mat<S>& y) const;
   /// dy (B*T, C) -> dx (B*T, C); accumulates into Wqkv, bqkv, Wo, bo.
   void backward(const Cache& cache, const Mat<S>& dy, Mat<S>& dx);
 

@@ -26,6 +26,21 @@ void TransformerBlockT<S>::forward(const Mat<S>& x, const SeqLayout& layout, boo
 }
 
 template <typename S>
+void TransformerBlockT<S>::forward_append(const Mat<S>& x, typename MultiHeadAttentionT<S>::KvCache& kv,
+                                          Mat<S>& y) const {
+  typename LayerNormT<S>::Cache ln;  // scratch: nothing is kept for a backward pass
+  Mat<S> t, u;
+  ln1_.forward(x, t, ln);
+  attn_.forward_append(t, kv, u);
+  Mat<S> h = x + u;
+  ln2_.forward(h, t, ln);
+  fc1_.apply(t, u);
+  activation_forward(Activation::kGelu, u, t);
+  fc2_.apply(t, u);
+  y = h + u;
+}
+
+template <typename S>
 void TransformerBlockT<S>::backward(const Cache& c, const Mat<S>& dy, Mat<S>& dx) {
   Mat<S> t, u;
   dropout_backward(c.drop_mlp, dy, t);

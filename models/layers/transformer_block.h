@@ -33,6 +33,10 @@ class TransformerBlockT {
   /// rng == nullptr: inference (no dropout).
   void forward(const Mat<S>& x, const SeqLayout& layout, bool causal, Mat<S>& y, Cache& cache,
                Rng* rng) const;
+  /// Inference, causal, one sequence: x (m, C) are its next m positions, kv this block's cache of
+  /// the earlier ones (MultiHeadAttentionT::forward_append); y (m, C) equals the matching rows of
+  /// forward(causal = true, rng = nullptr) over the whole sequence.
+  void forward_append(const Mat<S>& x, typename MultiHeadAttentionT<S>::KvCache& kv, Mat<S>& y) const;
   void backward(const Cache& cache, const Mat<S>& dy, Mat<S>& dx);
   void collect(ParamList<S>& out);
 
