@@ -55,6 +55,8 @@ class Calls {
   ~Calls() { requester_.close(); }
 
   bool matched(size_t n) const { return requester_.matched_servers() >= n && requester_.matched_repliers() >= n; }
+  /// A daemon reads our requests but none of its reply writers matched our lane.
+  bool replies_unreachable() const { return requester_.matched_servers() > 0 && requester_.matched_repliers() == 0; }
   size_t servers() const { return std::min(requester_.matched_servers(), requester_.matched_repliers()); }
 
   // Sends `req` under `id`, waits for `expected` replies (from distinct daemons) or the timeout.
@@ -151,6 +153,9 @@ struct Client::Impl {
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                           std::chrono::duration<double>(options.discovery_timeout_s));
     while (!calls.matched(1)) {
+      CLASP_CHECK_CODE(Clock::now() < until || !calls.replies_unreachable(), ErrorCode::kIo,
+                       "a clasp daemon on DDS domain ", domain, " reads requests but none of its reply writers "
+                       "matched this client's reply lane: do both use the same reply_lanes (", options.reply_lanes, ")?");
       CLASP_CHECK_CODE(Clock::now() < until, ErrorCode::kIo, "no clasp daemon answered discovery on DDS domain ", domain,
                        " within ", options.discovery_timeout_s, " s (is clasp-server running with the same domain?)");
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -166,7 +171,7 @@ Client::Client(ClientOptions options) : impl_(std::make_unique<Impl>()) {
   m.domain = wire::resolve_domain(m.options.domain);
   m.participant = wire::create_participant(m.domain, wire::resolve_profile(m.options.profile), "clasp-client/" + m.client_id);
   m.pub = m.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  m.sub = m.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  m.sub = wire::create_lane_subscriber(m.participant.get(), m.client_id, m.options.reply_lanes);
   CLASP_CHECK_CODE(m.pub && m.sub, ErrorCode::kInternal, "cannot create DDS publisher/subscriber");
   auto* p = m.participant.get();
   m.retrieve = std::make_unique<decltype(m.retrieve)::element_type>(p, m.pub, m.sub, wire::kRetrieveRequestTopic,

@@ -5,8 +5,9 @@
 // merges their top-k lists (score descending, ties by ascending id). Ingest goes to one shard;
 // captions are answered by one daemon (the owning shard for an id, shard 0 otherwise).
 //
-// Replies are matched by (client_id, request_id) in the payload; replies for other clients are
-// dropped (no content filters, gotcha G1). Until a service has answered once, a request with no
+// Replies are matched by (client_id, request_id) in the payload. The client reads replies only in
+// its reply lane's partition (idl/endpoint.h), so it sees its own and those of the few clients
+// sharing its lane, and drops the latter. Until a service has answered once, a request with no
 // reply after resend_after_s is resent once with the same request id (G3: the very first reply can
 // be lost while discovery completes); the daemon de-duplicates ingests, the client de-duplicates
 // replies per daemon.
@@ -32,6 +33,7 @@ struct ClientOptions {
   double resend_after_s = 0.5;   // G3
   uint32_t deadline_ms = 0;      // sent to the daemon: drop work queued longer than this (0 = none)
   std::string client_id;         // "" = hostname-pid-random
+  uint32_t reply_lanes = api::kReplyLanes;  // the daemons must use the same (idl/endpoint.h)
 };
 
 class Client {

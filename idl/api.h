@@ -15,6 +15,11 @@
 
 namespace clasp::api {
 
+/// Reply lanes of the wire protocol: replies travel in one of this many DDS partitions, chosen by
+/// the client id, so a client receives few replies but its own (idl/endpoint.h). Daemons and
+/// clients must agree; 1 = every reply to every client.
+inline constexpr uint32_t kReplyLanes = 8;
+
 /// Reply status; values 1..7 equal clasp::ErrorCode, 0 is success.
 enum class Status : int {
   kOk = 0,

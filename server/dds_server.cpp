@@ -58,7 +58,8 @@ struct DdsServer::Impl {
   static constexpr size_t kDedupWindow = 8192;
 
   wire::ParticipantPtr participant;
-  dds::Publisher* pub = nullptr;
+  dds::Publisher* pub = nullptr;  // health
+  std::vector<dds::Publisher*> lane_pubs;  // replies, one publisher per reply lane
   dds::Subscriber* sub = nullptr;
   std::unique_ptr<RetrieveReplier> retrieve;
   std::unique_ptr<CaptionReplier> caption;
@@ -207,6 +208,7 @@ DdsServer::DdsServer(Service& service, DdsServerOptions options) : service_(serv
   m.pub = m.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   m.sub = m.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   CLASP_CHECK_CODE(m.pub && m.sub, ErrorCode::kInternal, "cannot create DDS publisher/subscriber");
+  m.lane_pubs = wire::create_lane_publishers(m.participant.get(), options_.reply_lanes);
 
   // Workers first, so no request can be queued without someone to serve it.
   for (uint32_t i = 0; i < options_.workers; ++i)
@@ -218,20 +220,20 @@ DdsServer::DdsServer(Service& service, DdsServerOptions options) : service_(serv
   });
 
   m.retrieve = std::make_unique<RetrieveReplier>(
-      m.participant.get(), m.pub, m.sub, wire::kRetrieveRequestTopic, wire::kRetrieveReplyTopic,
+      m.participant.get(), m.lane_pubs, m.sub, wire::kRetrieveRequestTopic, wire::kRetrieveReplyTopic,
       [&m](std::unique_ptr<cw::RetrieveRequest> r, const SampleIdentity& id) {
         m.dispatch<cw::RetrieveRequest, cw::RetrieveReply>(
             std::shared_ptr<cw::RetrieveRequest>(std::move(r)), id, *m.retrieve,
             [&m](const cw::RetrieveRequest& q) { return m.self.service_.retrieve(wire::from_wire(q)); });
       });
   m.caption = std::make_unique<CaptionReplier>(
-      m.participant.get(), m.pub, m.sub, wire::kCaptionRequestTopic, wire::kCaptionReplyTopic,
+      m.participant.get(), m.lane_pubs, m.sub, wire::kCaptionRequestTopic, wire::kCaptionReplyTopic,
       [&m](std::unique_ptr<cw::CaptionRequest> r, const SampleIdentity& id) { m.on_caption(std::move(r), id); });
   m.ingest = std::make_unique<IngestReplier>(
-      m.participant.get(), m.pub, m.sub, wire::kIngestRequestTopic, wire::kIngestReplyTopic,
+      m.participant.get(), m.lane_pubs, m.sub, wire::kIngestRequestTopic, wire::kIngestReplyTopic,
       [&m](std::unique_ptr<cw::IngestRequest> r, const SampleIdentity& id) { m.on_ingest(std::move(r), id); });
   m.status = std::make_unique<StatusReplier>(
-      m.participant.get(), m.pub, m.sub, wire::kStatusRequestTopic, wire::kStatusReplyTopic,
+      m.participant.get(), m.lane_pubs, m.sub, wire::kStatusRequestTopic, wire::kStatusReplyTopic,
       [&m](std::unique_ptr<cw::StatusRequest> r, const SampleIdentity& id) { m.on_status(std::move(r), id); });
 
   if (options_.health_period_s > 0) {
@@ -247,9 +249,9 @@ DdsServer::DdsServer(Service& service, DdsServerOptions options) : service_(serv
     CLASP_CHECK_CODE(m.health_writer, ErrorCode::kInternal, "cannot create the health writer");
     m.health_thread = std::thread([&m, p = options_.health_period_s] { m.health_loop(p); });
   }
-  spdlog::info("serving on DDS domain {} ({}), shard {}/{}, {} workers, queue {}", domain_,
+  spdlog::info("serving on DDS domain {} ({}), shard {}/{}, {} workers, queue {}, {} reply lanes", domain_,
                profile.empty() ? "built-in loopback transports" : profile, service_.options().shard,
-               service_.options().num_shards, options_.workers, options_.queue_capacity);
+               service_.options().num_shards, options_.workers, options_.queue_capacity, options_.reply_lanes);
 }
 
 DdsServer::~DdsServer() { stop(); }

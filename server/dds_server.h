@@ -34,6 +34,7 @@ struct DdsServerOptions {
   uint32_t workers = 2;            // worker threads computing replies
   uint32_t queue_capacity = 256;   // queued requests beyond which new ones get a "busy" reply
   double health_period_s = 1.0;    // 0 disables the health topic
+  uint32_t reply_lanes = api::kReplyLanes;  // clients must use the same (idl/endpoint.h)
 };
 
 class DdsServer {

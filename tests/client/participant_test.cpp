@@ -9,9 +9,27 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "idl/endpoint.h"
 
 namespace clasp::wire {
 namespace {
+
+TEST(ReplyLanes, LaneIsAFixedHashOfTheClientIdInRange) {
+  EXPECT_EQ(reply_lane("any client", 1), 0u);
+  EXPECT_EQ(reply_lane("any client", 0), 0u);
+  EXPECT_EQ(reply_partition(0, 1), "");  // one lane: the default partition
+  EXPECT_EQ(reply_partition(3, 8), "clasp.reply.3");
+  // Ids that differ in one character spread over the lanes too (no lockstep of sequential ids).
+  std::vector<int> seen(8, 0);
+  for (int i = 0; i < 400; ++i) {
+    const std::string id = "bench-" + std::to_string(i) + "-client";
+    const uint32_t lane = reply_lane(id, 8);
+    ASSERT_LT(lane, 8u);
+    EXPECT_EQ(reply_lane(id, 8), lane);
+    ++seen[lane];
+  }
+  for (int n : seen) EXPECT_GT(n, 20) << "400 ids should spread over all 8 lanes";
+}
 
 TEST(Participant, DomainComesFromFlagThenEnvironment) {
   ::unsetenv(kDomainEnv);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "client/client.h"
+#include "idl/endpoint.h"
 #include "server/standin.h"
 #include "tests/server/dds_domain.h"
 #include "tests/server/test_engine.h"
@@ -59,6 +60,72 @@ TEST(DdsServer, RoundTripsEqualInProcessResults) {
   EXPECT_EQ(st[0].status.index_size, 12u);
   EXPECT_EQ(st[0].status.workers, 2u);
   EXPECT_GE(st[0].status.served, 14u);
+}
+
+// Replies travel on the client's reply lane (idl/endpoint.h): a client alone on its lane receives
+// no other client's replies; one sharing a lane receives (and drops) them.
+TEST(DdsServer, ClientsReceiveOnlyTheRepliesOfTheirLane) {
+  const int domain = clasp::testing::unique_domain(4);
+  TestModel model;
+  LogStore store(4, "");
+  Service service(model, store, {});
+  DdsServerOptions o;
+  o.domain = domain;
+  DdsServer server(service, o);
+  // Client ids: a and a2 share lane 0, b is on another lane.
+  std::vector<std::string> lane0;
+  std::string b;
+  for (int i = 0; lane0.size() < 2 || b.empty(); ++i) {
+    const std::string id = "lane-test-" + std::to_string(i);
+    if (wire::reply_lane(id, api::kReplyLanes) == 0) lane0.push_back(id);
+    else if (b.empty()) b = id;
+  }
+  const std::string a = lane0[0], a2 = lane0[1];
+  auto opts = [&](const std::string& id) {
+    auto co = client_options(domain);
+    co.client_id = id;
+    return co;
+  };
+  client::Client ca(opts(a)), ca2(opts(a2)), cb(opts(b));
+  ASSERT_TRUE(ca.wait_for_servers(1, 10) && ca2.wait_for_servers(1, 10) && cb.wait_for_servers(1, 10));
+  api::RetrieveRequest q;
+  q.kind = api::QueryKind::kText;
+  q.text = "push the blue cube left";
+  constexpr int kCalls = 10;
+  for (int i = 0; i < kCalls; ++i) ASSERT_TRUE(ca.retrieve(q).info.ok());
+  for (int i = 0; i < 100 && ca2.foreign_replies() < kCalls; ++i)  // delivery to a2 is asynchronous
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(ca2.foreign_replies(), static_cast<uint64_t>(kCalls));
+  EXPECT_EQ(cb.foreign_replies(), 0u);
+  EXPECT_EQ(ca.foreign_replies(), 0u);
+  // b's own calls are answered on its lane and reach neither a nor a2.
+  for (int i = 0; i < kCalls; ++i) ASSERT_TRUE(cb.retrieve(q).info.ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(ca.foreign_replies(), 0u);
+  EXPECT_EQ(ca2.foreign_replies(), static_cast<uint64_t>(kCalls));
+}
+
+// A client with another lane count finds the daemon but none of its replies: a clear error.
+TEST(DdsServer, ClientWithAnotherLaneCountGetsAClearError) {
+  const int domain = clasp::testing::unique_domain(5);
+  TestModel model;
+  LogStore store(4, "");
+  Service service(model, store, {});
+  DdsServerOptions o;
+  o.domain = domain;
+  DdsServer server(service, o);
+  auto co = client_options(domain);
+  co.reply_lanes = 1;
+  co.discovery_timeout_s = 2;
+  client::Client c(co);
+  api::RetrieveRequest q;
+  q.text = "push the blue cube left";
+  try {
+    c.retrieve(q);
+    ADD_FAILURE() << "a client on a lane no daemon writes to was answered";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("reply_lanes"), std::string::npos) << e.what();
+  }
 }
 
 TEST(DdsServer, BadRequestsGetErrorRepliesAndServingContinues) {
