@@ -1,21 +1,30 @@
 // Load and latency benchmarks of the clasp service over DDS on loopback, all in one process and one
 // run so the figures compare side by side (the machine is shared and noisy):
-//   BM_InProcessRetrieve   Service::retrieve without transport (text query, exact Flat index)
-//   BM_RawRoundTrip        a DDS request/reply echo of the same message shapes (no service work)
-//   BM_WireRetrieve        the full path: client -> daemon core -> client, with N concurrent
-//                          clients (each its own participant), counting lost and mismatched replies
-//                          (a reply whose hits differ from the in-process answer counts as mismatched)
-// Index: CLASP_BENCH_N behaviours (default 100000) of width 64 (random unit-variance means), kind
-// CLASP_BENCH_INDEX (default "Flat"; e.g. "HNSW32"), CLASP_BENCH_WORKERS worker threads (default
-// 2); domain from $CLASP_DDS_DOMAIN (default 199). Run:
-//   build-server/tests/bench/server_load --benchmark_min_time=2
+//   BM_InProcessEncodeText  the model's text encoder alone (Model::encode_text)
+//   BM_InProcessRetrieve    Service::retrieve without transport (text query: encode + search)
+//   BM_RawRoundTrip         a DDS request/reply echo of the same message shapes (no service work)
+//   BM_WireRetrieve         the full path: client -> daemon core -> client, for W worker threads
+//                           and N concurrent clients (each its own participant), counting lost and
+//                           mismatched replies (hits that differ from the in-process answer)
+//   BM_InProcessCaption / BM_WireCaption   beam-5 captions (with CLASP_BENCH_CAPTIONER)
+// Environment: CLASP_BENCH_MODEL a CLASPMDL file (e.g. deploy/data/clasp-default.model; default:
+// the stand-in hash encoder, ~0 cost), CLASP_BENCH_CAPTIONER its captioning heads,
+// CLASP_BENCH_N behaviours (default 100000, random unit-variance means of the model's width),
+// CLASP_BENCH_INDEX (default "Flat"; e.g. "HNSW32"), CLASP_BENCH_WORKERS the worker counts to
+// compare (default "1,2"), CLASP_BENCH_LANES the reply-lane counts to compare (default "1,8": one
+// shared reply writer, every client receiving every reply, vs the lanes of idl/endpoint.h); domain
+// from $CLASP_DDS_DOMAIN (default 199). Run (docs/service.md):
+//   CLASP_DDS_DOMAIN=202 build-server/tests/bench/server_load
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <condition_variable>
 #include <atomic>
 #include <cstdlib>
+#include <map>
 #include <mutex>
+#include <span>
+#include <sstream>
 #include <thread>
 
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -26,73 +35,153 @@
 #include "client/eval.h"
 #include "common/rng.h"
 #include "idl/endpoint.h"
+#include "server/config.h"
 #include "server/dds_server.h"
+#include "server/engines.h"
 #include "server/index_store.h"
 #include "server/service.h"
 #include "server/standin.h"
+#ifdef CLASP_BENCH_HAVE_MODELS
+#include "models/clasp_model.h"
+#endif
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+#ifdef CLASP_BENCH_HAVE_CAPTION
+#include "models/caption/aux_heads.h"
+#include "models/caption/captioner.h"
+#endif
 
 namespace {
 
 using namespace clasp;
 namespace cw = clasp_wire;
 
-constexpr uint32_t kF = 8, kD = 64, kK = 10;
+constexpr uint32_t kK = 10;
 
-int bench_domain() {
-  const char* e = std::getenv("CLASP_DDS_DOMAIN");
-  return e ? std::atoi(e) : 199;
+const char* env_or(const char* name, const char* fallback) {
+  const char* e = std::getenv(name);
+  return e && *e ? e : fallback;
 }
-std::string bench_index() {
-  const char* e = std::getenv("CLASP_BENCH_INDEX");
-  return e ? e : "Flat";
-}
-uint32_t bench_workers() {
-  const char* e = std::getenv("CLASP_BENCH_WORKERS");
-  return e ? static_cast<uint32_t>(std::atoi(e)) : 2;
-}
-size_t bench_n() {
-  const char* e = std::getenv("CLASP_BENCH_N");
-  return e ? static_cast<size_t>(std::atoll(e)) : 100000;
+int bench_domain() { return std::atoi(env_or("CLASP_DDS_DOMAIN", "199")); }
+size_t bench_n() { return static_cast<size_t>(std::atoll(env_or("CLASP_BENCH_N", "100000"))); }
+std::vector<int> int_list(const char* env, const char* fallback) {
+  std::vector<int> out;
+  std::stringstream ss(env_or(env, fallback));
+  for (std::string w; std::getline(ss, w, ',');) out.push_back(std::atoi(w.c_str()));
+  return out;
 }
 
 const char* kTexts[] = {"push the red moon to the top left corner", "move the blue cube next to the green star",
                         "slide the yellow pentagon down", "separate the red moon from the blue cube"};
 
-// One daemon core shared by every benchmark.
+std::unique_ptr<server::Model> bench_model() {
+  server::ServerConfig c;
+  c.model = env_or("CLASP_BENCH_MODEL", "standin:8:64");
+  c.captioner = env_or("CLASP_BENCH_CAPTIONER", "");
+  return server::make_model(c);
+}
+
+// One daemon core shared by every benchmark; the DDS layer is rebuilt when workers or lanes change.
 struct World {
-  server::StandinModel model{kF, kD};
-  server::IndexStore store{bench_index(), kD, ""};
+  std::unique_ptr<server::Model> model = bench_model();
+  server::IndexStore store{env_or("CLASP_BENCH_INDEX", "Flat"), model->embed_dim(), ""};
   std::unique_ptr<server::Service> service;
   std::unique_ptr<server::DdsServer> server;
-  World(uint32_t workers) {
+  uint32_t workers = 0, lanes = 0;
+  std::map<uint32_t, std::vector<std::unique_ptr<client::Client>>> pools;  // per lane count, see clients()
+  uint64_t caption_id = 0;  // a stored behaviour whose mean is a real text embedding (see below)
+  World() {
+    const uint32_t d = model->embed_dim();
     Rng rng(3);
     for (size_t i = 0; i < bench_n(); ++i) {
       server::StoredEntry e;
-      for (uint32_t d = 0; d < kD; ++d) {
+      for (uint32_t j = 0; j < d; ++j) {
         e.embedding.mean.push_back(static_cast<float>(rng.normal()));
         e.embedding.sigma.push_back(0.1f);
       }
       e.label = "family" + std::to_string(i % 7);
       store.add(e);
     }
-    service = std::make_unique<server::Service>(model, store, server::ServiceOptions{});
-    server::DdsServerOptions o;
-    o.domain = bench_domain();
-    o.workers = workers;
-    o.queue_capacity = 1024;
-    server = std::make_unique<server::DdsServer>(*service, o);
+    // Captions decode from a behaviour's mean; random means are off the model's manifold and decode
+    // to arbitrary lengths, so caption an entry holding the embedding of a real instruction.
+    server::StoredEntry e;
+    e.embedding = model->encode_text(kTexts[0]);
+    e.label = "caption-probe";
+    caption_id = store.add(e);
+    service = std::make_unique<server::Service>(*model, store, server::ServiceOptions{});
+  }
+  server::DdsServer& serve(uint32_t w, uint32_t l) {
+    if (!server || workers != w || lanes != l) {
+      server.reset();
+      server::DdsServerOptions o;
+      o.domain = bench_domain();
+      o.workers = w;
+      o.queue_capacity = 1024;
+      o.reply_lanes = l;
+      server = std::make_unique<server::DdsServer>(*service, o);
+      workers = w;
+      lanes = l;
+    }
+    return *server;
   }
 };
 
 World& world() {
-  static World w(bench_workers());
+  static World w;
   return w;
 }
 
-void add_percentiles(benchmark::State& state, std::vector<double>& us) {
-  state.counters["p50_us"] = client::quantile(us, 0.5);
-  state.counters["p99_us"] = client::quantile(us, 0.99);
+// Clients and daemon go before Fast DDS's own singletons are destroyed at exit (they were created
+// after the World, so static destruction would run them first).
+void shutdown_world() {
+  World& w = world();
+  w.pools.clear();
+  w.server.reset();
 }
+
+void add_percentiles(benchmark::State& state, std::vector<double>& us, const std::string& prefix = "") {
+  state.counters[prefix + "p50_us"] = client::quantile(us, 0.5);
+  state.counters[prefix + "p99_us"] = client::quantile(us, 0.99);
+}
+
+double since_us(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void BM_InProcessEncodeText(benchmark::State& state) {
+  World& w = world();
+  std::vector<double> us;
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto e = w.model->encode_text(kTexts[i++ % 4]);
+    us.push_back(since_us(t0));
+    benchmark::DoNotOptimize(e);
+  }
+  add_percentiles(state, us);
+}
+BENCHMARK(BM_InProcessEncodeText)->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+
+#ifdef CLASP_BENCH_HAVE_MODELS
+// The same encoder called on models::ClaspModel directly, with OpenMP's default thread count:
+// what the daemon did before its adapter ran a request's model work on one thread.
+void BM_InProcessEncodeTextOmpDefault(benchmark::State& state) {
+  const std::string path = env_or("CLASP_BENCH_MODEL", "");
+  if (path.empty()) return state.SkipWithError("no CLASP_BENCH_MODEL");
+  static const models::ClaspModel model = models::ClaspModel::load(path);
+  std::vector<double> us;
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto e = model.encode_text(kTexts[i++ % 4]);
+    us.push_back(since_us(t0));
+    benchmark::DoNotOptimize(e);
+  }
+  add_percentiles(state, us);
+}
+BENCHMARK(BM_InProcessEncodeTextOmpDefault)->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+#endif
 
 void BM_InProcessRetrieve(benchmark::State& state) {
   World& w = world();
@@ -104,16 +193,18 @@ void BM_InProcessRetrieve(benchmark::State& state) {
     q.text = kTexts[i++ % 4];
     const auto t0 = std::chrono::steady_clock::now();
     auto rep = w.service->retrieve(q);
-    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    us.push_back(since_us(t0));
     benchmark::DoNotOptimize(rep);
   }
   add_percentiles(state, us);
   state.counters["index_n"] = static_cast<double>(w.store.size());
-  state.counters["workers"] = bench_workers();
 }
-BENCHMARK(BM_InProcessRetrieve)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_InProcessRetrieve)->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(1);
 
-// A bare echo replier on its own topics: the transport's share of a round trip.
+// A bare echo replier on its own topics: the transport's share of a round trip. With arg > 0 the
+// echo's worker first spins for that many microseconds, as long as a search takes, so `rest`
+// (round trip - spin) shows what a round trip costs around a request of that service time (threads
+// that slept that long wake up slower on a loaded machine).
 void BM_RawRoundTrip(benchmark::State& state) {
   namespace dds = eprosima::fastdds::dds;
   using Rep = wire::Replier<cw::RetrieveRequest, cw::RetrieveRequestPubSubType, cw::RetrieveReply,
@@ -135,10 +226,14 @@ void BM_RawRoundTrip(benchmark::State& state) {
   std::thread worker([&] {
     while (auto j = q.pop()) (*j)();
   });
-  echo = std::make_unique<Rep>(sp.get(), spub, ssub, "rq/clasp_bench/EchoRequest", "rr/clasp_bench/EchoReply",
+  echo = std::make_unique<Rep>(sp.get(), std::span<dds::Publisher* const>(&spub, 1), ssub, "rq/clasp_bench/EchoRequest", "rr/clasp_bench/EchoReply",
                                [&](std::unique_ptr<cw::RetrieveRequest> r, const wire::SampleIdentity& id) {
                                  std::shared_ptr<cw::RetrieveRequest> req(std::move(r));
                                  std::function<void()> job = [&, req, id] {
+                                   const auto spin_until = std::chrono::steady_clock::now() +
+                                                           std::chrono::microseconds(state.range(0));
+                                   while (std::chrono::steady_clock::now() < spin_until) {
+                                   }
                                    cw::RetrieveReply rep;
                                    rep.header().request_id(req->header().request_id());
                                    std::vector<cw::Hit> hits(kK);
@@ -161,7 +256,7 @@ void BM_RawRoundTrip(benchmark::State& state) {
   msg.text(kTexts[0]);
   msg.k(kK);
   msg.header().client_id("bench");
-  std::vector<double> us;
+  std::vector<double> us, rest;
   uint64_t id = 0;
   for (auto _ : state) {
     msg.header().request_id(++id);
@@ -169,26 +264,55 @@ void BM_RawRoundTrip(benchmark::State& state) {
     req.send(msg);
     std::unique_lock l(mu);
     cv.wait(l, [&] { return got == id; });
-    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    us.push_back(since_us(t0));
+    rest.push_back(us.back() - static_cast<double>(state.range(0)));
   }
   add_percentiles(state, us);
+  add_percentiles(state, rest, "rest_");
   req.close();
   echo->close(100);
   q.close();
   worker.join();
 }
-BENCHMARK(BM_RawRoundTrip)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RawRoundTrip)->ArgName("spin_us")->Arg(0)->Arg(1000)->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(1);
 
-// N concurrent clients, each with its own participant, each sending retrievals back to back.
-void wire_load(benchmark::State& state, World& w, int clients, uint64_t* busy_out) {
-  std::vector<std::unique_ptr<client::Client>> cs;
-  for (int i = 0; i < clients; ++i) {
+// Clients are pooled per lane count and reused: Fast DDS numbers a process's participants without
+// reusing numbers and discovery probes only numbers 0..31 (idl/participant.cpp), so this process
+// must stay under ~32 participants in all. Named bench-<i>-client: lanes follow from the names
+// like those of real ids (several clients may share a lane: see the foreign counter).
+std::vector<client::Client*> clients(World& w, int n) {
+  auto& pool = w.pools[w.lanes];
+  while (pool.size() < static_cast<size_t>(n)) {
     client::ClientOptions o;
     o.domain = w.server->domain();
     o.timeout_s = 30;
-    cs.push_back(std::make_unique<client::Client>(o));
-    cs.back()->wait_for_servers(1, 20);
+    o.reply_lanes = w.lanes;
+    o.client_id = "bench-" + std::to_string(pool.size()) + "-client";
+    pool.push_back(std::make_unique<client::Client>(o));
   }
+  std::vector<client::Client*> out;
+  for (int i = 0; i < n; ++i) out.push_back(pool[static_cast<size_t>(i)].get());
+  // After the daemon was rebuilt, wait until each client sees exactly the new one (a client still
+  // counting the old one would wait for two replies). The old one's goodbye is best-effort: if it
+  // is lost, the old daemon only expires with its lease (Fast DDS's default: 20 s).
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  for (auto* c : out)
+    while (!(c->wait_for_servers(1, 0.01) && c->matched_servers() == 1))
+      CLASP_CHECK_CODE(std::chrono::steady_clock::now() < until, ErrorCode::kIo, "bench client ", c->client_id(),
+                       " sees ", c->matched_servers(), " daemons, not the one rebuilt, after 30 s");
+  return out;
+}
+
+// W workers, N concurrent clients, each sending retrievals back to back. Besides the round trip,
+// records the daemon's own service time (info.service_us) and the rest (round trip - service:
+// transport, queueing and conversion) per request.
+void BM_WireRetrieve(benchmark::State& state) {
+  World& w = world();
+  w.serve(static_cast<uint32_t>(state.range(0)), static_cast<uint32_t>(state.range(1)));
+  const int n_clients = static_cast<int>(state.range(2)), per_client = static_cast<int>(state.range(3));
+  const auto cs = clients(w, n_clients);
+  std::vector<uint64_t> foreign0;
+  for (auto* c : cs) foreign0.push_back(c->foreign_replies());
   // The expected answer of every text, computed in-process once.
   std::vector<std::vector<api::Hit>> expected;
   for (const char* t : kTexts) {
@@ -197,15 +321,14 @@ void wire_load(benchmark::State& state, World& w, int clients, uint64_t* busy_ou
     q.k = kK;
     expected.push_back(w.service->retrieve(q).hits);
   }
-  std::vector<double> all_us;
+  std::vector<double> all_us, service_us, rest_us;
   uint64_t total = 0, lost = 0, mismatched = 0, busy = 0;
   for (auto _ : state) {
-    const int per_client = static_cast<int>(state.range(1));
     std::vector<std::thread> threads;
     std::mutex mu;
-    for (int c = 0; c < clients; ++c)
+    for (int c = 0; c < n_clients; ++c)
       threads.emplace_back([&, c] {
-        std::vector<double> us;
+        std::vector<double> us, svc, rest;
         uint64_t l = 0, m = 0, b = 0;
         for (int i = 0; i < per_client; ++i) {
           api::RetrieveRequest q;
@@ -215,7 +338,10 @@ void wire_load(benchmark::State& state, World& w, int clients, uint64_t* busy_ou
           const auto t0 = std::chrono::steady_clock::now();
           try {
             const auto rep = cs[static_cast<size_t>(c)]->retrieve(q);
-            us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+            const double rtt = since_us(t0);
+            us.push_back(rtt);
+            svc.push_back(static_cast<double>(rep.info.service_us));
+            rest.push_back(rtt - static_cast<double>(rep.info.service_us));
             if (rep.info.status == api::Status::kBusy) ++b;
             else if (!rep.info.ok() || rep.hits != expected[which]) ++m;
           } catch (const Error&) {
@@ -224,6 +350,8 @@ void wire_load(benchmark::State& state, World& w, int clients, uint64_t* busy_ou
         }
         std::lock_guard lock(mu);
         all_us.insert(all_us.end(), us.begin(), us.end());
+        service_us.insert(service_us.end(), svc.begin(), svc.end());
+        rest_us.insert(rest_us.end(), rest.begin(), rest.end());
         lost += l;
         mismatched += m;
         busy += b;
@@ -233,17 +361,119 @@ void wire_load(benchmark::State& state, World& w, int clients, uint64_t* busy_ou
   }
   state.SetItemsProcessed(static_cast<int64_t>(total));
   add_percentiles(state, all_us);
+  add_percentiles(state, service_us, "service_");
+  add_percentiles(state, rest_us, "rest_");
+  uint64_t foreign = 0;
+  for (size_t i = 0; i < cs.size(); ++i) foreign += cs[i]->foreign_replies() - foreign0[i];
   state.counters["requests"] = static_cast<double>(total);
   state.counters["lost"] = static_cast<double>(lost);
   state.counters["mismatched"] = static_cast<double>(mismatched);
   state.counters["busy"] = static_cast<double>(busy);
-  if (busy_out) *busy_out = busy;
+  state.counters["foreign"] = static_cast<double>(foreign);
+}
+// (workers, reply lanes, clients, requests per client per iteration). Variants run one after the
+// other, each with its client counts, so the daemon is rebuilt only once per variant (see clients()).
+void wire_args(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"workers", "lanes", "clients", "per_client"});
+  for (int lanes : int_list("CLASP_BENCH_LANES", "1,8"))
+    for (int workers : int_list("CLASP_BENCH_WORKERS", "1,2"))
+      for (const auto& [n, per] : std::vector<std::pair<int, int>>{{1, 500}, {4, 250}, {8, 125}})
+        b->Args({workers, lanes, n, per});
+}
+BENCHMARK(BM_WireRetrieve)->Apply(wire_args)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+
+api::CaptionRequest caption_request(const World& w) {
+  api::CaptionRequest q;
+  q.behaviour_id = w.caption_id;
+  q.beam = 5;
+  q.n_best = 3;  // as `clasp caption ID --beam 5 --n-best 3` (max_length: the API default, 24)
+  return q;
 }
 
-void BM_WireRetrieve(benchmark::State& state) { wire_load(state, world(), static_cast<int>(state.range(0)), nullptr); }
-// (clients, requests per client per iteration)
-BENCHMARK(BM_WireRetrieve)->Args({1, 500})->Args({4, 250})->Args({16, 100})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+void BM_InProcessCaption(benchmark::State& state) {
+  World& w = world();
+  if (!w.model->can_caption()) return state.SkipWithError("no CLASP_BENCH_CAPTIONER");
+  const auto q = caption_request(w);
+  std::vector<double> us;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto rep = w.service->caption(q);
+    us.push_back(since_us(t0));
+    if (!rep.info.ok()) return state.SkipWithError(rep.info.message.c_str());
+    benchmark::DoNotOptimize(rep);
+  }
+  add_percentiles(state, us);
+}
+BENCHMARK(BM_InProcessCaption)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(1);
+
+#ifdef CLASP_BENCH_HAVE_CAPTION
+// Beam 5 over the captioning heads alone: arg 0 recomputes the whole prefix at every step
+// (prefix_step), arg 1 decodes with the key/value cache (cached_prefix_step, what caption_beam
+// uses). Same embedding and options as the service's caption request.
+void BM_CaptionDecode(benchmark::State& state) {
+  const std::string path = env_or("CLASP_BENCH_CAPTIONER", "");
+  if (path.empty()) return state.SkipWithError("no CLASP_BENCH_CAPTIONER");
+  static const caption::AuxHeads heads = caption::AuxHeads::load(path);
+  World& w = world();
+  const auto e = w.model->encode_text(kTexts[0]);
+  models::MatF z(1, static_cast<Eigen::Index>(e.mean.size()));
+  for (size_t i = 0; i < e.mean.size(); ++i) z(0, static_cast<Eigen::Index>(i)) = e.mean[i];
+  models::MatF prefix;
+  typename caption::Mapper::Cache mc;
+  heads.mapper.forward(z, prefix, mc);
+  caption::BeamOptions o;
+  o.beam_width = 5;
+  o.n_best = 3;
+  o.max_length = std::min(24, heads.config.lm.max_len - heads.config.mapper.prefix_len);
+  o.end_token = caption::kEosToken;
+  const bool cached = state.range(0) == 1;
+  std::vector<double> us;
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);  // as the daemon's adapter runs it
+#endif
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto hyps = caption::beam_search(cached ? caption::cached_prefix_step(heads.lm, prefix)
+                                            : caption::prefix_step(heads.lm, prefix), o);
+    us.push_back(since_us(t0));
+    benchmark::DoNotOptimize(hyps);
+  }
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#endif
+  add_percentiles(state, us);
+}
+BENCHMARK(BM_CaptionDecode)->ArgName("cached")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(1);
+#endif
+
+void BM_WireCaption(benchmark::State& state) {
+  World& w = world();
+  if (!w.model->can_caption()) return state.SkipWithError("no CLASP_BENCH_CAPTIONER");
+  w.serve(w.workers ? w.workers : 1, w.lanes ? w.lanes : api::kReplyLanes);
+  auto* c = clients(w, 1).front();
+  const auto q = caption_request(w);
+  const auto want = w.service->caption(q).captions;
+  std::vector<double> us;
+  uint64_t mismatched = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto rep = c->caption(q);
+    us.push_back(since_us(t0));
+    if (!rep.info.ok() || rep.captions != want) ++mismatched;
+  }
+  add_percentiles(state, us);
+  state.counters["mismatched"] = static_cast<double>(mismatched);
+}
+BENCHMARK(BM_WireCaption)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(200);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  shutdown_world();
+  return 0;
+}
