@@ -154,6 +154,20 @@ void BM_KernelDots1Coded(benchmark::State& st) {
 }
 BENCHMARK(BM_KernelDots1Coded)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The streaming multi-query kernel (16 queries) alone on one L2-resident block of 240 rows, 1
+// thread: its compute rate without memory traffic. Arg: width.
+void BM_KernelDotsMulti(benchmark::State& st) {
+  const size_t width = st.range(0), n = 240, b = 16;
+  AlignedFloats rows(n * width, 0.01f), q(b * width, 0.02f), out(n * b);
+  for (auto _ : st) {
+    kernels::dots_multi(q.data(), b, width, rows.data(), n, width, width, out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+  st.counters["GFLOP/s"] = benchmark::Counter(double(st.iterations()) * 2.0 * n * width * b / 1e9,
+                                              benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_KernelDotsMulti)->Arg(256)->Arg(512)->Unit(benchmark::kMicrosecond);
+
 void BM_DurableAdd(benchmark::State& st) {
   const auto dir = std::filesystem::temp_directory_path() / "clasp_index_bench_wal";
   std::filesystem::remove_all(dir);
