@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "index/durable_index.h"
+#include "index/factory.h"
 #include "tests/index/temp_dir.h"
 #include "tests/index/test_data.h"
 
@@ -26,6 +27,14 @@ void expect_item_eq(const Item& a, const Item& b) {
   EXPECT_EQ(a.mean, b.mean);
   EXPECT_EQ(a.sigma, b.sigma);
   EXPECT_EQ(a.meta, b.meta);
+}
+
+// The item as an index of this description stores it (fp16 / int8 rows return decoded values;
+// encoding is deterministic, so a replayed add must give exactly this).
+Item as_stored(const Item& it, const std::string& description) {
+  auto index = make_index(description, it.mean.size());
+  index->add(it);
+  return *index->get(it.id);
 }
 
 std::vector<char> read_bytes(const std::string& p) {
@@ -134,7 +143,7 @@ TEST_P(Durable, ReplayCheckpointAndStaleLog) {
     EXPECT_EQ(d->replayed_records(), 21u);
     EXPECT_EQ(d->index().size(), 19u);
     EXPECT_FALSE(d->index().get(5));
-    expect_item_eq(*d->index().get(7), items[7]);
+    expect_item_eq(*d->index().get(7), as_stored(items[7], GetParam()));
     d->checkpoint();
     EXPECT_EQ(d->generation(), 1u);
     EXPECT_EQ(d->log_records(), 0u);
@@ -177,7 +186,7 @@ TEST_P(Durable, BatchAddIsOneValidatedLoggedStep) {
   }
   auto d = DurableIndex::open(dir.path.string(), GetParam(), 16);
   EXPECT_EQ(d->index().size(), 20u);
-  for (size_t i = 0; i < 20; ++i) expect_item_eq(*d->index().get(i), items[i]);
+  for (size_t i = 0; i < 20; ++i) expect_item_eq(*d->index().get(i), as_stored(items[i], GetParam()));
 }
 
 // Crash safety: a child process adds items through a DurableIndex and reports each acknowledged
@@ -228,11 +237,11 @@ TEST_P(Durable, KilledWriterLosesNothingAcknowledged) {
   }
   for (uint64_t live : index.ids()) {  // no garbage: every stored item is exactly what was added
     ASSERT_LT(live, n);
-    expect_item_eq(*index.get(live), items[live]);
+    expect_item_eq(*index.get(live), as_stored(items[live], GetParam()));
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Types, Durable, ::testing::Values("Flat", "HNSW8,ef=32,efC=40"));
+INSTANTIATE_TEST_SUITE_P(Types, Durable, ::testing::Values("Flat", "Flat,int8", "HNSW8,ef=32,efC=40"));
 
 }  // namespace
 }  // namespace clasp::index
