@@ -215,8 +215,8 @@ std::vector<std::vector<Hit>> FlatIndex::search_locked(std::span<const GaussianV
   {
     const int t = omp_get_thread_num();
     Collector& c = collectors[t];
-    const size_t pitch_max = std::max<size_t>(b, kTileQueries);
-    AlignedFloats dots(kBlockRows * pitch_max), dots2(two ? kBlockRows * pitch_max : 0);
+    // A block's dots: one 32-query tile, the < 32 remaining queries, or the single query at a time.
+    AlignedFloats dots(kBlockRows * kTileQueries), dots2(two ? kBlockRows * kTileQueries : 0);
     // Batches over fp16 / int8 rows: each block is decoded once into floats (L2-resident), then
     // every query tile runs the fp32 kernels over it.
     const bool decode = b > 1 && storage != Storage::kF32;

@@ -9,6 +9,8 @@
 #include <immintrin.h>
 #include <omp.h>
 
+#include <Eigen/Core>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -120,6 +122,35 @@ double kernel_only(const VectorStore& st, const float* q, std::vector<float>& ou
   return secs(a, Clock::now());
 }
 
+// Fortran BLAS sgemm (libblas.so.3: OpenBLAS here, which FAISS links anyway).
+extern "C" void sgemm_(const char* ta, const char* tb, const int* m, const int* n, const int* k, const float* alpha,
+                       const float* a, const int* lda, const float* b, const int* ldb, const float* beta, float* c,
+                       const int* ldc);
+
+// The GEMM reference for a batch: the same 2*N*d*b FLOP as a batched search, as plain GEMMs of
+// 16384-row slices of the means against the b queries (no top-k), by OpenBLAS or Eigen. Measured
+// beside the search, it is the rate this machine's BLAS reaches under the same load. Returns seconds.
+double gemm_reference(bool blas, const std::vector<float>& means, size_t n, size_t d, const float* q, size_t b) {
+  constexpr size_t kSlice = 16384;
+  std::vector<float> c(kSlice * b);
+  const auto a = Clock::now();
+  for (size_t r0 = 0; r0 < n; r0 += kSlice) {
+    const int rows = static_cast<int>(std::min(kSlice, n - r0)), m = static_cast<int>(b), k = static_cast<int>(d);
+    const float one = 1.0f, zero = 0.0f;
+    if (blas) {  // column-major: C(b x rows) = Q^T(b x d) * X^T(d x rows)
+      sgemm_("T", "N", &m, &rows, &k, &one, q, &k, &means[r0 * d], &k, &zero, c.data(), &m);
+    } else {
+      using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+      Eigen::Map<const RowMat> x(&means[r0 * d], rows, k), qm(q, m, k);
+      Eigen::Map<RowMat> out(c.data(), rows, m);
+      out.noalias() = x * qm.transpose();
+    }
+  }
+  volatile float keep = c[0];
+  (void)keep;
+  return secs(a, Clock::now());
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -134,7 +165,7 @@ int main(int argc, char** argv) {
   std::vector<size_t> batches{4, 16, 64, 1024};
   std::vector<int> efs{16, 32, 64, 128, 256};
   int M = 16, efc = 200;
-  bool exact = false, hnsw = false, faiss_hnsw = false, skip_faiss = false;
+  bool exact = false, hnsw = false, faiss_hnsw = false, skip_faiss = false, gemm_ref = false;
   std::string scores = "ip,csd,w2";
   std::vector<std::string> storages{"fp32"};
   app.add_option("--n", n, "items");
@@ -151,6 +182,7 @@ int main(int argc, char** argv) {
   app.add_flag("--hnsw", hnsw, "graph search: clasp HNSW vs hnswlib");
   app.add_flag("--faiss-hnsw", faiss_hnsw, "also FAISS IndexHNSWFlat (slow build)");
   app.add_flag("--no-faiss", skip_faiss, "skip FAISS exact");
+  app.add_flag("--gemm-ref", gemm_ref, "with --exact: time OpenBLAS and Eigen GEMMs of each batch (>= 64) beside clasp fp32 ip");
   CLI11_PARSE(app, argc, argv);
 
   std::printf("# n=%zu d=%zu data=%s threads=%d queries=%zu\n", n, d, data.c_str(), omp_get_max_threads(), nq);
@@ -288,6 +320,28 @@ int main(int argc, char** argv) {
                     100 * gfc / (kPeakGflops / 2));
       }
       std::printf("\n# FAISS add %.2f s; FAISS vs clasp top-%zu agreement %.4f\n", add_s, k, recall(fids, tr));
+    }
+    if (gemm_ref) {
+      // Batched search beside plain GEMMs of the same shape, interleaved (best of 2 each), so the
+      // efficiency figure is "share of what this machine's BLAS reaches right now".
+      std::printf("\n# batched fp32 ip search beside GEMMs of the same FLOP (best of 2, interleaved)\n");
+      std::printf("| batch | clasp Flat q/s (GFLOP/s) | OpenBLAS sgemm GFLOP/s | Eigen GEMM GFLOP/s | clasp / OpenBLAS | clasp / Eigen |\n");
+      std::printf("|---|---|---|---|---|---|\n");
+      for (size_t b : batches) {
+        if (b < 64) continue;
+        double tc = 1e30, tb = 1e30, te = 1e30;
+        for (int rep = 0; rep < 2; ++rep) {
+          auto a = Clock::now();
+          flat.search(std::span(qv.data(), b), k);
+          tc = std::min(tc, secs(a, Clock::now()));
+          tb = std::min(tb, gemm_reference(true, means, n, d, qmeans.data(), b));
+          te = std::min(te, gemm_reference(false, means, n, d, qmeans.data(), b));
+        }
+        const double fl = 2.0 * n * d * b / 1e9;
+        std::printf("| %zu | %.0f (%.0f) | %.0f | %.0f | %.2f | %.2f |\n", b, b / tc, fl / tc, fl / tb, fl / te, tb / tc,
+                    te / tc);
+        std::fflush(stdout);
+      }
     }
     if (!anatomy.empty()) {
       std::printf("\n# single-query anatomy (ip, medians over %zu queries, %d threads): where the time goes\n", nq,
