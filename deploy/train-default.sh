@@ -2,8 +2,10 @@
 # Reproduces the shipped CLASP model and the retrieval table (docs/results.md, Table I).
 #   bash deploy/train-default.sh [BUILD_DIR]      (default build dir: build-models)
 # Steps (all seeds fixed; training runs on 1 thread so the result is bit-reproducible):
-#   1. clasp-sim generate: train split, 4000 episodes, seed 1001; unseen split, 300 episodes, seed 2002
-#   2. clasp-train both variants (deploy/configs/clasp-{distributional,deterministic}.json), seed 1
+#   1. clasp-sim generate: train split, 80000 episodes, seed 1001 (~2-4 min); unseen split, 300
+#      episodes, seed 2002
+#   2. clasp-train both variants (deploy/configs/clasp-{distributional,deterministic}.json), seed 1,
+#      one after the other (~30-40 min each on one idle core; run them on two cores by hand to halve it)
 #   3. export the distributional model (no optimiser state) to deploy/data/clasp-default.model
 #   4. clasp-eval retrieval on unseen: gallery 15 (200 random galleries, seed 1) and the whole split,
 #      scores ip and csd; the markdown table goes to out/models/results-table.md
@@ -19,9 +21,13 @@ if [[ ! -x "$TRAIN" || ! -x "$SIM" ]]; then
   cmake --build "$BUILD" -j2 --target clasp-sim clasp-train clasp-eval clasp-model-export
 fi
 mkdir -p "$OUT"
-[[ -f "$OUT/train/episodes.bin" ]] || "$SIM" generate --split train --episodes 4000 --seed 1001 --out "$OUT/train" --threads 2
+[[ -f "$OUT/train/episodes.bin" ]] || "$SIM" generate --split train --episodes 80000 --seed 1001 --out "$OUT/train" --threads 2
 [[ -f "$OUT/unseen/episodes.bin" ]] || "$SIM" generate --split unseen --episodes 300 --seed 2002 --out "$OUT/unseen" --threads 2
 for v in distributional deterministic; do
+  # A model that finished its configured epochs is kept (remove out/models/default to retrain).
+  want="$(jq -r .train.epochs "$ROOT/deploy/configs/clasp-$v.json")"
+  have="$(tail -n 1 "$OUT/clasp-$v.model.log.jsonl" 2>/dev/null | jq -r .epoch 2>/dev/null || true)"
+  [[ -f "$OUT/clasp-$v.model" && "$have" == "$want" ]] && continue
   "$TRAIN" --config "$ROOT/deploy/configs/clasp-$v.json" --data "$OUT/train" --val "$OUT/unseen" \
     --out "$OUT/clasp-$v.model" --seed 1 --threads 1
 done

@@ -11,8 +11,8 @@
 namespace clasp::models {
 namespace {
 
-constexpr double kFloorR1 = 12.0;  // measured 24.3 (t->b) / 24.2 (b->t) on the seed-2002 split
-constexpr double kFloorR5 = 45.0;  // measured 68.6 (semantic R@5)
+constexpr double kFloorR1 = 55.0;  // measured 73.9 (t->b) / 72.3 (b->t) on the seed-2002 split
+constexpr double kFloorR5 = 90.0;  // measured 99.9 (semantic R@5)
 
 TEST(ShippedModel, RetrievalFloorOnFreshUnseenEpisodes) {
   const ClaspModel model = ClaspModel::load(std::string(CLASP_SOURCE_DIR) +
