@@ -1,30 +1,31 @@
 // Load and latency benchmarks of the clasp service over DDS on loopback, all in one process and one
 // run so the figures compare side by side (the machine is shared and noisy):
-//   BM_InProcessEncodeText  the model's text encoder alone (Model::encode_text)
+//   BM_InProcessEncodeText  the model's text encoder alone (Model::encode_text: one OpenMP thread)
+//   BM_InProcessEncodeTextOmpDefault   the same on models::ClaspModel with OpenMP's default threads
 //   BM_InProcessRetrieve    Service::retrieve without transport (text query: encode + search)
 //   BM_RawRoundTrip         a DDS request/reply echo of the same message shapes (no service work)
-//   BM_WireRetrieve         the full path: client -> daemon core -> client, for W worker threads
-//                           and N concurrent clients (each its own participant), counting lost and
-//                           mismatched replies (hits that differ from the in-process answer)
+//   BM_WireRetrieve         the full path: client -> daemon core -> client, for N concurrent
+//                           clients (each its own participant), counting lost and mismatched
+//                           replies (hits that differ from the in-process answer)
 //   BM_InProcessCaption / BM_WireCaption   beam-5 captions (with CLASP_BENCH_CAPTIONER)
+//   BM_CaptionDecode        the beam search alone, recomputing every prefix vs key/value-cached
 // Environment: CLASP_BENCH_MODEL a CLASPMDL file (e.g. deploy/data/clasp-default.model; default:
 // the stand-in hash encoder, ~0 cost), CLASP_BENCH_CAPTIONER its captioning heads,
 // CLASP_BENCH_N behaviours (default 100000, random unit-variance means of the model's width),
-// CLASP_BENCH_INDEX (default "Flat"; e.g. "HNSW32"), CLASP_BENCH_WORKERS the worker counts to
-// compare (default "1,2"), CLASP_BENCH_LANES the reply-lane counts to compare (default "1,8": one
-// shared reply writer, every client receiving every reply, vs the lanes of idl/endpoint.h); domain
-// from $CLASP_DDS_DOMAIN (default 199). Run (docs/service.md):
-//   CLASP_DDS_DOMAIN=202 build-server/tests/bench/server_load
+// CLASP_BENCH_INDEX (default "Flat"; e.g. "HNSW32"), CLASP_BENCH_WORKERS the daemon's worker
+// threads (default 2), CLASP_BENCH_LANES its reply lanes (default 8; 1 = one shared reply writer,
+// every client receiving every reply); domain from $CLASP_DDS_DOMAIN (default 199).
+// One daemon configuration per process: Fast DDS never reuses a participant number within a
+// process, and daemons rebuilt in one process were not reliably rediscovered by clients that had
+// seen the old one. tests/bench/server_load.sh runs the workers x lanes table (docs/service.md).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <condition_variable>
 #include <atomic>
 #include <cstdlib>
-#include <map>
 #include <mutex>
 #include <span>
-#include <sstream>
 #include <thread>
 
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -65,11 +66,9 @@ const char* env_or(const char* name, const char* fallback) {
 }
 int bench_domain() { return std::atoi(env_or("CLASP_DDS_DOMAIN", "199")); }
 size_t bench_n() { return static_cast<size_t>(std::atoll(env_or("CLASP_BENCH_N", "100000"))); }
-std::vector<int> int_list(const char* env, const char* fallback) {
-  std::vector<int> out;
-  std::stringstream ss(env_or(env, fallback));
-  for (std::string w; std::getline(ss, w, ',');) out.push_back(std::atoi(w.c_str()));
-  return out;
+uint32_t env_count(const char* env, uint32_t fallback) {
+  const char* e = std::getenv(env);
+  return e && *e ? static_cast<uint32_t>(std::atoi(e)) : fallback;
 }
 
 const char* kTexts[] = {"push the red moon to the top left corner", "move the blue cube next to the green star",
@@ -82,14 +81,14 @@ std::unique_ptr<server::Model> bench_model() {
   return server::make_model(c);
 }
 
-// One daemon core shared by every benchmark; the DDS layer is rebuilt when workers or lanes change.
+// One daemon (core and DDS layer) shared by every benchmark, and a pool of clients.
 struct World {
   std::unique_ptr<server::Model> model = bench_model();
   server::IndexStore store{env_or("CLASP_BENCH_INDEX", "Flat"), model->embed_dim(), ""};
   std::unique_ptr<server::Service> service;
   std::unique_ptr<server::DdsServer> server;
-  uint32_t workers = 0, lanes = 0;
-  std::map<uint32_t, std::vector<std::unique_ptr<client::Client>>> pools;  // per lane count, see clients()
+  const uint32_t workers = env_count("CLASP_BENCH_WORKERS", 2), lanes = env_count("CLASP_BENCH_LANES", api::kReplyLanes);
+  std::vector<std::unique_ptr<client::Client>> pool;  // see clients()
   uint64_t caption_id = 0;  // a stored behaviour whose mean is a real text embedding (see below)
   World() {
     const uint32_t d = model->embed_dim();
@@ -111,17 +110,14 @@ struct World {
     caption_id = store.add(e);
     service = std::make_unique<server::Service>(*model, store, server::ServiceOptions{});
   }
-  server::DdsServer& serve(uint32_t w, uint32_t l) {
-    if (!server || workers != w || lanes != l) {
-      server.reset();
+  server::DdsServer& serve() {
+    if (!server) {
       server::DdsServerOptions o;
       o.domain = bench_domain();
-      o.workers = w;
+      o.workers = workers;
       o.queue_capacity = 1024;
-      o.reply_lanes = l;
+      o.reply_lanes = lanes;
       server = std::make_unique<server::DdsServer>(*service, o);
-      workers = w;
-      lanes = l;
     }
     return *server;
   }
@@ -136,7 +132,7 @@ World& world() {
 // after the World, so static destruction would run them first).
 void shutdown_world() {
   World& w = world();
-  w.pools.clear();
+  w.pool.clear();
   w.server.reset();
 }
 
@@ -276,12 +272,12 @@ void BM_RawRoundTrip(benchmark::State& state) {
 }
 BENCHMARK(BM_RawRoundTrip)->ArgName("spin_us")->Arg(0)->Arg(1000)->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(1);
 
-// Clients are pooled per lane count and reused: Fast DDS numbers a process's participants without
-// reusing numbers and discovery probes only numbers 0..31 (idl/participant.cpp), so this process
-// must stay under ~32 participants in all. Named bench-<i>-client: lanes follow from the names
-// like those of real ids (several clients may share a lane: see the foreign counter).
+// Clients are pooled and reused (participants are a process's scarce resource, see the top).
+// Named bench-<i>-client: lanes follow from the names like those of real ids (several clients may
+// share a lane: see the foreign counter).
 std::vector<client::Client*> clients(World& w, int n) {
-  auto& pool = w.pools[w.lanes];
+  w.serve();
+  auto& pool = w.pool;
   while (pool.size() < static_cast<size_t>(n)) {
     client::ClientOptions o;
     o.domain = w.server->domain();
@@ -292,14 +288,8 @@ std::vector<client::Client*> clients(World& w, int n) {
   }
   std::vector<client::Client*> out;
   for (int i = 0; i < n; ++i) out.push_back(pool[static_cast<size_t>(i)].get());
-  // After the daemon was rebuilt, wait until each client sees exactly the new one (a client still
-  // counting the old one would wait for two replies). The old one's goodbye is best-effort: if it
-  // is lost, the old daemon only expires with its lease (Fast DDS's default: 20 s).
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   for (auto* c : out)
-    while (!(c->wait_for_servers(1, 0.01) && c->matched_servers() == 1))
-      CLASP_CHECK_CODE(std::chrono::steady_clock::now() < until, ErrorCode::kIo, "bench client ", c->client_id(),
-                       " sees ", c->matched_servers(), " daemons, not the one rebuilt, after 30 s");
+    CLASP_CHECK_CODE(c->wait_for_servers(1, 20), ErrorCode::kIo, "bench client ", c->client_id(), " found no daemon");
   return out;
 }
 
@@ -308,8 +298,7 @@ std::vector<client::Client*> clients(World& w, int n) {
 // transport, queueing and conversion) per request.
 void BM_WireRetrieve(benchmark::State& state) {
   World& w = world();
-  w.serve(static_cast<uint32_t>(state.range(0)), static_cast<uint32_t>(state.range(1)));
-  const int n_clients = static_cast<int>(state.range(2)), per_client = static_cast<int>(state.range(3));
+  const int n_clients = static_cast<int>(state.range(0)), per_client = static_cast<int>(state.range(1));
   const auto cs = clients(w, n_clients);
   std::vector<uint64_t> foreign0;
   for (auto* c : cs) foreign0.push_back(c->foreign_replies());
@@ -370,15 +359,13 @@ void BM_WireRetrieve(benchmark::State& state) {
   state.counters["mismatched"] = static_cast<double>(mismatched);
   state.counters["busy"] = static_cast<double>(busy);
   state.counters["foreign"] = static_cast<double>(foreign);
+  state.counters["workers"] = w.workers;
+  state.counters["lanes"] = w.lanes;
 }
-// (workers, reply lanes, clients, requests per client per iteration). Variants run one after the
-// other, each with its client counts, so the daemon is rebuilt only once per variant (see clients()).
+// (clients, requests per client per iteration); workers and lanes are reported as counters.
 void wire_args(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"workers", "lanes", "clients", "per_client"});
-  for (int lanes : int_list("CLASP_BENCH_LANES", "1,8"))
-    for (int workers : int_list("CLASP_BENCH_WORKERS", "1,2"))
-      for (const auto& [n, per] : std::vector<std::pair<int, int>>{{1, 500}, {4, 250}, {8, 125}})
-        b->Args({workers, lanes, n, per});
+  b->ArgNames({"clients", "per_client"});
+  for (const auto& [n, per] : std::vector<std::pair<int, int>>{{1, 500}, {4, 250}, {8, 125}}) b->Args({n, per});
 }
 BENCHMARK(BM_WireRetrieve)->Apply(wire_args)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
 
@@ -450,7 +437,6 @@ BENCHMARK(BM_CaptionDecode)->ArgName("cached")->Arg(0)->Arg(1)->UseRealTime()->U
 void BM_WireCaption(benchmark::State& state) {
   World& w = world();
   if (!w.model->can_caption()) return state.SkipWithError("no CLASP_BENCH_CAPTIONER");
-  w.serve(w.workers ? w.workers : 1, w.lanes ? w.lanes : api::kReplyLanes);
   auto* c = clients(w, 1).front();
   const auto q = caption_request(w);
   const auto want = w.service->caption(q).captions;
