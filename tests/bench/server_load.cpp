@@ -197,10 +197,11 @@ void BM_InProcessRetrieve(benchmark::State& state) {
 }
 BENCHMARK(BM_InProcessRetrieve)->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(1);
 
-// A bare echo replier on its own topics: the transport's share of a round trip. With arg > 0 the
-// echo's worker first spins for that many microseconds, as long as a search takes, so `rest`
-// (round trip - spin) shows what a round trip costs around a request of that service time (threads
-// that slept that long wake up slower on a loaded machine).
+// A bare echo replier on its own topics: the transport's share of a round trip. Args: the echo's
+// worker first spins for spin_us microseconds (as long as a search takes: do threads that slept
+// that long wake up slower?), or reads scan_mb MB of memory (as much as a Flat search of 100k x 64
+// streams: does the reply path then run with cold caches?). `rest` = round trip - the worker's own
+// time, as for BM_WireRetrieve.
 void BM_RawRoundTrip(benchmark::State& state) {
   namespace dds = eprosima::fastdds::dds;
   using Rep = wire::Replier<cw::RetrieveRequest, cw::RetrieveRequestPubSubType, cw::RetrieveReply,
@@ -216,7 +217,8 @@ void BM_RawRoundTrip(benchmark::State& state) {
   std::unique_ptr<Rep> echo;
   std::mutex mu;
   std::condition_variable cv;
-  uint64_t got = 0;
+  uint64_t got = 0, got_service_us = 0;
+  std::vector<uint64_t> scan(static_cast<size_t>(state.range(1)) << 17, 1);  // scan_mb MB (xor: vectorises)
   // Reply with k hits like a real retrieval reply; written from a worker thread, like the daemon.
   server::WorkQueue<std::function<void()>> q(64);
   std::thread worker([&] {
@@ -226,12 +228,16 @@ void BM_RawRoundTrip(benchmark::State& state) {
                                [&](std::unique_ptr<cw::RetrieveRequest> r, const wire::SampleIdentity& id) {
                                  std::shared_ptr<cw::RetrieveRequest> req(std::move(r));
                                  std::function<void()> job = [&, req, id] {
-                                   const auto spin_until = std::chrono::steady_clock::now() +
-                                                           std::chrono::microseconds(state.range(0));
+                                   const auto t0 = std::chrono::steady_clock::now();
+                                   const auto spin_until = t0 + std::chrono::microseconds(state.range(0));
                                    while (std::chrono::steady_clock::now() < spin_until) {
                                    }
+                                   uint64_t acc = 0;
+                                   for (const uint64_t v : scan) acc ^= v;
+                                   benchmark::DoNotOptimize(acc);
                                    cw::RetrieveReply rep;
                                    rep.header().request_id(req->header().request_id());
+                                   rep.header().service_us(static_cast<uint64_t>(since_us(t0)));
                                    std::vector<cw::Hit> hits(kK);
                                    for (auto& h : hits) h.label("family0");
                                    rep.hits(std::move(hits));
@@ -243,6 +249,7 @@ void BM_RawRoundTrip(benchmark::State& state) {
           [&](std::unique_ptr<cw::RetrieveReply> r, const wire::SampleIdentity&) {
             std::lock_guard l(mu);
             got = r->header().request_id();
+            got_service_us = r->header().service_us();
             cv.notify_all();
           });
   while (req.matched_servers() < 1 || req.matched_repliers() < 1 || echo->matched_requesters() < 1)
@@ -261,7 +268,7 @@ void BM_RawRoundTrip(benchmark::State& state) {
     std::unique_lock l(mu);
     cv.wait(l, [&] { return got == id; });
     us.push_back(since_us(t0));
-    rest.push_back(us.back() - static_cast<double>(state.range(0)));
+    rest.push_back(us.back() - static_cast<double>(got_service_us));
   }
   add_percentiles(state, us);
   add_percentiles(state, rest, "rest_");
@@ -270,7 +277,14 @@ void BM_RawRoundTrip(benchmark::State& state) {
   q.close();
   worker.join();
 }
-BENCHMARK(BM_RawRoundTrip)->ArgName("spin_us")->Arg(0)->Arg(1000)->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(1);
+BENCHMARK(BM_RawRoundTrip)
+    ->ArgNames({"spin_us", "scan_mb"})
+    ->Args({0, 0})
+    ->Args({1000, 0})
+    ->Args({0, 25})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->MinTime(1);
 
 // Clients are pooled and reused (participants are a process's scarce resource, see the top).
 // Named bench-<i>-client: lanes follow from the names like those of real ids (several clients may
