@@ -54,7 +54,7 @@ std::unique_ptr<DurableIndex> DurableIndex::open(const std::string& dir, const s
 
 void DurableIndex::add(const Item& item) {
   std::lock_guard lock(write_mu_);
-  check_item(item, index_->dim());
+  index_->validate(item);
   CLASP_CHECK(item.id != ~0ull, "item id ", item.id, " is reserved");
   CLASP_CHECK(!index_->get(item.id), "item id ", item.id, " is already in the index");
   wal_->append_add(item);
@@ -63,7 +63,7 @@ void DurableIndex::add(const Item& item) {
 
 void DurableIndex::add_batch(std::span<const Item> items) {
   std::lock_guard lock(write_mu_);
-  for (const Item& it : items) check_item(it, index_->dim());
+  for (const Item& it : items) index_->validate(it);
   check_batch_ids(items, [&](uint64_t id) { return index_->get(id).has_value(); });
   wal_->append_adds(items);
   index_->add_batch(items);

@@ -113,6 +113,12 @@ void epilogue_1(const QueryPlan& plan, const VectorStore& s, size_t row0, size_t
 FlatIndex::FlatIndex(size_t dim, Storage storage) : store_(dim, storage) {}
 FlatIndex::FlatIndex(VectorStore store) : store_(std::move(store)) {}
 
+void FlatIndex::validate(const Item& item) const {
+  check_item(item, store_.dim());
+  check_encodable(store_.storage(), item.mean, "mean", item.id);
+  check_encodable(store_.storage(), item.sigma, "sigma", item.id);
+}
+
 std::string FlatIndex::description() const {
   return store_.storage() == Storage::kF32 ? "Flat" : std::string("Flat,") + storage_name(store_.storage());
 }
@@ -123,13 +129,13 @@ size_t FlatIndex::size() const {
 }
 
 void FlatIndex::add(const Item& item) {
-  check_item(item, store_.dim());
+  validate(item);
   std::unique_lock lock(mu_);
   store_.append(item);
 }
 
 void FlatIndex::add_batch(std::span<const Item> items) {
-  for (const Item& it : items) check_item(it, store_.dim());
+  for (const Item& it : items) validate(it);
   std::unique_lock lock(mu_);
   check_batch_ids(items, [&](uint64_t id) { return store_.find(id).has_value(); });
   store_.reserve(store_.size() + items.size());

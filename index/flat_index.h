@@ -23,6 +23,7 @@ class FlatIndex final : public Index {
   explicit FlatIndex(VectorStore store);
 
   size_t dim() const override { return store_.dim(); }
+  void validate(const Item& item) const override;
   size_t size() const override;
   /// "Flat" (fp32 rows), "Flat,fp16" or "Flat,int8".
   std::string description() const override;

@@ -17,7 +17,7 @@ Modality parse_modality(std::string_view name) {
 }
 
 void Index::add_batch(std::span<const Item> items) {
-  for (const Item& it : items) check_item(it, dim());
+  for (const Item& it : items) validate(it);
   check_batch_ids(items, [&](uint64_t id) { return get(id).has_value(); });
   for (const Item& it : items) add(it);
 }
@@ -31,6 +31,8 @@ std::vector<Hit> Index::search_one(const GaussianView& query, size_t k, const Se
   auto r = search(std::span<const GaussianView>(&query, 1), k, params);
   return std::move(r.front());
 }
+
+void Index::validate(const Item& item) const { check_item(item, dim()); }
 
 void check_item(const Item& item, size_t dim) {
   const std::string what = "item " + std::to_string(item.id);

@@ -73,6 +73,10 @@ class Index {
   /// The factory string that rebuilds an empty index of this kind, e.g. "HNSW32,ef=64".
   virtual std::string description() const = 0;
 
+  /// Throws kInvalidArgument if `item` cannot be stored here: wrong dimension, NaN/Inf, negative
+  /// sigma, or values the row storage cannot represent (fp16: |x| > 65504). add() and add_batch()
+  /// call it; DurableIndex calls it before logging, so a logged add always replays.
+  virtual void validate(const Item& item) const;
   /// Adds one item; throws kInvalidArgument on wrong dimension, NaN/Inf, negative sigma or an id
   /// that is already present.
   virtual void add(const Item& item) = 0;

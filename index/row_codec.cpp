@@ -31,6 +31,13 @@ Storage parse_storage(std::string_view name) {
 
 size_t code_bytes(Storage s) { return s == Storage::kF32 ? 4 : s == Storage::kF16 ? 2 : 1; }
 
+void check_encodable(Storage s, std::span<const float> x, const char* field, uint64_t id) {
+  if (s != Storage::kF16) return;
+  for (size_t k = 0; k < x.size(); ++k)
+    CLASP_CHECK(std::fabs(x[k]) <= 65504.0f, "item ", id, ": ", field, "[", k, "] = ", x[k],
+                " is outside the fp16 range (|x| <= 65504) of this index's storage");
+}
+
 uint16_t half_from_float(float f) {
   uint32_t u;
   std::memcpy(&u, &f, 4);

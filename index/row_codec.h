@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string_view>
 
 namespace clasp::index {
@@ -24,6 +25,10 @@ const char* storage_name(Storage s);
 Storage parse_storage(std::string_view name);
 /// Bytes per stored element: 4, 2, 1.
 size_t code_bytes(Storage s);
+
+/// Throws kInvalidArgument (naming the item and the field) if storage s cannot represent x:
+/// fp16 holds magnitudes up to 65504 (larger values would become infinities and poison scores).
+void check_encodable(Storage s, std::span<const float> x, const char* field, uint64_t id);
 
 /// Encodes one row of padded_dim floats (a multiple of 16) into codes (padded_dim * code_bytes
 /// bytes); returns the row's scale (int8; 1 otherwise).

@@ -235,6 +235,28 @@ TEST(FlatIndex, TiesAreBrokenByRowWhateverTheSchedule) {
   }
 }
 
+// fp16 rows cannot hold |x| > 65504 (it would become an infinity and poison every score): such an
+// item is refused with the field named, a batch containing one adds nothing; int8 stores it.
+TEST(FlatIndex, Fp16RefusesValuesOutsideItsRange) {
+  auto items = make_items(4, 8, 2);
+  items[2].mean[3] = 1e5f;
+  FlatIndex f16(8, Storage::kF16);
+  try {
+    f16.add(items[2]);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("mean[3]"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(f16.add_batch(items), Error);
+  EXPECT_EQ(f16.size(), 0u);
+  f16.add(items[0]);
+  FlatIndex i8(8, Storage::kI8);
+  i8.add_batch(items);
+  EXPECT_EQ(i8.size(), 4u);
+  EXPECT_NEAR(i8.get(2)->mean[3], 1e5f, 1e5f / 254);
+}
+
 TEST(FlatIndex, ModalityFilterAndSmallIndex) {
   const auto items = make_items(9, 16, 3);
   FlatIndex index(16);

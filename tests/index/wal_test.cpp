@@ -241,6 +241,22 @@ TEST_P(Durable, KilledWriterLosesNothingAcknowledged) {
   }
 }
 
+// A refused add is refused before it is logged: the log never holds a record that cannot replay.
+TEST(DurableIndexValidation, StorageRangeIsCheckedBeforeLogging) {
+  TempDir dir;
+  auto items = make_items(3, 16, 9);
+  items[1].sigma[0] = 70000.0f;  // outside fp16
+  {
+    auto d = DurableIndex::open(dir.path.string(), "Flat,fp16", 16);
+    d->add(items[0]);
+    EXPECT_THROW(d->add(items[1]), Error);
+    EXPECT_THROW(d->add_batch(std::vector<Item>{items[2], items[1]}), Error);
+    EXPECT_EQ(d->log_records(), 1u);
+  }
+  auto d = DurableIndex::open(dir.path.string(), "Flat,fp16", 16);  // replays cleanly
+  EXPECT_EQ(d->index().size(), 1u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Types, Durable, ::testing::Values("Flat", "Flat,int8", "HNSW8,ef=32,efC=40"));
 
 }  // namespace
