@@ -122,8 +122,15 @@ AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const s
   if (t.beta_policy > 0) params.insert(params.end(), policy_params.begin(), policy_params.end());
   h.lm.collect(lm_params);  // frozen: its gradients are dropped every step
   models::AdamW opt({.lr = tc.lr, .weight_decay = tc.weight_decay, .clip_norm = tc.clip_norm});
-  const size_t bs = std::min(static_cast<size_t>(tc.batch_size), prepared.size());
-  const int64_t steps_per_epoch = static_cast<int64_t>(prepared.size() / bs);
+  // Failed demonstrations are left out (as clasp-train does): their instruction does not describe
+  // what the behaviour did, so they would be mislabelled pairs for every term.
+  std::vector<size_t> kept;
+  for (size_t i = 0; i < data.episodes.size(); ++i)
+    if (data.episodes[i].success) kept.push_back(i);
+  CLASP_CHECK(kept.size() >= 2, "joint training needs at least 2 successful episodes, got ",
+              kept.size());
+  const size_t bs = std::min(static_cast<size_t>(tc.batch_size), kept.size());
+  const int64_t steps_per_epoch = static_cast<int64_t>(kept.size() / bs);
   const models::LrSchedule sched{tc.lr, tc.warmup_steps, steps_per_epoch * tc.epochs,
                                  models::parse_decay(tc.decay), tc.min_lr_ratio};
   models::AuxLoss<float> aux;
@@ -136,8 +143,7 @@ AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const s
   JointEpoch last;
   for (int epoch = 0; epoch < tc.epochs; ++epoch) {
     Rng rng = Rng::stream(tc.seed ^ (t.seed * 0x9E3779B97F4A7C15ull), static_cast<uint64_t>(epoch));
-    std::vector<size_t> order(prepared.size());
-    std::iota(order.begin(), order.end(), size_t{0});
+    std::vector<size_t> order = kept;
     rng.shuffle(order);
     JointEpoch je;
     je.epoch = epoch + 1;

@@ -2,8 +2,8 @@
 //   L = b1 L_align + b2 L_caption + b3 L_pi
 // (b1..b3 = AuxTrainConfig::beta_align/caption/policy). Stages:
 //   1. the causal LM is pre-trained on the training phrasings, then frozen (as the paper's GPT-2);
-//   2. epochs over the episodes (the models trainer's recipe: shuffled, one random phrasing per
-//      episode, the CLASP config's batch, learning-rate schedule, AdamW and thread count); each
+//   2. epochs over the successful episodes (the models trainer's recipe: shuffled, one random
+//      phrasing per episode, the CLASP config's batch, learning-rate schedule, AdamW and thread count); each
 //      step the CLASP net computes L_align on the batch, and through its AuxLoss hook the caption
 //      loss on the behaviour samples z_b (target: the sampled phrasing) and the policy loss on the
 //      text samples z_l (policy_pairs state-action pairs of each episode); one AdamW step updates

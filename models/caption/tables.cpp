@@ -63,6 +63,20 @@ sim::Dataset ensure_dataset(const std::string& dir, sim::Split split, const Tabl
 
 json generation_json(const GenerationEval& g) { return g.to_json(); }
 
+// A run's CLASP config: its file with the spec's merge patch applied.
+models::ClaspConfig run_config(const TablesSpec& spec, const TablesSpec::Run& run) {
+  std::ifstream in(run.config);
+  CLASP_CHECK_CODE(in.good(), ErrorCode::kNotFound, "cannot open CLASP config ", run.config);
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw Error(ErrorCode::kInvalidArgument, detail::concat(run.config, ": not JSON: ", e.what()));
+  }
+  if (!spec.clasp.is_null()) j.merge_patch(spec.clasp);
+  return models::ClaspConfig::from_json(j);
+}
+
 // Trains (or reuses) one run at one seed and returns the bundle path.
 std::string train_run(const TablesSpec& spec, const TablesSpec::Run& run, uint64_t seed,
                       const sim::Dataset& train, const TablesOptions& o, json& record) {
@@ -71,7 +85,7 @@ std::string train_run(const TablesSpec& spec, const TablesSpec::Run& run, uint64
     record["trained"] = false;
     return path;
   }
-  auto cc = models::ClaspConfig::load(run.config);
+  auto cc = run_config(spec, run);
   cc.train.seed = seed;
   cc.train.threads = o.threads;
   cc.train.epochs = spec.epochs;
@@ -144,7 +158,8 @@ TablesSpec TablesSpec::load(const std::string& path) {
   } catch (const json::exception& e) {
     throw Error(ErrorCode::kInvalidArgument, detail::concat(path, ": not JSON: ", e.what()));
   }
-  only_keys(j, "spec", {"comment", "train", "unseen", "seeds", "epochs", "aux", "runs", "eval"});
+  only_keys(j, "spec",
+            {"comment", "train", "unseen", "seeds", "epochs", "clasp", "aux", "runs", "eval"});
   TablesSpec s;
   for (auto [key, split] : {std::pair{"train", &s.train}, std::pair{"unseen", &s.unseen}})
     if (j.contains(key)) {
@@ -156,6 +171,7 @@ TablesSpec TablesSpec::load(const std::string& path) {
   get(j, "seeds", s.seeds);
   get(j, "epochs", s.epochs);
   if (j.contains("aux")) s.aux = j["aux"];
+  if (j.contains("clasp")) s.clasp = j["clasp"];
   AuxConfig::from_json(s.aux);  // validates
   CLASP_CHECK(!s.seeds.empty() && s.epochs >= 1, "tables spec: seeds must be non-empty, epochs >= 1");
   const fs::path dir = fs::path(path).parent_path();
@@ -169,7 +185,7 @@ TablesSpec TablesSpec::load(const std::string& path) {
     get(r, "seeds", run.seeds);
     CLASP_CHECK(!run.name.empty() && !run.config.empty(), "tables spec: a run needs a name and a config");
     if (fs::path(run.config).is_relative()) run.config = (dir / run.config).string();
-    models::ClaspConfig::load(run.config);  // validates now, not an hour later
+    run_config(s, run);  // validates now, not an hour later
     if (r.contains("betas")) {
       std::vector<double> b;
       get(r, "betas", b);
@@ -223,11 +239,29 @@ json run_tables(const TablesSpec& spec, const TablesOptions& o) {
   go.horizon = spec.horizon;
   go.split = "unseen";
   bool sheets_done = false;
+  auto write_results = [&] {
+    results["seconds"] = seconds_since(t_all);
+    std::ofstream(out / "results.json") << results.dump(1) << "\n";
+    std::ofstream(out / "results.md") << tables_markdown(results);
+  };
+  // Baselines first: they need no training, and the tables can then be written after every run.
+  for (auto mode : {GenerationMode::kRandom, GenerationMode::kDemonstrator}) {
+    json per = json::array();
+    for (uint64_t seed : spec.seeds) {
+      go.seed = seed;
+      go.mode = mode;
+      auto g = generation_json(evaluate_generation(nullptr, nullptr, go));
+      g["seed"] = seed;
+      per.push_back(g);
+    }
+    results["baselines"][mode == GenerationMode::kRandom ? "random" : "demonstrator"] = per;
+  }
   for (const auto& run : spec.runs) {
     json rj = {{"name", run.name},
                {"config", fs::path(run.config).filename().string()},
                {"betas", {run.beta_align, run.beta_caption, run.beta_policy}},
                {"per_seed", json::array()}};
+    results["runs"].push_back(rj);  // filled seed by seed; the tables skip runs still empty
     for (uint64_t seed : run.seeds.empty() ? spec.seeds : run.seeds) {
       json rec = {{"seed", seed}};
       const std::string path = train_run(spec, run, seed, train, o, rec);
@@ -288,25 +322,11 @@ json run_tables(const TablesSpec& spec, const TablesOptions& o) {
                    100 * rec["text"]["useful_rate"].get<double>(),
                    100 * rec["text"]["success_rate"].get<double>(),
                    100 * rec["prior"]["useful_rate"].get<double>(), rr.text_to_behaviour_strict.r1);
-      rj["per_seed"].push_back(rec);
+      results["runs"].back()["per_seed"].push_back(rec);
+      write_results();
     }
-    results["runs"].push_back(rj);
   }
-  for (auto mode : {GenerationMode::kRandom, GenerationMode::kDemonstrator}) {
-    json per = json::array();
-    for (uint64_t seed : spec.seeds) {
-      go.seed = seed;
-      go.mode = mode;
-      go.on_episode = nullptr;
-      auto g = generation_json(evaluate_generation(nullptr, nullptr, go));
-      g["seed"] = seed;
-      per.push_back(g);
-    }
-    results["baselines"][mode == GenerationMode::kRandom ? "random" : "demonstrator"] = per;
-  }
-  results["seconds"] = seconds_since(t_all);
-  std::ofstream(out / "results.json") << results.dump(1) << "\n";
-  std::ofstream(out / "results.md") << tables_markdown(results);
+  write_results();
   return results;
 }
 
@@ -346,7 +366,10 @@ std::string tables_markdown(const json& r) {
      << " galleries, ip, strict)\n\n"
      << "| run | betas (align, caption, policy) | n | text R@1 | text R@5 | behaviour R@1 | behaviour R@5 |\n"
      << "|---|---|---|---|---|---|---|\n";
-  for (const auto& run : r["runs"]) {
+  json runs = json::array();
+  for (const auto& run : r["runs"])
+    if (!run["per_seed"].empty()) runs.push_back(run);
+  for (const auto& run : runs) {
     if (run["betas"][0].get<double>() == 0) continue;  // no aligned space: no retrieval
     const auto& p = run["per_seed"];
     md << "| " << run["name"].get<std::string>() << " | " << run["betas"].dump() << " | " << p.size()
@@ -357,7 +380,7 @@ std::string tables_markdown(const json& r) {
   md << "\n### Table II: caption accuracy on unseen behaviours (beam " << sp["beam"] << ")\n\n"
      << "| run | n | accuracy (exact label) | paper | well-formed | family | pushed block | target |\n"
      << "|---|---|---|---|---|---|---|---|\n";
-  for (const auto& run : r["runs"]) {
+  for (const auto& run : runs) {
     const auto& p = run["per_seed"];
     const std::string name = run["name"];
     md << "| " << name << " | " << p.size() << " | " << cell(p, "/caption/accuracy") << " | "
@@ -373,7 +396,7 @@ std::string tables_markdown(const json& r) {
      << cell(base["random"], "/useful_rate") << " | 27.7 | " << cell(base["random"], "/success_rate")
      << " |\n";
   for (const char* mode : {"text", "prior"})
-    for (const auto& run : r["runs"]) {
+    for (const auto& run : runs) {
       const auto& p = run["per_seed"];
       const std::string name = run["name"];
       md << "| " << (std::string(mode) == "text" ? "text-conditioned" : "behaviour prior") << " | "
@@ -393,7 +416,7 @@ std::string tables_markdown(const json& r) {
   md << "\n|---|";
   for (size_t f = 0; f < fams.size(); ++f) md << "---|";
   md << "\n";
-  for (const auto& run : r["runs"]) {
+  for (const auto& run : runs) {
     md << "| " << run["name"].get<std::string>() << " |";
     for (const auto& f : fams) md << " " << cell(run["per_seed"], "/text/by_family/" + f + "/success_rate") << " |";
     md << "\n";

@@ -8,7 +8,8 @@
 //   3. per run and seed: retrieval on unseen (gallery 15, ip), caption accuracy on unseen (beam),
 //      text-conditioned and prior generation on unseen layouts; random exploration and the
 //      scripted demonstrator per seed;
-//   4. results.json (every figure per seed), results.md (the tables: mean +- sample sd over seeds)
+//   4. results.json (every figure per seed), results.md (the tables: mean +- sample sd over seeds;
+//      both rewritten after every run, so an interrupted run leaves the tables of what finished)
 //      and two contact sheets (captions.png: unseen behaviours with their captions;
 //      generated.png: text-conditioned behaviours with their commands).
 // With `reuse`, runs whose bundle exists are not retrained (so the tables regenerate from shipped
@@ -36,6 +37,7 @@ struct TablesSpec {
   Split train{2000, 1001}, unseen{300, 2002};
   std::vector<uint64_t> seeds{1, 2, 3};
   int epochs = 20;            // overrides the CLASP configs' train.epochs
+  nlohmann::json clasp;       // JSON merge patch applied to every run's CLASP config (e.g. dropout)
   nlohmann::json aux;         // AuxConfig JSON (sizes, LM/prior steps); betas come from the run
   std::vector<Run> runs;
   int beam = 5, max_length = 24;
