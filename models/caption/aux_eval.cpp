@@ -12,6 +12,7 @@
 #include "sim/demonstrator.h"
 #include "sim/generate.h"
 #include "sim/split.h"
+#include "sim/tasks.h"
 #include "sim/state.h"
 
 namespace clasp::caption {
@@ -162,7 +163,8 @@ CaptionEval oracle_captions(const AuxConfig& config, const sim::Dataset& train,
 
 json LabelProbe::to_json() const {
   return {{"episodes", episodes}, {"k", k},         {"label", label},
-          {"family", family},     {"block", block}, {"target", target}};
+          {"family", family},     {"block", block}, {"target", target},
+          {"most_moved_block", most_moved_block}};
 }
 
 LabelProbe probe_labels(const models::ClaspModel& model, const sim::Dataset& train,
@@ -189,7 +191,19 @@ LabelProbe probe_labels(const models::ClaspModel& model, const sim::Dataset& tra
       hits[f] += best->first == truth[f];
     }
   }
+  int moved = 0;
+  for (const auto& e : test.episodes) {
+    int best = 0;
+    double far = -1;
+    for (int b = 0; b < sim::kNumBlocks; ++b) {
+      const double d = sim::distance(e.states.front().blocks[static_cast<size_t>(b)].position,
+                                     e.states.back().blocks[static_cast<size_t>(b)].position);
+      if (d > far) far = d, best = b;
+    }
+    moved += best == e.label.block;
+  }
   LabelProbe p;
+  p.most_moved_block = moved / static_cast<double>(test.episodes.size());
   p.episodes = static_cast<int>(test.episodes.size());
   p.k = k;
   const double n = p.episodes;

@@ -47,6 +47,9 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
 struct LabelProbe {
   int episodes = 0, k = 0;
   double label = 0, family = 0, block = 0, target = 0;  // shares of test episodes
+  // Reference without any model: how often the label's pushed block is the block that moved
+  // furthest between the first and last state (the block is that easy to read off the input).
+  double most_moved_block = 0;
   nlohmann::json to_json() const;
 };
 LabelProbe probe_labels(const models::ClaspModel& model, const sim::Dataset& train,

@@ -193,8 +193,9 @@ int main(int argc, char** argv) {
         std::cout << p.to_json().dump() << "\n";
       } else {
         std::printf("%d-NN on z_b: label %.1f%%  family %.1f%%  block %.1f%%  target %.1f%%  (%d "
-                    "episodes)\n",
-                    k, 100 * p.label, 100 * p.family, 100 * p.block, 100 * p.target, p.episodes);
+                    "episodes; the most-moved block is the label's in %.1f%%)\n",
+                    k, 100 * p.label, 100 * p.family, 100 * p.block, 100 * p.target, p.episodes,
+                    100 * p.most_moved_block);
       }
     } else if (*gen) {
       caption::GenerationOptions o;
