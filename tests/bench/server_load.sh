@@ -12,7 +12,7 @@ BASE=${2:-220}
 BIN=$BUILD/tests/bench/server_load
 [[ -x $BIN ]] || { echo "no $BIN: configure with -DCLASP_BUILD_BENCHMARKS=ON and build server_load" >&2; exit 1; }
 export CLASP_BENCH_MODEL=${CLASP_BENCH_MODEL:-deploy/data/clasp-default.model}
-export CLASP_BENCH_CAPTIONER=${CLASP_BENCH_CAPTIONER:-deploy/data/clasp-default.aux}
+export CLASP_BENCH_CAPTIONER=${CLASP_BENCH_CAPTIONER:-deploy/data/clasp-default.model}
 i=0
 for workers in 1 2; do
   for lanes in 1 8; do

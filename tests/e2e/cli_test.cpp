@@ -45,9 +45,10 @@ TEST(Cli, IngestSimulatorDatasetThenQueryAndEval) {
   const std::string model = std::filesystem::exists(shipped)
                                 ? shipped
                                 : "standin:" + std::to_string(ds.episodes[0].feature_dim) + ":16";
-  // With the shipped model, the shipped captioning heads too (deploy/clasp.json serves both).
-  const std::string heads = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.aux";
-  const bool captions = model == shipped && std::filesystem::exists(heads);
+  // With the shipped model, its captioning heads too (bundled in the same file, as
+  // deploy/clasp.json serves it).
+  const std::string heads = shipped;
+  const bool captions = model == shipped;
   std::vector<std::string> args = {"--domain", std::to_string(domain), "--model", model, "--index-dir", dir + "/index",
                                    "--log-level", "warn"};
   if (captions) args.insert(args.end(), {"--captioner", heads});

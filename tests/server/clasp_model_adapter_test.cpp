@@ -1,4 +1,4 @@
-// The real model adapter with the SHIPPED captioning heads (deploy/data/clasp-default.aux on
+// The real model adapter with the SHIPPED captioning heads (bundled in
 // deploy/data/clasp-default.model): caption requests by behaviour id and by trajectory through the
 // service core, and the faults a captioner file can have.
 #include "server/clasp_model_adapter.h"
@@ -20,7 +20,8 @@ namespace clasp::server {
 namespace {
 
 const std::string kModel = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";
-const std::string kHeads = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.aux";
+// The shipped model file carries its captioning heads (models/caption save_bundle).
+const std::string kHeads = kModel;
 
 api::Trajectory random_trajectory(Rng& rng, uint32_t steps, uint32_t f) {
   api::Trajectory t;
@@ -49,7 +50,7 @@ struct ShippedHeads : ::testing::Test {
 TEST_F(ShippedHeads, CaptionsAnIngestedBehaviourByIdAndByTrajectory) {
   ClaspModelAdapter model(kModel, kHeads);
   ASSERT_TRUE(model.can_caption());
-  EXPECT_NE(model.version().find("clasp-default.aux@"), std::string::npos) << model.version();
+  EXPECT_NE(model.version().find("+clasp-default.model@"), std::string::npos) << model.version();
   const auto clasp = models::ClaspModel::load(kModel);
   LogStore store(model.embed_dim(), "");
   Service service(model, store, ServiceOptions{});
@@ -124,7 +125,7 @@ TEST_F(ShippedHeads, WithoutACaptionerTheServiceAnswersUnsupported) {
 
 TEST_F(ShippedHeads, BadCaptionerFilesAreRefusedWithAnError) {
   EXPECT_THROW(ClaspModelAdapter(kModel, "/nonexistent/heads.aux"), Error);
-  // A truncated copy and a file of another kind (the model itself is no "clasp-aux" file).
+  // A truncated copy and a file without heads.
   const auto dir = std::filesystem::temp_directory_path() / ("clasp-adapter-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string cut = (dir / "cut.aux").string();
@@ -135,7 +136,10 @@ TEST_F(ShippedHeads, BadCaptionerFilesAreRefusedWithAnError) {
     std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   }
   EXPECT_THROW(ClaspModelAdapter(kModel, cut), Error);
-  EXPECT_THROW(ClaspModelAdapter(kModel, kModel), Error);
+  // A model file without heads is no captioner.
+  const std::string plain = (dir / "plain.model").string();
+  models::ClaspModel::load(kModel).save(plain);
+  EXPECT_THROW(ClaspModelAdapter(kModel, plain), Error);
   std::filesystem::remove_all(dir);
 }
 
