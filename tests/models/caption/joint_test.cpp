@@ -165,14 +165,14 @@ Tiny tiny_setup() {
   sim::GenerateConfig gc;
   gc.episodes = 12;
   gc.seed = 5;
-  gc.max_steps = 30;
+  gc.max_steps = 80;  // long enough for the demonstrations to succeed (failed ones are left out)
   Tiny t{sim::generate_dataset(gc, sim::make_true_state_features), {}, {}};
   auto& c = t.clasp;
   c.embed_dim = 8;
   c.text = {16, 1, 2, 32, 0.0};
   c.behaviour = {16, 1, 2, 32, 0.0};
   c.head_hidden = 16;
-  c.train.epochs = 6;
+  c.train.epochs = 8;
   c.train.batch_size = 4;
   c.train.lr = 3e-3;
   c.train.warmup_steps = 2;
@@ -211,7 +211,7 @@ TEST(JointTrain, LossesFallAndTheBundleRoundTrips) {
   std::vector<JointEpoch> epochs;
   AuxTrainStats st;
   const AuxHeads h = train_joint(model, t.aux, t.data, {"", false}, &epochs, &st);
-  ASSERT_EQ(epochs.size(), 6u);
+  ASSERT_EQ(epochs.size(), 8u);
   EXPECT_LT(epochs.back().caption, epochs.front().caption);
   EXPECT_LT(epochs.back().policy, epochs.front().policy);
   EXPECT_LT(st.lm_loss, st.lm_loss_first);
