@@ -9,6 +9,8 @@
 #   3. export the distributional model (no optimiser state) to deploy/data/clasp-default.model
 #   4. clasp-eval retrieval on unseen: gallery 15 (200 random galleries, seed 1) and the whole split,
 #      scores ip and csd; the markdown table goes to out/models/results-table.md
+#   5. deploy/train-heads.sh: the captioner, generator and prior on the new (frozen) encoder,
+#      bundled into the same file, so the daemon's one-file default model is whole again
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${1:-$ROOT/build-models}"
@@ -53,3 +55,6 @@ TABLE="$ROOT/out/models/results-table.md"
   done
 } > "$TABLE"
 cat "$TABLE"
+
+# The export above wrote a plain encoder file; the daemon serves captions from the same file.
+bash "$ROOT/deploy/train-heads.sh"
