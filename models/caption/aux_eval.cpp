@@ -65,16 +65,7 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
                               const sim::Dataset& data, int beam, int max_length) {
   CLASP_CHECK(beam >= 1 && max_length >= 1, "caption eval: beam and max length must be >= 1");
   CaptionEval ev;
-  std::vector<std::vector<float>> actions(data.episodes.size());
-  std::vector<models::BehaviourInput> inputs;
-  for (size_t i = 0; i < data.episodes.size(); ++i) {
-    const auto& e = data.episodes[i];
-    CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
-                e.feature_dim, " but the model expects ", model.feature_dim());
-    actions[i] = models::flat_actions(e);
-    inputs.push_back({e.features, actions[i], e.num_steps()});
-  }
-  const auto zb = model.encode_behaviours(inputs);
+  const auto zb = models::encode_dataset_behaviours(model, data);
   BeamOptions o;
   o.beam_width = beam;
   o.max_length = max_length;
@@ -92,16 +83,7 @@ namespace {
 
 // Row-stacked behaviour-embedding means of every episode.
 models::MatF behaviour_means(const models::ClaspModel& model, const sim::Dataset& data) {
-  std::vector<std::vector<float>> actions(data.episodes.size());
-  std::vector<models::BehaviourInput> inputs;
-  for (size_t i = 0; i < data.episodes.size(); ++i) {
-    const auto& e = data.episodes[i];
-    CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
-                e.feature_dim, " but the model expects ", model.feature_dim());
-    actions[i] = models::flat_actions(e);
-    inputs.push_back({e.features, actions[i], e.num_steps()});
-  }
-  const auto zb = model.encode_behaviours(inputs);
+  const auto zb = models::encode_dataset_behaviours(model, data);
   models::MatF m(static_cast<Eigen::Index>(zb.size()), model.embed_dim());
   for (size_t i = 0; i < zb.size(); ++i)
     for (int d = 0; d < model.embed_dim(); ++d)

@@ -65,18 +65,9 @@ double lr_at(const AuxTrainConfig& t, int step, int total) {
 std::vector<AuxEpisode> prepare_aux_episodes(const models::ClaspModel& model,
                                              const sim::Dataset& data) {
   std::vector<AuxEpisode> out;
-  std::vector<std::vector<float>> actions(data.episodes.size());
-  std::vector<models::BehaviourInput> inputs;
   std::vector<std::string> texts;
-  for (size_t i = 0; i < data.episodes.size(); ++i) {
-    const auto& e = data.episodes[i];
-    CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
-                e.feature_dim, " but the model expects ", model.feature_dim());
-    actions[i] = models::flat_actions(e);
-    inputs.push_back({e.features, actions[i], e.num_steps()});
-    texts.push_back(e.instruction);
-  }
-  const auto zb = model.encode_behaviours(inputs);
+  for (const auto& e : data.episodes) texts.push_back(e.instruction);
+  const auto zb = models::encode_dataset_behaviours(model, data);
   const auto zl = model.encode_texts(texts);
   for (size_t i = 0; i < data.episodes.size(); ++i) {
     const auto& e = data.episodes[i];

@@ -28,19 +28,12 @@ const char* score_name(RetrievalScore s) {
 SplitEmbeddings embed_split(const ClaspModel& model, const sim::Dataset& data) {
   SplitEmbeddings out;
   std::vector<std::string> texts;
-  std::vector<std::vector<float>> actions;
-  std::vector<BehaviourInput> inputs;
   for (const auto& e : data.episodes) {
-    CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
-                e.feature_dim, ", the model expects ", model.feature_dim());
     texts.push_back(e.instruction);
-    actions.push_back(flat_actions(e));
     out.labels.push_back(e.label.key());
   }
-  for (size_t i = 0; i < data.episodes.size(); ++i)
-    inputs.push_back({data.episodes[i].features, actions[i], data.episodes[i].num_steps()});
+  out.behaviour = encode_dataset_behaviours(model, data);
   out.text = model.encode_texts(texts);
-  out.behaviour = model.encode_behaviours(inputs);
   return out;
 }
 

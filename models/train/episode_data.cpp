@@ -32,6 +32,21 @@ std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim
   return out;
 }
 
+std::vector<GaussianEmbedding> encode_dataset_behaviours(const ClaspModel& model,
+                                                         const sim::Dataset& data) {
+  std::vector<std::vector<float>> actions(data.episodes.size());
+  std::vector<BehaviourInput> inputs;
+  inputs.reserve(data.episodes.size());
+  for (size_t i = 0; i < data.episodes.size(); ++i) {
+    const auto& e = data.episodes[i];
+    CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
+                e.feature_dim, " but the model expects ", model.feature_dim());
+    actions[i] = flat_actions(e);
+    inputs.push_back({e.features, actions[i], e.num_steps()});
+  }
+  return model.encode_behaviours(inputs);
+}
+
 std::vector<std::string> all_phrasings(const sim::Dataset& data) {
   std::vector<std::string> out;
   for (const auto& e : data.episodes) {

@@ -25,6 +25,9 @@ std::vector<float> flat_actions(const sim::Episode& e);
 /// limit, padding its whole batch to 200 rows).
 std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim::Dataset& data,
                                               bool successful_only = false);
+/// The behaviour embedding of every episode of `data`, in order (feature width checked).
+std::vector<GaussianEmbedding> encode_dataset_behaviours(const ClaspModel& model,
+                                                         const sim::Dataset& data);
 /// Every phrasing in the dataset (the tokenizer's training corpus).
 std::vector<std::string> all_phrasings(const sim::Dataset& data);
 
