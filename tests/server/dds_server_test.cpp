@@ -167,6 +167,9 @@ TEST(DdsServer, OverloadIsAnsweredBusyNeverDropped) {
   DdsServer server(service, o);
   client::Client c(client_options(domain));
   ASSERT_TRUE(c.wait_for_servers(1, 10));
+  api::RetrieveRequest warm;
+  warm.text = "warm-up";  // both directions matched before the burst (G3)
+  ASSERT_TRUE(c.retrieve(warm).info.ok());
   constexpr int kThreads = 16;
   std::atomic<int> ok{0}, busy{0}, other{0};
   std::vector<std::thread> threads;
@@ -175,10 +178,15 @@ TEST(DdsServer, OverloadIsAnsweredBusyNeverDropped) {
       api::RetrieveRequest q;
       q.text = "query " + std::to_string(t);
       q.k = 1;
-      const auto rep = c.retrieve(q);
-      if (rep.info.ok()) ok++;
-      else if (rep.info.status == api::Status::kBusy) busy++;
-      else other++;
+      try {
+        const auto rep = c.retrieve(q);
+        if (rep.info.ok()) ok++;
+        else if (rep.info.status == api::Status::kBusy) busy++;
+        else other++;
+      } catch (const Error& e) {  // a lost reply fails the test instead of aborting the binary
+        ADD_FAILURE() << "request not answered: " << e.what();
+        other++;
+      }
     });
   for (auto& t : threads) t.join();
   EXPECT_EQ(ok + busy, kThreads);
