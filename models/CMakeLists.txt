@@ -32,9 +32,11 @@ target_link_libraries(clasp_models PUBLIC clasp_common Eigen3::Eigen OpenMP::Ope
 # Training and evaluation need episodes (clasp_sim) and draw curves with OpenCV.
 add_library(clasp_models_train STATIC
   eval/retrieval.cpp
+  train/batch_order.cpp
   train/curves.cpp
   train/episode_data.cpp
   train/trainer.cpp
+  train/word_dropout.cpp
 )
 target_link_libraries(clasp_models_train PUBLIC clasp_models clasp_sim opencv_core opencv_imgproc
                                                 opencv_imgcodecs)

@@ -5,6 +5,7 @@
 
 #include "models/core/checkpoint.h"
 #include "sim/board.h"
+#include "sim/state.h"
 
 namespace clasp::models {
 
@@ -22,6 +23,9 @@ GaussianEmbedding row_embedding(const GaussianOut<float>& g, Eigen::Index i) {
 ClaspModel ClaspModel::create(const ClaspConfig& config, Tokenizer tokenizer, int feature_dim,
                               uint64_t seed) {
   CLASP_CHECK(feature_dim > 0 && feature_dim <= kMaxFeatureDim, "bad feature_dim ", feature_dim);
+  CLASP_CHECK(!config.behaviour_effector_relative || feature_dim == sim::kStateDim,
+              "behaviour.effector_relative needs the state-vector layout (feature_dim ",
+              sim::kStateDim, "), got feature_dim ", feature_dim);
   ClaspModel m;
   m.config_ = config;
   m.tokenizer_ = std::move(tokenizer);
@@ -96,8 +100,9 @@ MatF ClaspModel::step_rows(std::span<const float> features, std::span<const floa
               "behaviour: features hold ", n, " values, expected T x ", fd, " or (T+1) x ", fd,
               " for T = ", T);
   const int rows = static_cast<int>(n / fd);
-  const bool deltas = config_.behaviour_deltas;
-  const int action_col = deltas ? 2 * fd : fd;
+  const bool deltas = config_.behaviour_deltas, relative = config_.behaviour_effector_relative;
+  const int relative_col = deltas ? 2 * fd : fd;
+  const int action_col = relative_col + (relative ? 2 * sim::kNumBlocks : 0);
   MatF x = MatF::Zero(rows, config_.behaviour_row_width(fd));
   const float inv = static_cast<float>(1.0 / sim::kOracleMaxStep);
   for (int t = 0; t < rows; ++t) {
@@ -106,6 +111,16 @@ MatF ClaspModel::step_rows(std::span<const float> features, std::span<const floa
       CLASP_CHECK(std::isfinite(v), "behaviour: non-finite feature at step ", t, ", column ", k);
       x(t, k) = v;
       if (deltas) x(t, fd + k) = v - x(0, k);
+    }
+    if (relative) {
+      // sim::state_vector: block i at [5i, 5i+5) = x, y, cos, sin, visible; effector x, y last.
+      const int ex = sim::kNumBlocks * sim::kPerBlockDim;
+      for (int i = 0; i < sim::kNumBlocks; ++i) {
+        const int o = i * sim::kPerBlockDim;
+        const float visible = x(t, o + 4);
+        x(t, relative_col + 2 * i) = visible * (x(t, o) - x(t, ex));
+        x(t, relative_col + 2 * i + 1) = visible * (x(t, o + 1) - x(t, ex + 1));
+      }
     }
     if (t < T)
       for (int k = 0; k < 2; ++k) {

@@ -10,7 +10,8 @@
 // feature_dim (an Episode's layout: the state after the last action included) or T x
 // feature_dim. Each step row is [features[t], actions[t] / sim::kOracleMaxStep]; the extra final
 // state row gets a zero action; with behaviour.deltas the row is [features[t], features[t] -
-// features[0], action]. Empty, NaN/Inf, wrong widths or longer than max_steps ->
+// features[0], action]; with behaviour.effector_relative the per-block (x, y) - effector (x, y)
+// columns (16) go before the action. Empty, NaN/Inf, wrong widths or longer than max_steps ->
 // clasp::Error (kInvalidArgument).
 #pragma once
 

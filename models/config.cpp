@@ -5,6 +5,7 @@
 #include <set>
 
 #include "common/error.h"
+#include "sim/state.h"
 
 namespace clasp::models {
 
@@ -27,13 +28,19 @@ void read(const json& j, const char* key, T& out) {
   }
 }
 
+struct Flag {
+  const char* key;
+  bool* value;
+};
+
 TransformerConfig read_tf(const json& j, const char* where, TransformerConfig t, int* extra,
-                          const char* extra_key, const char* flag_key = nullptr,
-                          bool* flag = nullptr) {
+                          const char* extra_key, std::initializer_list<Flag> flags = {},
+                          std::initializer_list<const char*> other_keys = {}) {
   std::set<std::string> keys{"d_model", "layers", "heads", "ffn", "dropout", extra_key};
-  if (flag_key) keys.insert(flag_key);
+  for (const Flag& f : flags) keys.insert(f.key);
+  keys.insert(other_keys.begin(), other_keys.end());
   check_keys(j, where, keys);
-  if (flag_key) read(j, flag_key, *flag);
+  for (const Flag& f : flags) read(j, f.key, *f.value);
   read(j, "d_model", t.d_model);
   read(j, "layers", t.layers);
   read(j, "heads", t.heads);
@@ -51,6 +58,11 @@ json tf_json(const TransformerConfig& t) {
           {"dropout", t.dropout}};
 }
 }  // namespace
+
+int ClaspConfig::behaviour_row_width(int feature_dim) const {
+  return (behaviour_deltas ? 2 * feature_dim : feature_dim) +
+         (behaviour_effector_relative ? 2 * sim::kNumBlocks : 0) + 2;
+}
 
 ClaspNetConfig ClaspConfig::net_config(int vocab, int feature_dim) const {
   ClaspNetConfig c;
@@ -83,10 +95,16 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
               "'");
   read(j, "embed_dim", c.embed_dim);
   CLASP_CHECK(c.embed_dim > 0 && c.embed_dim <= 4096, "config: bad embed_dim ", c.embed_dim);
-  if (j.contains("text")) c.text = read_tf(j["text"], "text", c.text, &c.max_tokens, "max_tokens");
+  if (j.contains("text")) {
+    c.text = read_tf(j["text"], "text", c.text, &c.max_tokens, "max_tokens", {}, {"unk_dropout"});
+    read(j["text"], "unk_dropout", c.text_unk_dropout);
+    CLASP_CHECK(c.text_unk_dropout >= 0 && c.text_unk_dropout < 1,
+                "config: text.unk_dropout must be in [0, 1), got ", c.text_unk_dropout);
+  }
   if (j.contains("behaviour"))
     c.behaviour = read_tf(j["behaviour"], "behaviour", c.behaviour, &c.max_steps, "max_steps",
-                          "deltas", &c.behaviour_deltas);
+                          {{"deltas", &c.behaviour_deltas},
+                           {"effector_relative", &c.behaviour_effector_relative}});
   CLASP_CHECK(c.max_tokens >= 3 && c.max_steps >= 1, "config: max_tokens/max_steps too small");
   if (j.contains("head")) {
     const json& h = j["head"];
@@ -111,7 +129,7 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
     const json& t = j["train"];
     check_keys(t, "train", {"epochs", "batch_size", "lr", "min_lr_ratio", "warmup_steps", "decay",
                             "weight_decay", "clip_norm", "threads", "seed", "checkpoint_every",
-                            "length_buckets"});
+                            "length_buckets", "hard_negative_group"});
     TrainConfig& tc = c.train;
     read(t, "epochs", tc.epochs);
     read(t, "batch_size", tc.batch_size);
@@ -125,10 +143,16 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
     read(t, "seed", tc.seed);
     read(t, "checkpoint_every", tc.checkpoint_every);
     read(t, "length_buckets", tc.length_buckets);
+    read(t, "hard_negative_group", tc.hard_negative_group);
     parse_decay(tc.decay);
     CLASP_CHECK(tc.epochs >= 1 && tc.batch_size >= 2 && tc.lr > 0 && tc.threads >= 1 &&
                     tc.checkpoint_every >= 1 && tc.warmup_steps >= 0 && tc.length_buckets >= 0,
                 "config: bad train values");
+    CLASP_CHECK(tc.hard_negative_group >= 0 && tc.hard_negative_group <= tc.batch_size,
+                "config: train.hard_negative_group must be in [0, batch_size], got ",
+                tc.hard_negative_group);
+    CLASP_CHECK(tc.length_buckets == 0 || tc.hard_negative_group == 0,
+                "config: train.length_buckets and train.hard_negative_group cannot be combined");
   }
   return c;
 }
@@ -148,9 +172,11 @@ ClaspConfig ClaspConfig::load(const std::string& path) {
 json ClaspConfig::to_json() const {
   json t = tf_json(text);
   t["max_tokens"] = max_tokens;
+  t["unk_dropout"] = text_unk_dropout;
   json b = tf_json(behaviour);
   b["max_steps"] = max_steps;
   b["deltas"] = behaviour_deltas;
+  b["effector_relative"] = behaviour_effector_relative;
   return {{"variant", variant},
           {"embed_dim", embed_dim},
           {"text", t},
@@ -167,7 +193,8 @@ json ClaspConfig::to_json() const {
             {"decay", train.decay}, {"weight_decay", train.weight_decay},
             {"clip_norm", train.clip_norm}, {"threads", train.threads}, {"seed", train.seed},
             {"checkpoint_every", train.checkpoint_every},
-            {"length_buckets", train.length_buckets}}}};
+            {"length_buckets", train.length_buckets},
+            {"hard_negative_group", train.hard_negative_group}}}};
 }
 
 }  // namespace clasp::models

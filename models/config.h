@@ -3,14 +3,16 @@
 //   {
 //     "variant": "distributional" | "deterministic",
 //     "embed_dim": 64,                       // D of mu and sigma (paper: 512)
-//     "text":      {"d_model":64, "layers":2, "heads":2, "ffn":128, "dropout":0.1, "max_tokens":32},
+//     "text":      {"d_model":64, "layers":2, "heads":2, "ffn":128, "dropout":0.1, "max_tokens":32,
+//                   "unk_dropout":0.0},  // training: share of words replaced by <unk>
 //     "behaviour": {"d_model":64, "layers":2, "heads":2, "ffn":128, "dropout":0.1, "max_steps":512,
-//                   "deltas":false},     // also feed each step's change since the first state
+//                   "deltas":false,      // also feed each step's change since the first state
+//                   "effector_relative":false},  // and each block's position minus the effector's
 //     "head": {"hidden":128, "sigma":"softplus"|"exp", "normalize_mean":true, "sigma_init_raw":-3},
 //     "loss": {"temperature":0.07, "learn_temperature":true, "kl_weight":0.0},
 //     "train": {"epochs":40, "batch_size":64, "lr":1e-3, "min_lr_ratio":0.05, "warmup_steps":100,
 //               "decay":"cosine", "weight_decay":0.01, "clip_norm":1.0, "threads":2,
-//               "seed":1, "checkpoint_every":5, "length_buckets":0}
+//               "seed":1, "checkpoint_every":5, "length_buckets":0, "hard_negative_group":0}
 //   }
 #pragma once
 
@@ -40,6 +42,9 @@ struct TrainConfig {
   // length (then the batches are shuffled), so a batch pads to a similar length, not to its
   // longest outlier. 0: plain shuffled batches.
   int length_buckets = 0;
+  // > 0: batches are made of groups of this many episodes sharing the task family and pushed
+  // block (models/train/batch_order.h): in-batch negatives that differ only in the target.
+  int hard_negative_group = 0;
 };
 
 struct ClaspConfig {
@@ -47,11 +52,19 @@ struct ClaspConfig {
   int embed_dim = 64;
   TransformerConfig text{64, 2, 2, 128, 0.1};
   int max_tokens = 32;
+  // Training only: each word of a training text becomes <unk> with this probability
+  // (models/train/word_dropout.h).
+  double text_unk_dropout = 0.0;
   TransformerConfig behaviour{64, 2, 2, 128, 0.1};
   int max_steps = 512;       // longest accepted trajectory (steps)
   // Behaviour input rows [f_t, f_t - f_0, a_t] instead of [f_t, a_t]: what moved, and how far, is
   // then a linear read-out of every row rather than something attention must learn to subtract.
   bool behaviour_deltas = false;
+  // Also append, per block, its (x, y) minus the effector's (x, y) (0 for invisible blocks): at
+  // the end of a push the effector sits at the pushed block, so where that block ended relative
+  // to the others is a linear read-out. Needs the sim::state_vector layout (feature_dim 42; the
+  // frame encoder writes the same layout).
+  bool behaviour_effector_relative = false;
   int head_hidden = 128;
   std::string sigma = "softplus";
   bool normalize_mean = true;
@@ -65,9 +78,7 @@ struct ClaspConfig {
   /// The network configuration for a vocabulary and a per-step feature width.
   ClaspNetConfig net_config(int vocab, int feature_dim) const;
   /// Width of one behaviour input row for a per-step feature width.
-  int behaviour_row_width(int feature_dim) const {
-    return (behaviour_deltas ? 2 * feature_dim : feature_dim) + 2;
-  }
+  int behaviour_row_width(int feature_dim) const;
 
   /// Parses and validates (unknown keys and bad values -> clasp::Error naming the key).
   static ClaspConfig from_json(const nlohmann::json& j);

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "models/train/episode_data.h"
+#include "sim/split.h"
 
 namespace clasp::models {
 
@@ -27,13 +28,12 @@ const char* score_name(RetrievalScore s) {
 
 SplitEmbeddings embed_split(const ClaspModel& model, const sim::Dataset& data) {
   SplitEmbeddings out;
-  std::vector<std::string> texts;
   for (const auto& e : data.episodes) {
-    texts.push_back(e.instruction);
-    out.labels.push_back(e.label.key());
+    out.instructions.push_back(e.instruction);
+    out.labels.push_back(e.label);
   }
   out.behaviour = encode_dataset_behaviours(model, data);
-  out.text = model.encode_texts(texts);
+  out.text = model.encode_texts(out.instructions);
   return out;
 }
 
@@ -74,20 +74,23 @@ MatF score_matrix(const MatF& q, const MatF& c, const Eigen::VectorXf& sq,
   return m;
 }
 
-// A label key "family:block:target..." cut into family, pushed block and the rest (the target).
-struct LabelFields {
-  std::string family, block, target;
-};
-LabelFields split_key(const std::string& key) {
-  LabelFields f;
-  const size_t a = key.find(':');
-  f.family = key.substr(0, a);
-  if (a == std::string::npos) return f;
-  const size_t b = key.find(':', a + 1);
-  f.block = key.substr(a + 1, b == std::string::npos ? std::string::npos : b - a - 1);
-  if (b != std::string::npos) f.target = key.substr(b + 1);
-  return f;
+// The fields of a label the top-1 agreement compares; the target is everything after the
+// pushed block (anchor block, location or direction, blocks to move away from).
+bool same_target(const sim::SemanticLabel& a, const sim::SemanticLabel& b) {
+  return a.target_block == b.target_block && a.location == b.location &&
+         a.avoid_blocks == b.avoid_blocks;
 }
+
+enum Subgroup { kHeldOutLabel, kHeldOutPhrasing, kSeen, kNumSubgroups };
+constexpr const char* kSubgroupNames[kNumSubgroups] = {"held_out_label", "held_out_phrasing",
+                                                       "seen"};
+
+// Per split item: what a query is compared by, computed once.
+struct ItemInfo {
+  std::string key;  // semantic equality (SemanticLabel::key is canonical)
+  int subgroup = kSeen;
+  int family = 0;
+};
 
 struct Counter {
   double strict[3] = {0, 0, 0}, semantic[3] = {0, 0, 0};
@@ -104,10 +107,17 @@ struct Counter {
   }
 };
 
+// One direction's counts: overall, per subgroup, per family.
+struct DirectionCounts {
+  Counter all;
+  Counter subgroup[kNumSubgroups];
+  Counter family[sim::kNumTaskFamilies];
+};
+
 // Ranks the gallery members for each query member and counts hits.
 void count(const MatF& scores, const std::vector<int>& gallery,
-           const std::vector<std::string>& labels, const std::vector<LabelFields>& fields,
-           Counter& c) {
+           const std::vector<sim::SemanticLabel>& labels, const std::vector<ItemInfo>& info,
+           DirectionCounts& d) {
   static constexpr int kKs[3] = {1, 5, 10};
   std::vector<int> order(gallery.size());
   for (int qi : gallery) {
@@ -121,25 +131,41 @@ void count(const MatF& scores, const std::vector<int>& gallery,
     for (int r = 0; r < top; ++r) {
       const int j = gallery[order[r]];
       if (j == qi) strict_rank = std::min(strict_rank, r);
-      if (labels[j] == labels[qi]) semantic_rank = std::min(semantic_rank, r);
+      if (info[j].key == info[qi].key) semantic_rank = std::min(semantic_rank, r);
     }
-    const LabelFields &want = fields[qi], &got = fields[gallery[order[0]]];
-    c.family += got.family == want.family;
-    c.block += got.block == want.block;
-    c.target += got.target == want.target;
-    for (int k = 0; k < 3; ++k) {
-      c.strict[k] += strict_rank < kKs[k];
-      c.semantic[k] += semantic_rank < kKs[k];
+    const sim::SemanticLabel &want = labels[qi], &got = labels[gallery[order[0]]];
+    for (Counter* c : {&d.all, &d.subgroup[info[qi].subgroup], &d.family[info[qi].family]}) {
+      c->family += got.family == want.family;
+      c->block += got.block == want.block;
+      c->target += same_target(got, want);
+      for (int k = 0; k < 3; ++k) {
+        c->strict[k] += strict_rank < kKs[k];
+        c->semantic[k] += semantic_rank < kKs[k];
+      }
+      c->queries += 1;
     }
-    c.queries += 1;
   }
+}
+
+GroupRecall group_recall(std::string name, int items, const Counter& t2b, const Counter& b2t) {
+  GroupRecall g;
+  g.name = std::move(name);
+  g.items = items;
+  g.text_to_behaviour_strict = t2b.get(false).r1;
+  g.text_to_behaviour_semantic = t2b.get(true).r1;
+  g.behaviour_to_text_strict = b2t.get(false).r1;
+  g.behaviour_to_text_semantic = b2t.get(true).r1;
+  return g;
 }
 }  // namespace
 
 RetrievalReport evaluate_retrieval(const SplitEmbeddings& e, const RetrievalOptions& o) {
   const int n = static_cast<int>(e.text.size());
-  CLASP_CHECK(n >= 2 && e.behaviour.size() == e.text.size() && e.labels.size() == e.text.size(),
-              "retrieval needs at least 2 episodes with both embeddings");
+  CLASP_CHECK(n >= 2 && e.behaviour.size() == e.text.size() && e.labels.size() == e.text.size() &&
+                  e.instructions.size() == e.text.size(),
+              "retrieval needs at least 2 episodes, each with both embeddings, a label and an "
+              "instruction (got ", e.text.size(), " texts, ", e.behaviour.size(), " behaviours, ",
+              e.labels.size(), " labels, ", e.instructions.size(), " instructions)");
   Rng rng(o.seed);
   const bool sample = o.score == RetrievalScore::kSample;
   const MatF t = stack(e.text, sample, rng), b = stack(e.behaviour, sample, rng);
@@ -150,29 +176,50 @@ RetrievalReport evaluate_retrieval(const SplitEmbeddings& e, const RetrievalOpti
   RetrievalReport r;
   r.items = n;
   r.score = score_name(o.score);
-  Counter ct, cb;
+  DirectionCounts ct, cb;
   const bool whole = o.gallery <= 0 || o.gallery >= n;
   r.gallery = whole ? n : o.gallery;
   r.galleries = whole ? 1 : o.galleries;
   std::vector<int> all(n);
   std::iota(all.begin(), all.end(), 0);
-  std::vector<LabelFields> fields;
-  for (const auto& key : e.labels) fields.push_back(split_key(key));
+  std::vector<ItemInfo> info(static_cast<size_t>(n));
+  int subgroup_items[kNumSubgroups] = {}, family_items[sim::kNumTaskFamilies] = {};
+  for (int i = 0; i < n; ++i) {
+    const sim::SemanticLabel& l = e.labels[i];
+    ItemInfo& it = info[i];
+    it.key = l.key();
+    it.subgroup = sim::label_held_out(l)                      ? kHeldOutLabel
+                  : sim::phrasing_held_out(e.instructions[i]) ? kHeldOutPhrasing
+                                                              : kSeen;
+    it.family = static_cast<int>(l.family);
+    CLASP_CHECK(it.family >= 0 && it.family < sim::kNumTaskFamilies, "retrieval: item ", i,
+                " has an unknown task family");
+    ++subgroup_items[it.subgroup];
+    ++family_items[it.family];
+  }
   for (int g = 0; g < r.galleries; ++g) {
     std::vector<int> gallery = all;
     if (!whole) {
       rng.shuffle(gallery);
       gallery.resize(static_cast<size_t>(r.gallery));
     }
-    count(t2b, gallery, e.labels, fields, ct);
-    count(b2t, gallery, e.labels, fields, cb);
+    count(t2b, gallery, e.labels, info, ct);
+    count(b2t, gallery, e.labels, info, cb);
   }
-  r.text_to_behaviour_strict = ct.get(false);
-  r.text_to_behaviour_semantic = ct.get(true);
-  r.behaviour_to_text_strict = cb.get(false);
-  r.behaviour_to_text_semantic = cb.get(true);
-  r.text_to_behaviour_fields = ct.fields();
-  r.behaviour_to_text_fields = cb.fields();
+  r.text_to_behaviour_strict = ct.all.get(false);
+  r.text_to_behaviour_semantic = ct.all.get(true);
+  r.behaviour_to_text_strict = cb.all.get(false);
+  r.behaviour_to_text_semantic = cb.all.get(true);
+  r.text_to_behaviour_fields = ct.all.fields();
+  r.behaviour_to_text_fields = cb.all.fields();
+  for (int g = 0; g < kNumSubgroups; ++g)
+    if (subgroup_items[g] > 0)
+      r.by_subgroup.push_back(
+          group_recall(kSubgroupNames[g], subgroup_items[g], ct.subgroup[g], cb.subgroup[g]));
+  for (int f = 0; f < sim::kNumTaskFamilies; ++f)
+    if (family_items[f] > 0)
+      r.by_family.push_back(group_recall(std::string(sim::family_name(sim::TaskFamily(f))),
+                                         family_items[f], ct.family[f], cb.family[f]));
   return r;
 }
 
@@ -182,6 +229,16 @@ nlohmann::json RetrievalReport::to_json() const {
   };
   auto fa = [](const FieldAgreement& x) {
     return nlohmann::json{{"family", x.family}, {"block", x.block}, {"target", x.target}};
+  };
+  auto groups = [](const std::vector<GroupRecall>& gs) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& g : gs)
+      j[g.name] = {{"items", g.items},
+                   {"text_to_behaviour", {{"strict_R@1", g.text_to_behaviour_strict},
+                                          {"semantic_R@1", g.text_to_behaviour_semantic}}},
+                   {"behaviour_to_text", {{"strict_R@1", g.behaviour_to_text_strict},
+                                          {"semantic_R@1", g.behaviour_to_text_semantic}}}};
+    return j;
   };
   return {{"gallery", gallery},
           {"galleries", galleries},
@@ -194,7 +251,9 @@ nlohmann::json RetrievalReport::to_json() const {
           {"behaviour_to_text",
            {{"strict", rk(behaviour_to_text_strict)},
             {"semantic", rk(behaviour_to_text_semantic)},
-            {"top1_fields", fa(behaviour_to_text_fields)}}}};
+            {"top1_fields", fa(behaviour_to_text_fields)}}},
+          {"by_subgroup", groups(by_subgroup)},
+          {"by_family", groups(by_family)}};
 }
 
 }  // namespace clasp::models

@@ -6,6 +6,8 @@
 //   semantic: some top-k item carries the query's semantic label (any phrasing of the same task)
 // Galleries: `gallery` random episodes (every member queried, averaged over `galleries` draws,
 // the paper's setting at 15) or the whole split (gallery <= 0).
+// Breakdowns of R@1 by unseen subgroup (the query's episode: held-out label, or a seen label
+// worded with held-out phrasing; sim/split.h) and by task family show where the errors live.
 // Scores (higher = better):
 //   ip:     mu . mu'                                    (means only)
 //   csd:    -(||mu - mu'||^2 + sum sigma^2 + sum sigma'^2)  (expected squared distance, PCME++)
@@ -38,6 +40,14 @@ struct FieldAgreement {
   double family = 0, block = 0, target = 0;
 };
 
+/// R@1 of the queries in one subgroup (percent), both directions.
+struct GroupRecall {
+  std::string name;
+  int items = 0;  // episodes of the split in the group
+  double text_to_behaviour_strict = 0, text_to_behaviour_semantic = 0;
+  double behaviour_to_text_strict = 0, behaviour_to_text_semantic = 0;
+};
+
 struct RetrievalReport {
   int gallery = 0;    // items per gallery (the split size when whole)
   int galleries = 0;  // random galleries averaged (1 for the whole split)
@@ -46,6 +56,10 @@ struct RetrievalReport {
   RecallAtK text_to_behaviour_strict, text_to_behaviour_semantic;
   RecallAtK behaviour_to_text_strict, behaviour_to_text_semantic;
   FieldAgreement text_to_behaviour_fields, behaviour_to_text_fields;
+  // "held_out_label", "held_out_phrasing" (seen label, held-out words), "seen"; only non-empty
+  // groups are listed.
+  std::vector<GroupRecall> by_subgroup;
+  std::vector<GroupRecall> by_family;  // sim::family_name order, non-empty families only
 
   nlohmann::json to_json() const;
 };
@@ -57,10 +71,12 @@ struct RetrievalOptions {
   uint64_t seed = 1;    // gallery draws and sample noise
 };
 
-/// Embeddings of a split's episodes (behaviours and their own instructions) plus label keys.
+/// Embeddings of a split's episodes (behaviours and their own instructions), each episode's
+/// semantic label and the instruction its text embedding encodes.
 struct SplitEmbeddings {
   std::vector<GaussianEmbedding> text, behaviour;
-  std::vector<std::string> labels;
+  std::vector<sim::SemanticLabel> labels;
+  std::vector<std::string> instructions;
 };
 SplitEmbeddings embed_split(const ClaspModel& model, const sim::Dataset& data);
 

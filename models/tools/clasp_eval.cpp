@@ -1,6 +1,7 @@
 // clasp-eval retrieval --model MODEL --data DIR [--gallery N] [--galleries G] [--score NAME]
 //                      [--seed S] [--json]
-// Zero-shot retrieval, both directions, R@1/5/10 strict and semantic (models/eval/retrieval.h).
+// Zero-shot retrieval, both directions, R@1/5/10 strict and semantic, R@1 by unseen subgroup and
+// by task family (models/eval/retrieval.h).
 // --gallery 0 means the whole split. With --json, one JSON object on stdout.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -59,6 +60,16 @@ int main(int argc, char** argv) {
     std::printf("  top-1 label fields that agree with the query's (%%):\n");
     fields("text->behaviour", r.text_to_behaviour_fields);
     fields("behaviour->text", r.behaviour_to_text_fields);
+    auto groups = [](const char* title, const std::vector<GroupRecall>& gs) {
+      std::printf("  R@1 by %s (strict / semantic):\n", title);
+      for (const auto& g : gs)
+        std::printf("  %-30s %4d items  text->beh %5.1f / %5.1f  beh->text %5.1f / %5.1f\n",
+                    g.name.c_str(), g.items, g.text_to_behaviour_strict,
+                    g.text_to_behaviour_semantic, g.behaviour_to_text_strict,
+                    g.behaviour_to_text_semantic);
+    };
+    groups("unseen subgroup", r.by_subgroup);
+    groups("task family", r.by_family);
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

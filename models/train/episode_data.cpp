@@ -26,7 +26,7 @@ std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim
     p.instruction = e.instruction;
     for (const auto& ph : e.phrasings) p.phrasings.push_back(model.tokens(ph));
     if (p.phrasings.empty()) p.phrasings.push_back(model.tokens(e.instruction));
-    p.label_key = e.label.key();
+    p.label = e.label;
     out.push_back(std::move(p));
   }
   return out;

@@ -1,5 +1,5 @@
 // Episodes turned into model inputs once: the step rows of each trajectory, the token ids of
-// every phrasing, the instruction and the semantic-label key (for "semantic" retrieval hits).
+// every phrasing, the instruction and the semantic label.
 #pragma once
 
 #include <string>
@@ -14,7 +14,7 @@ struct PreparedEpisode {
   MatF steps;                                // (T+1, ClaspConfig::behaviour_row_width)
   std::vector<std::vector<int>> phrasings;   // token ids of every phrasing
   std::string instruction;                   // the episode's own text
-  std::string label_key;                     // SemanticLabel::key()
+  sim::SemanticLabel label;
 };
 
 /// Actions of an episode as a flat T x 2 float array (metres).

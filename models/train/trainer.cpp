@@ -11,47 +11,26 @@
 
 #include "common/progress.h"
 #include "models/optim/adamw.h"
+#include "models/train/batch_order.h"
+#include "models/train/word_dropout.h"
 
 namespace clasp::models {
 
 namespace {
+// unk_dropout > 0 (training) replaces words by <unk> with draws from `rng`.
 ClaspBatch<float> make_batch(const std::vector<PreparedEpisode>& data,
-                             std::span<const size_t> idx, std::span<const size_t> phrasing) {
+                             std::span<const size_t> idx, std::span<const size_t> phrasing,
+                             double unk_dropout = 0, Rng* rng = nullptr) {
   ClaspBatch<float> b;
   std::vector<const MatF*> steps;
   for (size_t k = 0; k < idx.size(); ++k) {
     const auto& e = data[idx[k]];
     b.tokens.push_back(e.phrasings[phrasing[k] % e.phrasings.size()]);
+    if (unk_dropout > 0) drop_words_to_unk(b.tokens.back(), unk_dropout, *rng);
     steps.push_back(&e.steps);
   }
   ClaspModel::pack_steps(steps, b.steps, b.layout);
   return b;
-}
-
-// The epoch's episode order: shuffled, then (with buckets > 0) sorted by length inside runs of
-// buckets * bs episodes, with the resulting batches shuffled again.
-std::vector<size_t> epoch_order(const std::vector<PreparedEpisode>& data, size_t bs, int buckets,
-                                Rng& rng) {
-  std::vector<size_t> order(data.size());
-  std::iota(order.begin(), order.end(), size_t{0});
-  rng.shuffle(order);
-  if (buckets <= 0) return order;
-  const size_t run = bs * static_cast<size_t>(buckets);
-  for (size_t s = 0; s < order.size(); s += run) {
-    const auto end = order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), s + run));
-    std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(s), end, [&](size_t a, size_t b) {
-      return data[a].steps.rows() < data[b].steps.rows();
-    });
-  }
-  std::vector<size_t> batches(order.size() / bs);
-  std::iota(batches.begin(), batches.end(), size_t{0});
-  rng.shuffle(batches);
-  std::vector<size_t> out;
-  out.reserve(order.size());
-  for (size_t b : batches)
-    out.insert(out.end(), order.begin() + static_cast<std::ptrdiff_t>(b * bs),
-               order.begin() + static_cast<std::ptrdiff_t>((b + 1) * bs));
-  return out;
 }
 
 void set_threads(int n) {
@@ -131,7 +110,8 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
   for (int epoch = start_epoch; epoch < tc.epochs; ++epoch) {
     if (run.stop_after_epochs > 0 && epoch - start_epoch >= run.stop_after_epochs) break;
     Rng rng = Rng::stream(tc.seed, static_cast<uint64_t>(epoch));
-    const std::vector<size_t> order = epoch_order(train, bs, tc.length_buckets, rng);
+    const std::vector<size_t> order =
+        epoch_order(train, {bs, tc.length_buckets, tc.hard_negative_group}, rng);
     std::vector<size_t> phrasing(train.size());
     for (auto& p : phrasing) p = rng.below(1u << 30);
     EpochStats es;
@@ -141,7 +121,8 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
       std::span<const size_t> idx(order.data() + s * bs, bs);
       std::vector<size_t> ph;
       for (size_t i : idx) ph.push_back(phrasing[i]);
-      const ClaspBatch<float> batch = make_batch(train, idx, ph);
+      const ClaspBatch<float> batch =
+          make_batch(train, idx, ph, model.config().text_unk_dropout, &rng);
       es.fill += static_cast<double>(std::accumulate(batch.layout.lengths.begin(),
                                                      batch.layout.lengths.end(), 0)) /
                  std::max(batch.layout.rows(), 1);

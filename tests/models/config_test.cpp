@@ -32,6 +32,23 @@ TEST(ClaspConfig, BehaviourDeltasWidenTheInputRow) {
   EXPECT_TRUE(ClaspConfig::from_json(c.to_json()).behaviour_deltas);
 }
 
+TEST(ClaspConfig, EffectorRelativeUnkDropoutAndHardNegativesParseAndRoundTrip) {
+  ClaspConfig c = ClaspConfig::from_json({{"behaviour", {{"deltas", true}, {"effector_relative", true}}},
+                                          {"text", {{"unk_dropout", 0.1}}},
+                                          {"train", {{"hard_negative_group", 8}}}});
+  EXPECT_TRUE(c.behaviour_effector_relative);
+  EXPECT_EQ(c.behaviour_row_width(42), 2 * 42 + 16 + 2);  // + (x, y) - effector per block
+  EXPECT_DOUBLE_EQ(c.text_unk_dropout, 0.1);
+  EXPECT_EQ(c.train.hard_negative_group, 8);
+  const ClaspConfig back = ClaspConfig::from_json(c.to_json());
+  EXPECT_EQ(back.to_json(), c.to_json());
+  // Defaults (what older model files hold) leave all three off.
+  const ClaspConfig d = ClaspConfig::from_json(nlohmann::json::object());
+  EXPECT_FALSE(d.behaviour_effector_relative);
+  EXPECT_EQ(d.text_unk_dropout, 0.0);
+  EXPECT_EQ(d.train.hard_negative_group, 0);
+}
+
 TEST(ClaspConfig, RefusesUnknownKeysAndBadValues) {
   using nlohmann::json;
   EXPECT_THROW(ClaspConfig::from_json({{"bogus", 1}}), Error);
@@ -41,6 +58,14 @@ TEST(ClaspConfig, RefusesUnknownKeysAndBadValues) {
   EXPECT_THROW(ClaspConfig::from_json({{"text", {{"d_model", 30}, {"heads", 4}}}}), Error);
   EXPECT_THROW(ClaspConfig::from_json({{"train", {{"length_buckets", -1}}}}), Error);
   EXPECT_THROW(ClaspConfig::from_json({{"train", {{"epochs", 0}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"text", {{"unk_dropout", 1.0}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"text", {{"unk_dropout", -0.5}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"train", {{"hard_negative_group", -1}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"train", {{"hard_negative_group", 65}}}}), Error);
+  EXPECT_THROW(
+      ClaspConfig::from_json({{"train", {{"hard_negative_group", 8}, {"length_buckets", 2}}}}),
+      Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"effector_relative", 1.5}}}}), Error);
   EXPECT_THROW(ClaspConfig::load(kConfigs + "missing.json"), Error);
 }
 

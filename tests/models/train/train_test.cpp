@@ -157,6 +157,38 @@ TEST(ClaspModelApi, DeltaRowsHoldTheChangeSinceTheFirstState) {
   EXPECT_EQ(b.mean.size(), 16u);
 }
 
+TEST(ClaspModelApi, EffectorRelativeColumnsHoldEachVisibleBlockMinusTheEffector) {
+  ClaspConfig c = small_config("distributional", 1);
+  c.behaviour_deltas = true;
+  c.behaviour_effector_relative = true;
+  ClaspModel m = fresh(c);
+  sim::Episode e = small_train().episodes[3];
+  const int fd = e.feature_dim, T = e.num_steps();
+  ASSERT_EQ(fd, sim::kStateDim);
+  // Hide block 2 at step 1 (a block off the board reads 0 everywhere): its columns read 0.
+  for (int k = 0; k < sim::kPerBlockDim; ++k)
+    e.features[static_cast<size_t>(fd) + 2 * sim::kPerBlockDim + k] = 0.0f;
+  const MatF rows = m.step_rows(e.features, flat_actions(e), T);
+  const int rel = 2 * fd, act = rel + 2 * sim::kNumBlocks;
+  ASSERT_EQ(rows.cols(), act + 2);
+  const int ex = sim::kNumBlocks * sim::kPerBlockDim;
+  for (int t = 0; t <= T; ++t) {
+    const float* f = e.features.data() + static_cast<size_t>(t) * fd;
+    for (int i = 0; i < sim::kNumBlocks; ++i) {
+      const float* b = f + i * sim::kPerBlockDim;
+      const float vis = b[4];
+      ASSERT_EQ(rows(t, rel + 2 * i), vis * (b[0] - f[ex])) << t << " " << i;
+      ASSERT_EQ(rows(t, rel + 2 * i + 1), vis * (b[1] - f[ex + 1])) << t << " " << i;
+    }
+  }
+  EXPECT_EQ(rows(1, rel + 4), 0.0f);
+  EXPECT_EQ(rows(1, rel + 5), 0.0f);
+  EXPECT_NEAR(rows(0, act), e.actions[0].x / sim::kOracleMaxStep, 1e-6);
+  EXPECT_EQ(m.encode_behaviour(e.features, flat_actions(e), T).mean.size(), 16u);
+  // Another per-step layout than the state vector cannot carry these columns.
+  EXPECT_THROW(ClaspModel::create(c, m.tokenizer(), sim::kStateDim + 1, 1), Error);
+}
+
 TEST(ClaspModelApi, SaveLoadEncodeAndValidate) {
   ClaspModel m = fresh(small_config("distributional", 1));
   const std::string path = temp_dir() + "/api.model";
