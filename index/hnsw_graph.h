@@ -3,6 +3,10 @@
 // (higher is closer):
 //   QuerySim: float(uint32_t node)                 similarity of the current query to `node`
 //   PairSim:  float(uint32_t a, uint32_t b)        similarity between two stored nodes (build)
+//   Touch:    void(uint32_t node)                  prefetch what the similarity of `node` reads
+// A hop reads up to 2M neighbours' vectors at random places: at 1M items they are in DRAM, so the
+// searches first drop the visited neighbours and call Touch on the rest, then score them, so the
+// loads overlap instead of costing one dependent miss each.
 // Parallel build: insert() may run concurrently for different nodes once reserve() sized the
 // graph; each node's links are guarded by its own mutex and the entry point by a global one.
 // search() must not run concurrently with insert() (the owning index's shared_mutex ensures it).
@@ -32,6 +36,9 @@ class HnswGraph {
     uint64_t seed = 42;         // level draws are Rng::stream(seed, node): reproducible levels
   };
   using Cand = std::pair<float, uint32_t>;  // (similarity, node)
+  struct NoTouch {
+    void operator()(uint32_t) const {}
+  };
 
   explicit HnswGraph(Params p) : p_(p), m0_(2 * p.M), ml_(1.0 / std::log(double(std::max(2, p.M)))) {
     CLASP_CHECK(p.M >= 2 && p.M <= 256, "HNSW: M must be in 2..256, got ", p.M);
@@ -55,8 +62,8 @@ class HnswGraph {
   }
 
   /// Links node (already reserved) into the graph.
-  template <typename PairSim>
-  void insert(uint32_t node, PairSim&& sim) {
+  template <typename PairSim, typename Touch = NoTouch>
+  void insert(uint32_t node, PairSim&& sim, Touch&& touch = {}) {
     const int level = levels_[node];
     std::unique_lock<std::mutex> top(*entry_mu_);
     if (entry_ < 0) {  // the first node becomes the entry point
@@ -74,10 +81,10 @@ class HnswGraph {
     if (level <= max_level) top.unlock();  // only a new top level keeps the global lock
     auto q = [&](uint32_t x) { return sim(node, x); };
     float ep_sim = q(ep);
-    for (int l = max_level; l > level; --l) greedy(q, l, ep, ep_sim, true);
+    for (int l = max_level; l > level; --l) greedy(q, l, ep, ep_sim, true, touch);
     std::vector<Cand> eps{{ep_sim, ep}};
     for (int l = std::min(level, max_level); l >= 0; --l) {
-      auto cands = search_layer<true>(q, eps, p_.ef_construction, l);
+      auto cands = search_layer<true>(q, eps, p_.ef_construction, l, touch);
       const size_t mmax = l == 0 ? m0_ : p_.M;
       auto chosen = select(cands, p_.M, sim);
       {
@@ -94,13 +101,13 @@ class HnswGraph {
   }
 
   /// Best `ef` candidates for the query, best first (greedy descent, then a beam at level 0).
-  template <typename QuerySim>
-  std::vector<Cand> search(QuerySim&& q, size_t ef) const {
+  template <typename QuerySim, typename Touch = NoTouch>
+  std::vector<Cand> search(QuerySim&& q, size_t ef, Touch&& touch = {}) const {
     if (entry_ < 0) return {};
     uint32_t ep = static_cast<uint32_t>(entry_);
     float ep_sim = q(ep);
-    for (int l = max_level_; l > 0; --l) greedy(q, l, ep, ep_sim, false);
-    auto res = search_layer<false>(q, {{ep_sim, ep}}, ef, 0);
+    for (int l = max_level_; l > 0; --l) greedy(q, l, ep, ep_sim, false, touch);
+    auto res = search_layer<false>(q, {{ep_sim, ep}}, ef, 0, touch);
     std::sort(res.begin(), res.end(), [](const Cand& a, const Cand& b) { return a.first > b.first; });
     return res;
   }
@@ -181,12 +188,13 @@ class HnswGraph {
     out.assign(p, p + n);
   }
 
-  template <typename QuerySim>
-  void greedy(QuerySim& q, int l, uint32_t& ep, float& ep_sim, bool locked) const {
+  template <typename QuerySim, typename Touch>
+  void greedy(QuerySim& q, int l, uint32_t& ep, float& ep_sim, bool locked, Touch& touch) const {
     std::vector<uint32_t> nb;
     for (bool moved = true; moved;) {
       moved = false;
       if (locked) read_links<true>(ep, l, nb); else read_links<false>(ep, l, nb);
+      for (uint32_t x : nb) touch(x);
       for (uint32_t x : nb) {
         const float s = q(x);
         if (s > ep_sim) ep_sim = s, ep = x, moved = true;
@@ -202,6 +210,7 @@ class HnswGraph {
       if (mark.size() < n) mark.assign(n, 0), epoch = 0;
       if (++epoch == 0) std::fill(mark.begin(), mark.end(), 0), epoch = 1;
     }
+    void prefetch(uint32_t x) const { __builtin_prefetch(&mark[x]); }
     bool test_set(uint32_t x) {
       if (mark[x] == epoch) return true;
       mark[x] = epoch;
@@ -209,8 +218,8 @@ class HnswGraph {
     }
   };
 
-  template <bool kLocked, typename QuerySim>
-  std::vector<Cand> search_layer(QuerySim& q, const std::vector<Cand>& eps, size_t ef, int l) const {
+  template <bool kLocked, typename QuerySim, typename Touch>
+  std::vector<Cand> search_layer(QuerySim& q, const std::vector<Cand>& eps, size_t ef, int l, Touch& touch) const {
     thread_local Visited vis;
     vis.start(levels_.size());
     auto worse = [](const Cand& a, const Cand& b) { return a.first > b.first; };   // min-heap
@@ -229,9 +238,12 @@ class HnswGraph {
       if (res.size() >= ef && c.first < res.top().first) break;
       cand.pop();
       read_links<kLocked>(c.second, l, nb);
-      for (size_t i = 0; i < nb.size(); ++i) {
+      for (uint32_t x : nb) vis.prefetch(x);
+      size_t fresh = 0;
+      for (uint32_t x : nb)
+        if (!vis.test_set(x)) nb[fresh++] = x, touch(x);
+      for (size_t i = 0; i < fresh; ++i) {
         const uint32_t x = nb[i];
-        if (vis.test_set(x)) continue;
         const float s = q(x);
         if (res.size() < ef || s > res.top().first) {
           cand.push({s, x});

@@ -13,6 +13,11 @@
 namespace clasp::index {
 
 namespace {
+// Prefetches a stored row of `floats` floats (the graph's Touch, see hnsw_graph.h).
+inline void prefetch_row(const float* row, size_t floats) {
+  for (size_t k = 0; k < floats; k += 16) __builtin_prefetch(row + k);
+}
+
 HnswGraph::Params graph_params(const HnswParams& p) {
   CLASP_CHECK(p.ef_search >= 1, "HNSW: ef must be >= 1");
   return {p.M, p.ef_construction, p.seed};
@@ -45,15 +50,16 @@ void HnswIndex::insert_rows(size_t first, size_t count) {
     // -||mu_a - mu_b||^2 via norms and one dot product
     return 2.0f * kernels::dot(store_.mean(a), store_.mean(b), dp) - norm2_[a] - norm2_[b];
   };
+  auto touch = [&](uint32_t x) { prefetch_row(store_.mean(x), dp); };
   graph_.reserve(first + count);
   size_t start = first;
   if (first == 0 && count > 0) {
-    graph_.insert(0, sim);  // the entry point, before the parallel part
+    graph_.insert(0, sim, touch);  // the entry point, before the parallel part
     start = 1;
   }
   const int64_t end = static_cast<int64_t>(first + count);
 #pragma omp parallel for schedule(dynamic, 16) if (count > 256)
-  for (int64_t r = static_cast<int64_t>(start); r < end; ++r) graph_.insert(static_cast<uint32_t>(r), sim);
+  for (int64_t r = static_cast<int64_t>(start); r < end; ++r) graph_.insert(static_cast<uint32_t>(r), sim, touch);
 }
 
 void HnswIndex::add(const Item& item) {
@@ -133,10 +139,14 @@ std::vector<std::vector<Hit>> HnswIndex::search(std::span<const GaussianView> qu
       if (plan.with_sigma) dot += kernels::dot(q.data() + dp, store_.sigma(node), dp);
       return plan.key_of(dot, store_, node);
     };
+    auto touch = [&](uint32_t node) {
+      prefetch_row(store_.mean(node), dp);
+      if (plan.with_sigma) prefetch_row(store_.sigma(node), dp);
+    };
     std::vector<std::pair<float, uint32_t>> kept;
     // Tombstones and the modality filter can leave fewer than k hits in the beam: widen it.
     for (size_t ef = ef0;; ef = std::min(rows, ef * 2)) {
-      const auto cands = graph_.search(sim, ef);
+      const auto cands = graph_.search(sim, ef, touch);
       kept.clear();
       for (const auto& c : cands) {
         if (store_.dead(c.second) || (filter >= 0 && int(store_.modality(c.second)) != filter)) continue;

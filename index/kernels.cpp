@@ -38,6 +38,12 @@ namespace {
 // prefetcher ramps up on too late; prefetching each line explicitly keeps the loads ahead.
 constexpr size_t kPrefetchBytes = 4096;
 
+// Prefetches the `bytes` that start kPrefetchBytes after `p`, a cache line at a time.
+inline void prefetch_ahead(const void* p, size_t bytes) {
+  const char* pf = static_cast<const char*>(p) + kPrefetchBytes;
+  for (size_t b = 0; b < bytes; b += 64) _mm_prefetch(pf + b, _MM_HINT_T0);
+}
+
 // Row element loaders: 16 stored elements -> 16 floats.
 struct LoadF32 {
   using Code = float;
@@ -66,8 +72,7 @@ void dots_1_impl(const float* q, const typename L::Code* rows, size_t n, size_t 
     const C* r1 = r0 + stride;
     const C* r2 = r1 + stride;
     const C* r3 = r2 + stride;
-    const char* pf = reinterpret_cast<const char*>(r0) + kPrefetchBytes;
-    for (size_t b = 0; b < group_bytes; b += 64) _mm_prefetch(pf + b, _MM_HINT_T0);
+    prefetch_ahead(r0, group_bytes);
     __m512 a0 = _mm512_setzero_ps(), a1 = a0, a2 = a0, a3 = a0, b0 = a0, b1 = a0, b2 = a0, b3 = a0;
     size_t k = 0;
     for (; k + 32 <= width; k += 32) {
@@ -145,8 +150,7 @@ void dots_1_i8_vnni(const float* q, const int8_t* rows, const float* scales, siz
     const int8_t* r1 = r0 + stride;
     const int8_t* r2 = r1 + stride;
     const int8_t* r3 = r2 + stride;
-    const char* pf = reinterpret_cast<const char*>(r0) + kPrefetchBytes;
-    for (size_t b = 0; b < group_bytes; b += 64) _mm_prefetch(pf + b, _MM_HINT_T0);
+    prefetch_ahead(r0, group_bytes);
     __m512i a0 = _mm512_setzero_si512(), a1 = a0, a2 = a0, a3 = a0;
     for (size_t k = 0; k < full; k += 32) {
       const __m512i qk = _mm512_loadu_si512(qq + k);

@@ -42,6 +42,16 @@ double cpu_now() {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+// The 1-minute load average (/proc/loadavg), printed beside long builds.
+double load_average() {
+  double l = -1;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = -1;
+    std::fclose(f);
+  }
+  return l;
+}
+
 struct Lat {
   double p50, p99, mean;
 };
@@ -358,94 +368,102 @@ int main(int argc, char** argv) {
   }
 
   if (hnsw) {
-    std::printf("\n| impl | build s (inserts/s) | bytes/item | ef | recall@10 | p50 ms (1 thr) | p99 ms | q/s (%d thr) |\n",
-                omp_get_max_threads());
-    std::printf("|---|---|---|---|---|---|---|---|\n");
+    // Both graphs are built first (build wall and CPU seconds, with the load average around each
+    // build), then measured side by side: every single query runs on clasp and on hnswlib in turn,
+    // and the throughput runs alternate (best of 2), so a neighbour's load falls on both alike.
+    HnswParams hp;
+    hp.M = M;
+    hp.ef_construction = efc;
+    HnswIndex ch(d, hp);
+    const double load0 = load_average();
+    double c_build = 0;
+    const double c_cpu0 = cpu_now();
     {
-      HnswParams hp;
-      hp.M = M;
-      hp.ef_construction = efc;
-      HnswIndex h(d, hp);
-      // Rebuild the items from the flat store (the same vectors) in chunks.
+      // The items from the flat store (the same vectors), in chunks.
       const auto ids = flat.ids();
-      double build = 0;
       for (size_t at = 0; at < n; at += 50000) {
         std::vector<Item> chunk;
         for (size_t i = at; i < std::min(n, at + 50000); ++i) chunk.push_back(*flat.get(ids[i]));
         const auto b0 = Clock::now();
-        h.add_batch(chunk);
-        build += secs(b0, Clock::now());
-      }
-      for (int ef : efs) {
-        SearchParams p;
-        p.ef_search = ef;
-        p.threads = 1;
-        std::vector<double> lat;
-        std::vector<std::vector<int64_t>> got;
-        for (size_t j = 0; j < nq; ++j) {
-          const auto s = Clock::now();
-          const auto r = h.search_one(qv[j], k, p);
-          lat.push_back(secs(s, Clock::now()));
-          got.emplace_back();
-          for (const Hit& x : r) got.back().push_back(int64_t(x.id));
-        }
-        p.threads = 0;
-        const auto s = Clock::now();
-        h.search(q_lat, k, p);
-        const double qps = nq / secs(s, Clock::now());
-        const Lat L = percentiles(lat);
-        std::printf("| clasp HNSW%d efC=%d | %.1f (%.0f) | %.0f | %d | %.3f | %.3f | %.3f | %.0f |\n", M, efc, build,
-                    n / build, h.bytes_per_item(), ef, recall(got, truth), L.p50 * 1e3, L.p99 * 1e3, qps);
-        std::fflush(stdout);
+        ch.add_batch(chunk);
+        c_build += secs(b0, Clock::now());
       }
     }
+    const double c_cpu = cpu_now() - c_cpu0, load1 = load_average();
+    hnswlib::InnerProductSpace space(d);
+    hnswlib::HierarchicalNSW<float> hh(&space, n, M, efc, 100);
+    const int nt = omp_get_max_threads();
+    const double h_cpu0 = cpu_now();
+    const auto a = Clock::now();
+    hh.addPoint(means.data(), 0);
     {
-      hnswlib::InnerProductSpace space(d);
-      hnswlib::HierarchicalNSW<float> h(&space, n, M, efc, 100);
-      const auto a = Clock::now();
-      h.addPoint(means.data(), 0);
-      const int nt = omp_get_max_threads();
       std::vector<std::thread> th;
       std::atomic<size_t> next{1};
       for (int t = 0; t < nt; ++t)
         th.emplace_back([&] {
-          for (size_t i; (i = next.fetch_add(1)) < n;) h.addPoint(&means[i * d], i);
+          for (size_t i; (i = next.fetch_add(1)) < n;) hh.addPoint(&means[i * d], i);
         });
       for (auto& t : th) t.join();
-      const double build = secs(a, Clock::now());
-      const double bytes = double(h.size_data_per_element_ + h.size_links_per_element_ * 0.06 + sizeof(void*));
-      for (int ef : efs) {
-        h.setEf(ef);
-        std::vector<double> lat;
-        std::vector<std::vector<int64_t>> got;
-        for (size_t j = 0; j < nq; ++j) {
-          const auto s = Clock::now();
-          auto pq = h.searchKnn(&qmeans[j * d], k);
-          lat.push_back(secs(s, Clock::now()));
-          got.emplace_back();
-          while (!pq.empty()) got.back().push_back(int64_t(pq.top().second)), pq.pop();
-        }
+    }
+    const double h_build = secs(a, Clock::now()), h_cpu = cpu_now() - h_cpu0, load2 = load_average();
+    const double h_bytes = double(hh.size_data_per_element_ + hh.size_links_per_element_ * 0.06 + sizeof(void*));
+    std::printf("# builds: clasp %.1f s wall, %.1f CPU-s (load %.1f -> %.1f); hnswlib %.1f s wall, %.1f CPU-s "
+                "(load %.1f -> %.1f)\n",
+                c_build, c_cpu, load0, load1, h_build, h_cpu, load1, load2);
+    std::printf("\n| impl | build s (inserts/s) | build CPU-s | bytes/item | ef | recall@10 | p50 ms (1 thr) | p99 ms | "
+                "q/s (%d thr) |\n",
+                nt);
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+    for (int ef : efs) {
+      SearchParams p;
+      p.ef_search = ef;
+      p.threads = 1;
+      hh.setEf(ef);
+      std::vector<double> c_lat, h_lat;
+      std::vector<std::vector<int64_t>> c_got, h_got;
+      for (size_t j = 0; j < nq; ++j) {
+        auto s0 = Clock::now();
+        const auto r = ch.search_one(qv[j], k, p);
+        c_lat.push_back(secs(s0, Clock::now()));
+        c_got.emplace_back();
+        for (const Hit& x : r) c_got.back().push_back(int64_t(x.id));
+        s0 = Clock::now();
+        auto pq = hh.searchKnn(&qmeans[j * d], k);
+        h_lat.push_back(secs(s0, Clock::now()));
+        h_got.emplace_back();
+        while (!pq.empty()) h_got.back().push_back(int64_t(pq.top().second)), pq.pop();
+      }
+      double c_qps = 0, h_qps = 0;
+      for (int rep = 0; rep < 2; ++rep) {
+        p.threads = 0;
+        auto s0 = Clock::now();
+        ch.search(q_lat, k, p);
+        c_qps = std::max(c_qps, nq / secs(s0, Clock::now()));
         std::atomic<size_t> nj{0};
-        const auto s = Clock::now();
+        s0 = Clock::now();
         std::vector<std::thread> ts;
         for (int t = 0; t < nt; ++t)
           ts.emplace_back([&] {
-            for (size_t j; (j = nj.fetch_add(1)) < nq;) h.searchKnn(&qmeans[j * d], k);
+            for (size_t j; (j = nj.fetch_add(1)) < nq;) hh.searchKnn(&qmeans[j * d], k);
           });
         for (auto& t : ts) t.join();
-        const double qps = nq / secs(s, Clock::now());
-        const Lat L = percentiles(lat);
-        std::printf("| hnswlib M=%d efC=%d | %.1f (%.0f) | ~%.0f | %d | %.3f | %.3f | %.3f | %.0f |\n", M, efc, build,
-                    n / build, bytes, ef, recall(got, truth), L.p50 * 1e3, L.p99 * 1e3, qps);
-        std::fflush(stdout);
+        h_qps = std::max(h_qps, nq / secs(s0, Clock::now()));
       }
+      const Lat cl = percentiles(c_lat), hl = percentiles(h_lat);
+      std::printf("| clasp HNSW%d efC=%d | %.1f (%.0f) | %.1f | %.0f | %d | %.3f | %.3f | %.3f | %.0f |\n", M, efc,
+                  c_build, n / c_build, c_cpu, ch.bytes_per_item(), ef, recall(c_got, truth), cl.p50 * 1e3,
+                  cl.p99 * 1e3, c_qps);
+      std::printf("| hnswlib M=%d efC=%d | %.1f (%.0f) | %.1f | ~%.0f | %d | %.3f | %.3f | %.3f | %.0f |\n", M, efc,
+                  h_build, n / h_build, h_cpu, h_bytes, ef, recall(h_got, truth), hl.p50 * 1e3, hl.p99 * 1e3, h_qps);
+      std::fflush(stdout);
     }
     if (faiss_hnsw) {
       faiss::IndexHNSWFlat fh(d, M, faiss::METRIC_INNER_PRODUCT);
       fh.hnsw.efConstruction = efc;
+      const double cpu0 = cpu_now();
       const auto a = Clock::now();
       fh.add(n, means.data());
-      const double build = secs(a, Clock::now());
+      const double build = secs(a, Clock::now()), build_cpu = cpu_now() - cpu0;
       std::vector<float> dist(nq * k);
       std::vector<faiss::Index::idx_t> lab(nq * k);
       for (int ef : efs) {
@@ -462,8 +480,8 @@ int main(int argc, char** argv) {
         fh.search(nq, qmeans.data(), k, dist.data(), lab.data());
         const double qps = nq / secs(s, Clock::now());
         const Lat L = percentiles(lat);
-        std::printf("| FAISS IndexHNSWFlat M=%d efC=%d | %.1f (%.0f) | — | %d | %.3f | %.3f | %.3f | %.0f |\n", M, efc,
-                    build, n / build, ef, recall(got, truth), L.p50 * 1e3, L.p99 * 1e3, qps);
+        std::printf("| FAISS IndexHNSWFlat M=%d efC=%d | %.1f (%.0f) | %.1f | — | %d | %.3f | %.3f | %.3f | %.0f |\n", M,
+                    efc, build, n / build, build_cpu, ef, recall(got, truth), L.p50 * 1e3, L.p99 * 1e3, qps);
         std::fflush(stdout);
       }
     }
