@@ -2,10 +2,13 @@
 # Reproduces the shipped CLASP model and the retrieval table (docs/results.md, Table I).
 #   bash deploy/train-default.sh [BUILD_DIR]      (default build dir: build-models)
 # Steps (all seeds fixed; training runs on 1 thread so the result is bit-reproducible):
-#   1. clasp-sim generate: train split, 80000 episodes, seed 1001 (~2-4 min); unseen split, 300
-#      episodes, seed 2002
+#   1. clasp-sim generate: train split, 160000 episodes, seed 1001 (~5-10 min; episode i depends
+#      only on (seed, i), so the first 80000 are the previous 80k set); unseen split, 300 episodes,
+#      seed 2002
 #   2. clasp-train both variants (deploy/configs/clasp-{distributional,deterministic}.json), seed 1,
-#      one after the other (~30-40 min each on one idle core; run them on two cores by hand to halve it)
+#      one after the other (~20-40 min each on one core depending on load; run them on two cores by
+#      hand to halve it). Their recipes differ (docs/models.md): distributional = the first 80000
+#      episodes, batch 64, 12 epochs; deterministic = all 160000, batch 128, 6 epochs
 #   3. export the distributional model (no optimiser state) to deploy/data/clasp-default.model
 #   4. clasp-eval retrieval on unseen: gallery 15 (200 random galleries, seed 1) and the whole split,
 #      scores ip and csd; the markdown table goes to out/models/results-table.md
@@ -23,7 +26,13 @@ if [[ ! -x "$TRAIN" || ! -x "$SIM" ]]; then
   cmake --build "$BUILD" -j2 --target clasp-sim clasp-train clasp-eval clasp-model-export
 fi
 mkdir -p "$OUT"
-[[ -f "$OUT/train/episodes.bin" ]] || "$SIM" generate --split train --episodes 80000 --seed 1001 --out "$OUT/train" --threads 2
+[[ -f "$OUT/train/episodes.bin" ]] || "$SIM" generate --split train --episodes 160000 --seed 1001 --out "$OUT/train" --threads 2
+# An older 80k train set left in place would silently change the deterministic recipe.
+count="$(jq -r .count "$OUT/train/manifest.json")"
+if [[ "$count" != 160000 ]]; then
+  echo "train-default: $OUT/train holds $count episodes, expected 160000 (remove it to regenerate)" >&2
+  exit 1
+fi
 [[ -f "$OUT/unseen/episodes.bin" ]] || "$SIM" generate --split unseen --episodes 300 --seed 2002 --out "$OUT/unseen" --threads 2
 for v in distributional deterministic; do
   # A model that finished its configured epochs is kept (remove out/models/default to retrain).

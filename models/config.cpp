@@ -129,7 +129,7 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
     const json& t = j["train"];
     check_keys(t, "train", {"epochs", "batch_size", "lr", "min_lr_ratio", "warmup_steps", "decay",
                             "weight_decay", "clip_norm", "threads", "seed", "checkpoint_every",
-                            "length_buckets", "hard_negative_group"});
+                            "length_buckets", "hard_negative_group", "episodes"});
     TrainConfig& tc = c.train;
     read(t, "epochs", tc.epochs);
     read(t, "batch_size", tc.batch_size);
@@ -144,6 +144,9 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
     read(t, "checkpoint_every", tc.checkpoint_every);
     read(t, "length_buckets", tc.length_buckets);
     read(t, "hard_negative_group", tc.hard_negative_group);
+    read(t, "episodes", tc.episodes);
+    CLASP_CHECK(tc.episodes >= 0, "config: train.episodes must be >= 0 (0 = all), got ",
+                tc.episodes);
     parse_decay(tc.decay);
     CLASP_CHECK(tc.epochs >= 1 && tc.batch_size >= 2 && tc.lr > 0 && tc.threads >= 1 &&
                     tc.checkpoint_every >= 1 && tc.warmup_steps >= 0 && tc.length_buckets >= 0,
@@ -194,7 +197,8 @@ json ClaspConfig::to_json() const {
             {"clip_norm", train.clip_norm}, {"threads", train.threads}, {"seed", train.seed},
             {"checkpoint_every", train.checkpoint_every},
             {"length_buckets", train.length_buckets},
-            {"hard_negative_group", train.hard_negative_group}}}};
+            {"hard_negative_group", train.hard_negative_group},
+            {"episodes", train.episodes}}}};
 }
 
 }  // namespace clasp::models

@@ -12,7 +12,8 @@
 //     "loss": {"temperature":0.07, "learn_temperature":true, "kl_weight":0.0},
 //     "train": {"epochs":40, "batch_size":64, "lr":1e-3, "min_lr_ratio":0.05, "warmup_steps":100,
 //               "decay":"cosine", "weight_decay":0.01, "clip_norm":1.0, "threads":2,
-//               "seed":1, "checkpoint_every":5, "length_buckets":0, "hard_negative_group":0}
+//               "seed":1, "checkpoint_every":5, "length_buckets":0, "hard_negative_group":0,
+//               "episodes":0}
 //   }
 #pragma once
 
@@ -45,6 +46,9 @@ struct TrainConfig {
   // > 0: batches are made of groups of this many episodes sharing the task family and pushed
   // block (models/train/batch_order.h): in-batch negatives that differ only in the target.
   int hard_negative_group = 0;
+  // > 0: clasp-train uses only the first this many episodes of its --data (episode i of a split
+  // depends only on (seed, i), so the first N of a larger set ARE the N-episode set).
+  int episodes = 0;
 };
 
 struct ClaspConfig {

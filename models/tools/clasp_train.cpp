@@ -27,8 +27,13 @@ int main(int argc, char** argv) {
     ClaspConfig config = ClaspConfig::load(config_path);
     if (seed >= 0) config.train.seed = static_cast<uint64_t>(seed);
     if (threads > 0) config.train.threads = threads;
-    const clasp::sim::Dataset data = clasp::sim::load_dataset(data_dir);
+    clasp::sim::Dataset data = clasp::sim::load_dataset(data_dir);
     CLASP_CHECK(!data.episodes.empty(), "dataset '", data_dir, "' has no episodes");
+    if (const int n = config.train.episodes; n > 0) {
+      CLASP_CHECK(static_cast<size_t>(n) <= data.episodes.size(), "config train.episodes ", n,
+                  " exceeds the ", data.episodes.size(), " episodes of '", data_dir, "'");
+      data.episodes.resize(static_cast<size_t>(n));  // before the tokenizer sees the corpus
+    }
     ClaspModel model;
     if (!resume.empty()) {
       model = ClaspModel::load(resume);

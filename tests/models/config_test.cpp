@@ -35,11 +35,12 @@ TEST(ClaspConfig, BehaviourDeltasWidenTheInputRow) {
 TEST(ClaspConfig, EffectorRelativeUnkDropoutAndHardNegativesParseAndRoundTrip) {
   ClaspConfig c = ClaspConfig::from_json({{"behaviour", {{"deltas", true}, {"effector_relative", true}}},
                                           {"text", {{"unk_dropout", 0.1}}},
-                                          {"train", {{"hard_negative_group", 8}}}});
+                                          {"train", {{"hard_negative_group", 8}, {"episodes", 80000}}}});
   EXPECT_TRUE(c.behaviour_effector_relative);
   EXPECT_EQ(c.behaviour_row_width(42), 2 * 42 + 16 + 2);  // + (x, y) - effector per block
   EXPECT_DOUBLE_EQ(c.text_unk_dropout, 0.1);
   EXPECT_EQ(c.train.hard_negative_group, 8);
+  EXPECT_EQ(c.train.episodes, 80000);
   const ClaspConfig back = ClaspConfig::from_json(c.to_json());
   EXPECT_EQ(back.to_json(), c.to_json());
   // Defaults (what older model files hold) leave all three off.
@@ -61,6 +62,7 @@ TEST(ClaspConfig, RefusesUnknownKeysAndBadValues) {
   EXPECT_THROW(ClaspConfig::from_json({{"text", {{"unk_dropout", 1.0}}}}), Error);
   EXPECT_THROW(ClaspConfig::from_json({{"text", {{"unk_dropout", -0.5}}}}), Error);
   EXPECT_THROW(ClaspConfig::from_json({{"train", {{"hard_negative_group", -1}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"train", {{"episodes", -5}}}}), Error);
   EXPECT_THROW(ClaspConfig::from_json({{"train", {{"hard_negative_group", 65}}}}), Error);
   EXPECT_THROW(
       ClaspConfig::from_json({{"train", {{"hard_negative_group", 8}, {"length_buckets", 2}}}}),
