@@ -126,10 +126,7 @@ CaptionEval oracle_captions(const AuxConfig& config, const sim::Dataset& train,
     a.caption = tok.encode(e.instruction, false, false);
     eps.push_back(std::move(a));
   }
-  std::vector<std::vector<int>> corpus;
-  for (const auto& e : train.episodes)
-    for (const auto& p : e.phrasings) corpus.push_back(tok.encode(p, false, false));
-  pretrain_lm(h, corpus, nullptr, false);
+  pretrain_lm(h, lm_corpus(config.train.lm_corpus, tok, train), nullptr, false);
   train_caption_head(h, false, eps, nullptr, false);
   BeamOptions o;
   o.beam_width = beam;
@@ -196,6 +193,36 @@ LabelProbe probe_labels(const models::ClaspModel& model, const sim::Dataset& tra
   return p;
 }
 
+json ImitationEval::to_json() const {
+  return {{"episodes", episodes}, {"pairs", pairs}, {"mse", mse}, {"zero_action_mse", zero_mse}};
+}
+
+ImitationEval evaluate_imitation(const models::ClaspModel& model, const AuxHeads& heads,
+                                 const sim::Dataset& data) {
+  CLASP_CHECK(!data.episodes.empty(), "imitation eval: no episodes");
+  std::vector<std::string> texts;
+  for (const auto& e : data.episodes) texts.push_back(e.instruction);
+  const auto zl = model.encode_texts(texts);
+  ImitationEval ev;
+  double se = 0, zero = 0;
+  for (size_t i = 0; i < data.episodes.size(); ++i) {
+    models::MatF states, actions, pred;
+    policy::episode_pairs(data.episodes[i], states, actions);
+    models::MatF z(states.rows(), model.embed_dim());
+    for (Eigen::Index d = 0; d < z.cols(); ++d) z.col(d).setConstant(zl[i].mean[static_cast<size_t>(d)]);
+    typename policy::Policy::Cache cache;
+    heads.policy.forward(z, states, pred, cache);
+    se += (pred - actions).squaredNorm();
+    zero += actions.squaredNorm();
+    ev.pairs += states.rows();
+    ev.episodes += 1;
+  }
+  const double n = static_cast<double>(ev.pairs) * policy::kActionDim;
+  ev.mse = se / n;
+  ev.zero_mse = zero / n;
+  return ev;
+}
+
 GenerationMode parse_generation_mode(const std::string& name) {
   if (name == "random") return GenerationMode::kRandom;
   if (name == "text") return GenerationMode::kText;
@@ -213,8 +240,11 @@ json GenerationEval::to_json() const {
         {"episodes", n},
         {"success_rate", n ? double(family_success[static_cast<size_t>(f)]) / n : 0.0}};
   }
-  return {{"episodes", episodes}, {"useful_rate", useful_rate()},
-          {"success_rate", success_rate()}, {"by_family", fam}};
+  const double n = episodes ? episodes : 1;
+  return {{"episodes", episodes},         {"useful_rate", useful_rate()},
+          {"success_rate", success_rate()}, {"by_family", fam},
+          {"pushed_off_rate", pushed_off / n}, {"still_rate", still / n},
+          {"final_success_rate", final_success / n}};
 }
 
 GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHeads* heads,
@@ -259,6 +289,16 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
     }
     const int f = static_cast<int>(task.label().family);
     const bool useful = policy::useful_trajectory(start, states.back());
+    bool off = false, moved = false;
+    for (int b = 0; b < sim::kNumBlocks; ++b) {
+      const auto& p0 = start.blocks[static_cast<size_t>(b)].position;
+      const auto& p1 = states.back().blocks[static_cast<size_t>(b)].position;
+      off = off || (sim::on_board(p0) && !sim::on_board(p1));
+      moved = moved || sim::distance(p0, p1) >= policy::kRearrangedDistance;
+    }
+    ev.pushed_off += off;
+    ev.still += !moved;
+    ev.final_success += task.succeeded(states.back());
     if (o.on_episode) o.on_episode(i, e.instruction, states, useful, success);
     ev.episodes += 1;
     ev.useful += useful;

@@ -62,12 +62,28 @@ LabelProbe probe_labels(const models::ClaspModel& model, const sim::Dataset& tra
 CaptionEval oracle_captions(const AuxConfig& config, const sim::Dataset& train,
                             const sim::Dataset& test, int beam, int max_length);
 
+/// The policy's open-loop imitation error on demonstrations (held-out ones: another split or
+/// seed): the mean squared error of pi(z, s_t), z the mean text embedding of the instruction (as
+/// in text-conditioned generation), against the demonstrator's normalised actions at every step;
+/// zero_mse is that of the zero action, the reference a policy must beat.
+struct ImitationEval {
+  int episodes = 0;
+  long pairs = 0;
+  double mse = 0, zero_mse = 0;
+  nlohmann::json to_json() const;
+};
+ImitationEval evaluate_imitation(const models::ClaspModel& model, const AuxHeads& heads,
+                                 const sim::Dataset& data);
+
 enum class GenerationMode { kRandom, kText, kPrior, kDemonstrator };
 /// "random" | "text" | "prior" | "demonstrator"; anything else -> clasp::Error.
 GenerationMode parse_generation_mode(const std::string& name);
 
 struct GenerationEval {
   int episodes = 0, useful = 0, success = 0;
+  // Why a trajectory is not useful, and whether the task still holds at the end (success counts
+  // the predicate at any step): diagnostics beside the paper's figures.
+  int pushed_off = 0, still = 0, final_success = 0;
   std::array<int, sim::kNumTaskFamilies> family_episodes{}, family_success{};
   double useful_rate() const { return episodes ? double(useful) / episodes : 0; }
   double success_rate() const { return episodes ? double(success) / episodes : 0; }

@@ -69,11 +69,14 @@ AuxConfig AuxConfig::from_json(const json& j) {
   }
   if (j.contains("train")) {
     const auto& s = j["train"];
-    only_keys(s, "train", {"lm_steps", "caption_steps", "prior_steps", "policy_steps",
+    only_keys(s, "train", {"lm_steps", "lm_corpus", "caption_steps", "prior_steps", "policy_steps",
                            "batch_size", "lr", "seed", "beta_align", "beta_caption",
-                           "beta_policy", "policy_pairs"});
+                           "beta_policy", "policy_pairs", "policy_batch", "policy_lr",
+                           "policy_sample_z", "policy_z",
+                           "dart_episodes", "dart_noise", "dart_seed", "dart_idle_steps"});
     auto& t = c.train;
     get(s, "train", "lm_steps", t.lm_steps);
+    get(s, "train", "lm_corpus", t.lm_corpus);
     get(s, "train", "caption_steps", t.caption_steps);
     get(s, "train", "prior_steps", t.prior_steps);
     get(s, "train", "policy_steps", t.policy_steps);
@@ -84,12 +87,29 @@ AuxConfig AuxConfig::from_json(const json& j) {
     get(s, "train", "beta_caption", t.beta_caption);
     get(s, "train", "policy_pairs", t.policy_pairs);
     get(s, "train", "beta_policy", t.beta_policy);
+    get(s, "train", "policy_batch", t.policy_batch);
+    get(s, "train", "policy_lr", t.policy_lr);
+    get(s, "train", "policy_sample_z", t.policy_sample_z);
+    get(s, "train", "policy_z", t.policy_z);
+    get(s, "train", "dart_episodes", t.dart_episodes);
+    get(s, "train", "dart_noise", t.dart_noise);
+    get(s, "train", "dart_seed", t.dart_seed);
+    get(s, "train", "dart_idle_steps", t.dart_idle_steps);
   }
   const auto& t = c.train;
+  CLASP_CHECK(t.policy_z == "text" || t.policy_z == "text+behaviour",
+              "aux config: train.policy_z must be \"text\" or \"text+behaviour\", got \"",
+              t.policy_z, "\"");
+  CLASP_CHECK(t.lm_corpus == "train" || t.lm_corpus == "grammar",
+              "aux config: train.lm_corpus must be \"train\" or \"grammar\", got \"", t.lm_corpus,
+              "\"");
   CLASP_CHECK(t.lm_steps >= 0 && t.caption_steps >= 0 && t.prior_steps >= 0 &&
                   t.policy_steps >= 0 && t.batch_size >= 1 && t.lr > 0 && t.beta_align >= 0 &&
-                  t.beta_caption >= 0 && t.beta_policy >= 0 && t.policy_pairs >= 1,
-              "aux config: train steps, betas must be >= 0, batch_size, policy_pairs >= 1, lr > 0");
+                  t.beta_caption >= 0 && t.beta_policy >= 0 && t.policy_pairs >= 1 &&
+                  t.policy_batch >= 1 && t.policy_lr >= 0 && t.dart_episodes >= 0 &&
+                  t.dart_noise >= 0 && t.dart_idle_steps >= 0,
+              "aux config: train steps, betas, policy_lr, dart_* must be >= 0, "
+              "batch_size, policy_pairs, policy_batch >= 1, lr > 0");
   return c;
 }
 
@@ -102,11 +122,16 @@ json AuxConfig::to_json() const {
       {"prior", {{"couplings", prior.couplings}, {"hidden", prior.hidden},
                  {"hidden_layers", prior.hidden_layers}}},
       {"policy", {{"hidden", policy.hidden}, {"layers", policy.layers}}},
-      {"train", {{"lm_steps", train.lm_steps}, {"caption_steps", train.caption_steps},
+      {"train", {{"lm_steps", train.lm_steps}, {"lm_corpus", train.lm_corpus},
+                 {"caption_steps", train.caption_steps},
                  {"prior_steps", train.prior_steps}, {"policy_steps", train.policy_steps},
                  {"batch_size", train.batch_size}, {"lr", train.lr}, {"seed", train.seed},
                  {"beta_align", train.beta_align}, {"beta_caption", train.beta_caption},
-                 {"beta_policy", train.beta_policy}, {"policy_pairs", train.policy_pairs}}}};
+                 {"beta_policy", train.beta_policy}, {"policy_pairs", train.policy_pairs},
+                 {"policy_batch", train.policy_batch}, {"policy_lr", train.policy_lr},
+                 {"policy_sample_z", train.policy_sample_z}, {"policy_z", train.policy_z},
+                 {"dart_episodes", train.dart_episodes}, {"dart_noise", train.dart_noise},
+                 {"dart_seed", train.dart_seed}, {"dart_idle_steps", train.dart_idle_steps}}}};
 }
 
 AuxHeads AuxHeads::create(AuxConfig c, int vocab, int z_dim) {

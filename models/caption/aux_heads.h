@@ -6,9 +6,10 @@
 //     "mapper": {"prefix_len":10, "layers":2, "heads":4, "ffn":128},
 //     "prior":  {"couplings":4, "hidden":128, "hidden_layers":2},
 //     "policy": {"hidden":128, "layers":6},
-//     "train":  {"lm_steps":800, "caption_steps":1500, "prior_steps":1500, "policy_steps":3000,
+//     "train":  {"lm_steps":800, "lm_corpus":"train", "caption_steps":1500, "prior_steps":1500, "policy_steps":3000,
 //                "batch_size":32, "lr":1e-3, "seed":1, "beta_align":1.0, "beta_caption":1.0,
-//                "beta_policy":1.0, "policy_pairs":4}
+//                "beta_policy":1.0, "policy_pairs":4, "policy_batch":128, "policy_lr":0,
+//                "dart_episodes":0, "dart_noise":0.3, "dart_seed":3003, "dart_idle_steps":3}
 //   }
 #pragma once
 
@@ -25,6 +26,7 @@ namespace clasp::caption {
 
 struct AuxTrainConfig {
   int lm_steps = 800;        // LM pre-training on the instruction corpus
+  std::string lm_corpus = "train";  // what the LM pre-trains on (aux_train.h, lm_corpus())
   int caption_steps = 1500;  // mapper (prefix tuning) on sampled behaviour embeddings
   int prior_steps = 1500;
   int policy_steps = 3000;
@@ -40,6 +42,23 @@ struct AuxTrainConfig {
   double beta_caption = 1.0;
   double beta_policy = 1.0;
   int policy_pairs = 4;  // joint training: state-action pairs per episode per step for L_pi
+  // Heads on a frozen encoder: the policy's own budget. State-action pairs per step (drawn
+  // uniformly over all pairs) and learning rate (0: `lr`).
+  int policy_batch = 128;
+  double policy_lr = 0.0;
+  // z_l = mu + eps * sigma every step (the paper's sampled text embedding) or mu alone.
+  bool policy_sample_z = true;
+  // What z the policy learns from: "text" (the paper: z_l) or "text+behaviour" (each pair of a
+  // demonstration draws z_l or that episode's own behaviour embedding z_b with equal odds, so
+  // the policy also decodes the behaviour embeddings the prior samples).
+  std::string policy_z = "text";
+  // Noise-injected demonstrations for the policy (policy/noisy_demos.h; beyond the paper): this
+  // many extra train-split episodes, seed `dart_seed`, executed-action noise `dart_noise` (std,
+  // units of the demonstrator's step). 0 episodes: clean demonstrations only, as the paper.
+  int dart_episodes = 0;
+  double dart_noise = 0.3;
+  uint64_t dart_seed = 3003;
+  int dart_idle_steps = 3;  // idle (zero-action) steps recorded after success, as sim's extra_steps
 };
 
 struct AuxConfig {

@@ -6,8 +6,11 @@
 
 #include "common/progress.h"
 #include "models/optim/adamw.h"
+#include "models/policy/noisy_demos.h"
 #include "models/policy/rollout.h"
 #include "models/train/episode_data.h"
+#include "sim/instructions.h"
+#include "sim/split.h"
 #include "sim/state.h"
 
 namespace clasp::caption {
@@ -106,6 +109,23 @@ struct StageBar {
 
 }  // namespace
 
+std::vector<std::vector<int>> lm_corpus(const std::string& kind, const models::Tokenizer& tokenizer,
+                                        const sim::Dataset& data) {
+  std::vector<std::vector<int>> out;
+  if (kind == "train") {
+    for (const auto& e : data.episodes)
+      for (const auto& p : e.phrasings) out.push_back(tokenizer.encode(p, false, false));
+  } else if (kind == "grammar") {
+    for (const auto& label : sim::all_labels())
+      for (const auto& p : sim::all_phrasings(label))
+        if (!sim::phrasing_held_out(p)) out.push_back(tokenizer.encode(p, false, false));
+  } else {
+    throw Error(ErrorCode::kInvalidArgument,
+                "LM corpus must be \"train\" or \"grammar\", got \"" + kind + "\"");
+  }
+  return out;
+}
+
 void pretrain_lm(AuxHeads& h, const std::vector<std::vector<int>>& corpus, AuxTrainStats* stats,
                  bool progress) {
   CLASP_CHECK(!corpus.empty(), "aux training: empty LM corpus");
@@ -194,35 +214,82 @@ void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>&
 }
 
 void train_policy_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episodes,
-                       AuxTrainStats* stats, bool progress) {
+                       AuxTrainStats* stats, bool progress,
+                       const std::vector<AuxEpisode>& extra) {
   CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
   const auto& t = h.config.train;
+  // Pairs are drawn uniformly over every (episode, step) of both sets: first[i] is the index of
+  // episode i's first pair in that concatenation.
+  std::vector<const AuxEpisode*> all;
+  for (const auto* set : {&episodes, &extra})
+    for (const auto& e : *set)
+      if (e.states.rows() > 0) all.push_back(&e);
+  std::vector<uint64_t> first;
+  uint64_t pairs = 0;
+  for (const auto* e : all) {
+    first.push_back(pairs);
+    pairs += static_cast<uint64_t>(e->states.rows());
+  }
+  CLASP_CHECK(pairs > 0, "aux training: no state-action pairs for the policy");
   Rng rng = Rng::stream(t.seed, 14);
   Tail tail;
   models::ParamList<float> p;
   h.policy.collect(p);
-  models::AdamW opt({.lr = t.lr, .weight_decay = 0.0, .clip_norm = 1.0});
-  const Eigen::Index rows = static_cast<Eigen::Index>(t.batch_size) * 4;  // pairs per step
+  const double lr = t.policy_lr > 0 ? t.policy_lr : t.lr;
+  models::AdamW opt({.lr = lr, .weight_decay = 0.0, .clip_norm = 1.0});
+  AuxTrainConfig sched = t;
+  sched.lr = lr;
+  const Eigen::Index rows = t.policy_batch;
+  const bool both = t.policy_z == "text+behaviour";
   const Eigen::Index D = episodes[0].z_l_mu.cols();
   StageBar bar(progress, "policy", t.policy_steps);
   for (int s = 0; s < t.policy_steps; ++s) {
     models::MatF z(rows, D), st_rows(rows, sim::kStateDim), act(rows, 2);
     for (Eigen::Index r = 0; r < rows; ++r) {
-      const auto& e = episodes[rng.below(episodes.size())];
-      const auto k = static_cast<Eigen::Index>(rng.below(static_cast<uint64_t>(e.states.rows())));
-      z.row(r) = draw(e.z_l_mu, e.z_l_sigma, sample, rng);
-      st_rows.row(r) = e.states.row(k);
-      act.row(r) = e.actions.row(k);
+      const uint64_t k = rng.below(pairs);
+      const size_t i = static_cast<size_t>(std::upper_bound(first.begin(), first.end(), k) -
+                                           first.begin()) - 1;
+      const auto& e = *all[i];
+      const auto step = static_cast<Eigen::Index>(k - first[i]);
+      // Noise-injected episodes carry no behaviour embedding (z_b_mu empty): always z_l.
+      const bool use_b = both && e.z_b_mu.size() > 0 && rng.bernoulli(0.5);
+      z.row(r) = use_b ? draw(e.z_b_mu, e.z_b_sigma, sample, rng)
+                       : draw(e.z_l_mu, e.z_l_sigma, sample && t.policy_sample_z, rng);
+      st_rows.row(r) = e.states.row(step);
+      act.row(r) = e.actions.row(step);
     }
     models::zero_grads(p);
     tail.add(policy::policy_loss<float>(h.policy, z, st_rows, act, nullptr));
-    opt.step(p, lr_at(t, s, t.policy_steps));
+    opt.step(p, lr_at(sched, s, t.policy_steps));
     bar.tick(s, tail.mean_last());
   }
   if (stats) {
     stats->policy_loss = tail.mean_last();
     stats->policy_loss_first = tail.mean_first();
   }
+}
+
+std::vector<AuxEpisode> prepare_noisy_episodes(const models::ClaspModel& model,
+                                               const AuxTrainConfig& t) {
+  policy::NoisyDemoConfig nc;
+  nc.episodes = static_cast<uint64_t>(t.dart_episodes);
+  nc.seed = t.dart_seed;
+  nc.noise = t.dart_noise;
+  nc.extra_steps = t.dart_idle_steps;
+  auto demos = policy::noisy_demonstrations(nc);
+  std::vector<std::string> texts;
+  for (const auto& d : demos) texts.push_back(d.instruction);
+  const auto zl = model.encode_texts(texts);
+  std::vector<AuxEpisode> out;
+  for (size_t i = 0; i < demos.size(); ++i) {
+    AuxEpisode a;
+    a.z_l_mu = row_of(zl[i].mean);
+    a.z_l_sigma = row_of(zl[i].sigma);
+    a.states = std::move(demos[i].states);
+    a.actions = std::move(demos[i].actions);
+    out.push_back(std::move(a));
+  }
+  return out;
 }
 
 AuxHeads train_aux(const AuxConfig& config, const models::ClaspModel& model,
@@ -237,7 +304,11 @@ AuxHeads train_aux(const AuxConfig& config, const models::ClaspModel& model,
   pretrain_lm(h, corpus, &st, progress);                                      // 1. then frozen
   if (t.beta_caption > 0) train_caption_head(h, sample, episodes, &st, progress);  // 2. mapper only
   train_prior(h, sample, episodes, &st, progress);                            // 3.
-  if (t.beta_policy > 0) train_policy_head(h, sample, episodes, &st, progress);    // 4.
+  if (t.beta_policy > 0) {  // 4. (plus noise-injected demonstrations when configured)
+    const auto noisy = t.dart_episodes > 0 ? prepare_noisy_episodes(model, t)
+                                           : std::vector<AuxEpisode>{};
+    train_policy_head(h, sample, episodes, &st, progress, noisy);
+  }
   if (stats) *stats = st;
   return h;
 }

@@ -37,6 +37,17 @@ struct AuxTrainStats {
   double lm_loss_first = 0, caption_loss_first = 0, prior_nll_first = 0, policy_loss_first = 0;
 };
 
+/// The LM's pre-training sentences as token ids (no BOS/EOS), by `kind` (AuxTrainConfig::lm_corpus):
+///   "train":   every phrasing of every episode of `data` (the training split's phrasings, each
+///              label as often as it occurs in the data); held-out labels never appear;
+///   "grammar": every phrasing the instruction grammar produces for every label (sim::all_labels),
+///              held-out label combinations included, without the phrasings that use a held-out
+///              word (those words are not in the tokenizer). Text only, never paired with a
+///              behaviour: the stand-in for GPT-2's web-scale pre-training text.
+/// Unknown kind -> clasp::Error.
+std::vector<std::vector<int>> lm_corpus(const std::string& kind, const models::Tokenizer& tokenizer,
+                                        const sim::Dataset& data);
+
 /// Stage 1 alone: pre-trains heads.lm on `corpus` (token ids, no BOS/EOS); the caller then keeps
 /// it frozen. Seeded by heads.config.train.seed.
 void pretrain_lm(AuxHeads& heads, const std::vector<std::vector<int>>& corpus,
@@ -49,9 +60,15 @@ void train_prior(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& ep
 /// Stage 2 alone: the mapper on the caption loss through the frozen LM (z_b sampled when `sample`).
 void train_caption_head(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& episodes,
                         AuxTrainStats* stats, bool progress);
-/// Stage 4 alone: the policy on L_pi from text embeddings z_l (sampled when `sample`).
+/// Stage 4 alone: the policy on L_pi from text embeddings z_l (sampled when `sample`), on the
+/// state-action pairs of `episodes` and `extra` (e.g. prepare_noisy_episodes), drawn uniformly.
 void train_policy_head(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& episodes,
-                       AuxTrainStats* stats, bool progress);
+                       AuxTrainStats* stats, bool progress,
+                       const std::vector<AuxEpisode>& extra = {});
+/// config.dart_episodes noise-injected demonstrations (policy/noisy_demos.h) with the text
+/// embeddings of their instructions; only z_l, states and actions are filled.
+std::vector<AuxEpisode> prepare_noisy_episodes(const models::ClaspModel& model,
+                                               const AuxTrainConfig& config);
 
 /// Trains fresh heads (config.train) on `episodes`; `corpus` are the LM's sentences (token ids,
 /// no BOS/EOS). Deterministic for a fixed seed and thread count. `progress` prints a bar.

@@ -14,14 +14,6 @@
 
 namespace clasp::caption {
 
-std::vector<std::vector<int>> phrasing_corpus(const models::Tokenizer& tokenizer,
-                                              const sim::Dataset& data) {
-  std::vector<std::vector<int>> out;
-  for (const auto& e : data.episodes)
-    for (const auto& p : e.phrasings) out.push_back(tokenizer.encode(p, false, false));
-  return out;
-}
-
 namespace {
 
 // What a joint step needs of one episode beyond the CLASP inputs.
@@ -92,7 +84,7 @@ AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const s
   omp_set_num_threads(tc.threads);
   AuxHeads h = AuxHeads::create(config, model.tokenizer().size(), model.embed_dim());
   AuxTrainStats st;
-  pretrain_lm(h, phrasing_corpus(model.tokenizer(), data), &st, run.progress);
+  pretrain_lm(h, lm_corpus(t.lm_corpus, model.tokenizer(), data), &st, run.progress);
 
   const auto prepared = models::prepare_episodes(model, data);
   std::vector<JointEpisode> extra(data.episodes.size());

@@ -41,8 +41,4 @@ struct JointRun {
 AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const sim::Dataset& data,
                      const JointRun& run, std::vector<JointEpoch>* epochs, AuxTrainStats* stats);
 
-/// The LM corpus of a dataset: every phrasing of every episode as token ids (no BOS/EOS).
-std::vector<std::vector<int>> phrasing_corpus(const models::Tokenizer& tokenizer,
-                                              const sim::Dataset& data);
-
 }  // namespace clasp::caption

@@ -118,6 +118,36 @@ std::string train_run(const TablesSpec& spec, const TablesSpec::Run& run, uint64
   return path;
 }
 
+}  // namespace
+
+std::function<void(int, const std::string&, const std::vector<sim::BoardState>&, bool, bool)>
+GenerationSheet::recorder() {
+  return [this](int i, const std::string& command, const std::vector<sim::BoardState>& states,
+                bool useful, bool success) {
+    if (i < n_ && !states.empty())
+      shots_.push_back({command, states.front(), states.back(), useful, success});
+  };
+}
+
+void GenerationSheet::write(const std::string& title, const std::string& path) const {
+  if (shots_.empty()) return;
+  sim::render::Renderer r;
+  std::vector<cv::Mat> frames;
+  for (const auto& s : shots_) {
+    cv::Mat a, b;
+    r.render(s.start, a);
+    r.render(s.end, b);
+    sim::render::draw_caption(a, "command: " + s.command);
+    sim::render::draw_caption(b, std::string(s.success ? "[done] " : "[not done] ") +
+                                     (s.useful ? "useful" : "not useful"));
+    frames.push_back(a.clone());
+    frames.push_back(b.clone());
+  }
+  sim::render::write_image(sim::render::contact_sheet(frames, 4, title), path);
+}
+
+namespace {
+
 // Captions + start/end frames of the first n unseen episodes.
 void caption_sheet(const CaptionEval& ev, const sim::Dataset& unseen, int n, const std::string& title,
                    const std::string& path) {
@@ -281,24 +311,10 @@ json run_tables(const TablesSpec& spec, const TablesOptions& o) {
       const auto ce = evaluate_captions(model, heads, unseen, spec.beam, spec.max_length);
       rec["caption"] = ce.to_json(6);
       go.seed = seed;
-      std::vector<cv::Mat> gen_frames;
-      sim::render::Renderer renderer;
+      GenerationSheet sheet(sheets_done ? 0 : spec.sheet_examples);
       for (auto mode : {GenerationMode::kText, GenerationMode::kPrior}) {
         go.mode = mode;
-        go.on_episode = nullptr;
-        if (!sheets_done && mode == GenerationMode::kText)
-          go.on_episode = [&](int i, const std::string& cmd, const std::vector<sim::BoardState>& st,
-                              bool useful, bool success) {
-            if (i >= spec.sheet_examples) return;
-            cv::Mat a, b;
-            renderer.render(st.front(), a);
-            renderer.render(st.back(), b);
-            sim::render::draw_caption(a, "command: " + cmd);
-            sim::render::draw_caption(b, std::string(success ? "[done] " : "[not done] ") +
-                                             (useful ? "useful" : "not useful"));
-            gen_frames.push_back(a.clone());
-            gen_frames.push_back(b.clone());
-          };
+        go.on_episode = mode == GenerationMode::kText ? sheet.recorder() : nullptr;
         rec[mode == GenerationMode::kText ? "text" : "prior"] =
             generation_json(evaluate_generation(&model, &heads, go));
       }
@@ -307,11 +323,9 @@ json run_tables(const TablesSpec& spec, const TablesOptions& o) {
                       "captions of unseen behaviours: " + run.name + ", seed " + std::to_string(seed) +
                           " (start | end + caption)",
                       (out / "captions.png").string());
-        sim::render::write_image(
-            sim::render::contact_sheet(gen_frames, 4,
-                                       "text-conditioned generation on unseen layouts: " + run.name +
-                                           ", seed " + std::to_string(seed) + " (start | end)"),
-            (out / "generated.png").string());
+        sheet.write("text-conditioned generation on unseen layouts: " + run.name + ", seed " +
+                        std::to_string(seed) + " (start | end)",
+                    (out / "generated.png").string());
         sheets_done = true;
       }
       rec["eval_seconds"] = seconds_since(t0);

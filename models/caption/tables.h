@@ -17,12 +17,35 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "sim/state.h"
+
 namespace clasp::caption {
+
+/// A contact sheet of generated behaviours: the start and end frame of the first `n` episodes,
+/// with the command and the outcome. Pass recorder() as GenerationOptions::on_episode, then write().
+class GenerationSheet {
+ public:
+  explicit GenerationSheet(int n) : n_(n) {}
+  std::function<void(int, const std::string&, const std::vector<sim::BoardState>&, bool, bool)>
+  recorder();
+  /// Renders the recorded episodes into one PNG (nothing recorded: nothing written).
+  void write(const std::string& title, const std::string& path) const;
+
+ private:
+  struct Shot {
+    std::string command;
+    sim::BoardState start, end;
+    bool useful = false, success = false;
+  };
+  int n_;
+  std::vector<Shot> shots_;
+};
 
 struct TablesSpec {
   struct Split {

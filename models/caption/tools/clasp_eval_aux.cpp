@@ -6,8 +6,10 @@
 //   clasp-eval-aux caption  --model M [--aux AUX] --data DIR [--beam N] [--max-length L] [--json]
 //   clasp-eval-aux probe    --model M --train DIR --data DIR [--k K] [--json]
 //   clasp-eval-aux oracle   --train DIR --data DIR [--config FILE] [--beam N] [--json]
+//   clasp-eval-aux imitate  --model M [--aux AUX] --data DIR [--json]
 //   clasp-eval-aux generate [--model M [--aux AUX]] --mode random|text|prior|demonstrator
 //                           [--episodes N] [--split unseen|train] [--seed S] [--horizon H] [--json]
+//                           [--sheet PNG [--sheet-examples N]]
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
@@ -88,6 +90,12 @@ int main(int argc, char** argv) {
   oracle->add_option("--beam", beam)->check(CLI::Range(1, 64));
   oracle->add_flag("--json", as_json);
 
+  auto* imitate = app.add_subcommand("imitate", "the policy's imitation MSE on demonstrations");
+  imitate->add_option("--model", model_path)->required();
+  imitate->add_option("--aux", aux_path, "heads file (default: the heads bundled in --model)");
+  imitate->add_option("--data", data_dir, "demonstrations (held out: the unseen split)")->required();
+  imitate->add_flag("--json", as_json);
+
   auto* gen = app.add_subcommand("generate", "useful-trajectory and success rates (Table III)");
   gen->add_option("--model", model_path);
   gen->add_option("--aux", aux_path);
@@ -97,6 +105,10 @@ int main(int argc, char** argv) {
   gen->add_option("--seed", seed);
   gen->add_option("--horizon", horizon)->check(CLI::Range(1, 2000));
   gen->add_flag("--json", as_json);
+  std::string sheet_path;
+  int sheet_examples = 8;
+  gen->add_option("--sheet", sheet_path, "contact sheet PNG of the first episodes (start | end)");
+  gen->add_option("--sheet-examples", sheet_examples)->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -150,10 +162,9 @@ int main(int argc, char** argv) {
       const auto model = models::ClaspModel::load(model_path);
       const auto data = sim::load_dataset(data_dir);
       const auto eps = caption::prepare_aux_episodes(model, data);
-      std::vector<std::vector<int>> corpus;
-      for (const auto& e : data.episodes)
-        for (const auto& p : e.phrasings) corpus.push_back(model.tokenizer().encode(p, false, false));
-      spdlog::info("{} episodes, {} LM sentences, seed {}", eps.size(), corpus.size(), cfg.train.seed);
+      const auto corpus = caption::lm_corpus(cfg.train.lm_corpus, model.tokenizer(), data);
+      spdlog::info("{} episodes, {} LM sentences ({} corpus), seed {}", eps.size(), corpus.size(),
+                   cfg.train.lm_corpus, cfg.train.seed);
       caption::AuxTrainStats st;
       const auto heads = caption::train_aux(cfg, model, eps, corpus, &st, true);
       heads.save(out_path);
@@ -185,6 +196,15 @@ int main(int argc, char** argv) {
                     100 * ev.accuracy(), 100 * ev.well_formed_share(), 100 * ev.share(ev.family),
                     100 * ev.share(ev.block), 100 * ev.share(ev.target), ev.episodes, beam);
       }
+    } else if (*imitate) {
+      const auto model = models::ClaspModel::load(model_path);
+      const auto ev = caption::evaluate_imitation(model, load_heads(), sim::load_dataset(data_dir));
+      if (as_json) {
+        std::cout << ev.to_json().dump() << "\n";
+      } else {
+        std::printf("policy imitation MSE %.4f (zero action %.4f) over %ld pairs of %d episodes\n",
+                    ev.mse, ev.zero_mse, ev.pairs, ev.episodes);
+      }
     } else if (*probe) {
       const auto model = models::ClaspModel::load(model_path);
       const auto p = caption::probe_labels(model, sim::load_dataset(train_dir),
@@ -209,15 +229,24 @@ int main(int argc, char** argv) {
       if (!model_path.empty()) model = models::ClaspModel::load(model_path);
       if (!aux_path.empty() || (!model_path.empty() && caption::AuxHeads::bundled(model_path)))
         heads = load_heads();
+      caption::GenerationSheet sheet(sheet_path.empty() ? 0 : sheet_examples);
+      o.on_episode = sheet.recorder();
       const auto ev = caption::evaluate_generation(model ? &*model : nullptr,
                                                    heads ? &*heads : nullptr, o);
+      if (!sheet_path.empty())
+        sheet.write(mode + " generation, " + split + " split, seed " + std::to_string(seed) +
+                        " (start | end)",
+                    sheet_path);
       if (as_json) {
         auto j = ev.to_json();
         j["mode"] = mode;
         std::cout << j.dump() << "\n";
       } else {
-        std::printf("%s: useful %.1f%%  success %.1f%%  (%d episodes, horizon %d)\n", mode.c_str(),
-                    100 * ev.useful_rate(), 100 * ev.success_rate(), ev.episodes, horizon);
+        std::printf("%s: useful %.1f%%  success %.1f%%  (at the end %.1f%%; pushed off %.1f%%, "
+                    "nothing moved %.1f%%; %d episodes, horizon %d)\n",
+                    mode.c_str(), 100 * ev.useful_rate(), 100 * ev.success_rate(),
+                    100.0 * ev.final_success / ev.episodes, 100.0 * ev.pushed_off / ev.episodes,
+                    100.0 * ev.still / ev.episodes, ev.episodes, horizon);
       }
     }
   } catch (const Error& e) {

@@ -5,10 +5,14 @@
 
 #include <cstdio>
 #include <fstream>
+#include <set>
 
 #include "models/caption/aux_eval.h"
 #include "models/caption/aux_train.h"
+#include "models/policy/noisy_demos.h"
 #include "sim/generate.h"
+#include "sim/instructions.h"
+#include "sim/split.h"
 
 namespace clasp::caption {
 namespace {
@@ -128,6 +132,122 @@ TEST(AuxHeads, ConfigRejectsUnknownKeysAndBadValues) {
   EXPECT_EQ(c.mapper.prefix_len, 7);
   const AuxConfig round = AuxConfig::from_json(c.to_json());
   EXPECT_EQ(round.to_json(), c.to_json());
+}
+
+TEST(AuxHeads, ConfigPolicyAndCorpusOptions) {
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"policy_batch", 0}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"policy_lr", -1e-3}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"dart_episodes", -1}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"dart_noise", -0.5}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"lm_corpus", "web"}}}}), Error);
+  const AuxConfig c = AuxConfig::from_json(
+      {{"train", {{"policy_batch", 512}, {"policy_lr", 2e-3}, {"dart_episodes", 7},
+                  {"dart_noise", 0.4}, {"dart_seed", 9}, {"lm_corpus", "grammar"}}}});
+  EXPECT_EQ(c.train.policy_batch, 512);
+  EXPECT_EQ(c.train.dart_episodes, 7);
+  EXPECT_EQ(c.train.lm_corpus, "grammar");
+  EXPECT_EQ(AuxConfig::from_json(c.to_json()).to_json(), c.to_json());
+  // Files written before these keys existed load with the old behaviour.
+  const AuxConfig old = AuxConfig::from_json({{"train", {{"lm_steps", 5}}}});
+  EXPECT_EQ(old.train.lm_corpus, "train");
+  EXPECT_EQ(old.train.dart_episodes, 0);
+  EXPECT_EQ(old.train.policy_batch, 128);
+}
+
+// "train" holds the data's phrasings only; "grammar" every label's phrasings, held-out label
+// combinations included, and never a held-out word.
+TEST(AuxHeads, LmCorpusGrammarAddsHeldOutLabelsNotHeldOutWords) {
+  const Fixture f = make_fixture();
+  std::vector<std::string> words;
+  for (const auto& l : sim::all_labels())
+    for (const auto& p : sim::all_phrasings(l)) words.push_back(p);
+  const auto tok = models::Tokenizer::build(words);  // knows every word, held-out ones too
+  const auto train = lm_corpus("train", tok, f.data);
+  const auto grammar = lm_corpus("grammar", tok, f.data);
+  size_t phrasings = 0;
+  for (const auto& e : f.data.episodes) phrasings += e.phrasings.size();
+  EXPECT_EQ(train.size(), phrasings);
+  EXPECT_GT(grammar.size(), 10 * train.size());
+  std::set<std::vector<int>> in_grammar(grammar.begin(), grammar.end());
+  for (const auto& s : train) EXPECT_TRUE(in_grammar.count(s)) << tok.decode(s);
+  int held_out_labels = 0;
+  for (const auto& s : grammar) {
+    const std::string text = tok.decode(s);
+    ASSERT_FALSE(sim::phrasing_held_out(text)) << text;
+    const auto label = sim::parse_instruction(text);
+    ASSERT_TRUE(label.has_value()) << text;
+    held_out_labels += sim::label_held_out(*label);
+  }
+  EXPECT_GT(held_out_labels, 0);
+  EXPECT_THROW(lm_corpus("web", tok, f.data), Error);
+}
+
+// The policy alone on clean demonstrations, then with noise-injected ones. Held out: the same
+// commands on states the clean demonstrations never visit (the demonstrator on a board perturbed
+// with other noise; the tiny model's untrained text encoder gives unrelated commands unrelated z,
+// so fresh commands could not be imitated by any policy). The imitation error there must fall
+// well below the zero action's, and further with noise-injected training (DART's point).
+TEST(AuxHeads, PolicyImitatesOffPathStates) {
+  const Fixture f = make_fixture();
+  sim::GenerateConfig gc;
+  gc.episodes = 60;
+  gc.seed = 4;
+  gc.max_steps = 80;
+  const sim::Dataset train = sim::generate_dataset(gc, sim::make_true_state_features);
+  policy::NoisyDemoConfig hc;
+  hc.episodes = 60;
+  hc.seed = 4;  // the same layouts and commands...
+  hc.noise = 0.2;  // ...on perturbed paths
+  hc.max_steps = 80;
+  const auto held = policy::noisy_demonstrations(hc);
+  auto held_out_mse = [&](const AuxHeads& h, double* zero) {
+    double se = 0, z0 = 0;
+    long n = 0;
+    for (const auto& d : held) {
+      const auto g = f.model.encode_text(d.instruction);
+      models::MatF z(d.states.rows(), f.model.embed_dim()), pred;
+      for (Eigen::Index k = 0; k < z.cols(); ++k) z.col(k).setConstant(g.mean[static_cast<size_t>(k)]);
+      typename policy::Policy::Cache cache;
+      h.policy.forward(z, d.states, pred, cache);
+      se += (pred - d.actions).squaredNorm();
+      z0 += d.actions.squaredNorm();
+      n += d.actions.size();
+    }
+    *zero = z0 / n;
+    return se / n;
+  };
+  AuxConfig c = tiny_config();
+  c.policy.hidden = 64;
+  c.train.lm_steps = 0;
+  c.train.beta_caption = 0;
+  c.train.prior_steps = 0;
+  c.train.policy_steps = 800;
+  c.train.policy_batch = 256;
+  const auto eps = prepare_aux_episodes(f.model, train);
+  const std::vector<std::vector<int>> corpus = {{4, 5}};
+  const AuxHeads clean = train_aux(c, f.model, eps, corpus, nullptr, false);
+  double zero = 0;
+  const double clean_mse = held_out_mse(clean, &zero);
+  EXPECT_GT(zero, 0.1);
+  EXPECT_LT(clean_mse, 0.75 * zero) << "clean " << clean_mse << ", zero action " << zero;
+
+  c.train.dart_episodes = 60;
+  c.train.dart_seed = 4;  // the training commands, with noise of another size
+  c.train.dart_noise = 0.3;
+  const auto noisy = prepare_noisy_episodes(f.model, c.train);
+  ASSERT_EQ(noisy.size(), 60u);
+  EXPECT_EQ(noisy[0].z_l_mu.cols(), f.model.embed_dim());
+  EXPECT_EQ(noisy[0].z_b_mu.size(), 0);
+  const AuxHeads dart = train_aux(c, f.model, eps, corpus, nullptr, false);
+  const double dart_mse = held_out_mse(dart, &zero);
+  EXPECT_LT(dart_mse, 0.8 * clean_mse) << "dart " << dart_mse << ", clean " << clean_mse;
+  std::printf("held-out imitation MSE: zero action %.4f, clean %.4f, dart %.4f\n", zero, clean_mse, dart_mse);
+
+  // The command-line evaluation on a dataset: counts every pair; empty data -> Error.
+  const auto ev = evaluate_imitation(f.model, dart, train);
+  EXPECT_EQ(ev.episodes, 60);
+  EXPECT_LT(ev.mse, ev.zero_mse);
+  EXPECT_THROW(evaluate_imitation(f.model, dart, sim::Dataset{}), Error);
 }
 
 }  // namespace
