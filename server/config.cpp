@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
+#include "common/json_config.h"
 
 namespace clasp::server {
 
@@ -19,20 +20,14 @@ std::string resolve(const std::string& p, const std::string& base) {
   return (std::filesystem::path(base) / p).lexically_normal().string();
 }
 
-void check_keys(const json& j, const std::set<std::string>& allowed, const char* where) {
-  CLASP_CHECK(j.is_object(), where, " must be a JSON object");
-  for (const auto& [k, v] : j.items())
-    CLASP_CHECK(allowed.count(k), "unknown config key '", k, "' in ", where);
+// Strict section reads (common/json_config.h), errors prefixed "config".
+void check_keys(const json& j, const std::vector<std::string_view>& allowed, const char* where) {
+  json_config::only_keys(j, "config", where, allowed);
 }
 
 template <typename T>
 void get(const json& j, const char* key, T& out) {
-  if (!j.contains(key)) return;
-  try {
-    out = j.at(key).get<T>();
-  } catch (const json::exception& e) {
-    throw Error(ErrorCode::kInvalidArgument, std::string("config key '") + key + "': " + e.what());
-  }
+  json_config::read(j, "config", key, out);
 }
 
 }  // namespace

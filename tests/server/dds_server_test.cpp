@@ -25,14 +25,35 @@ client::ClientOptions client_options(int domain) {
   return o;
 }
 
-TEST(DdsServer, RoundTripsEqualInProcessResults) {
-  const int domain = clasp::testing::unique_domain(0);
+// One daemon on a domain of this run's own: a test model (with an optional per-call delay), an
+// in-memory store, the service and its DDS server (`workers` 0 = the server's default).
+struct Daemon {
+  explicit Daemon(int salt, int delay_ms = 0, uint32_t workers = 0, uint32_t queue_capacity = 0)
+      : domain(clasp::testing::unique_domain(salt)), model(4, 4, delay_ms), store(4, ""), service(model, store, {}) {
+    DdsServerOptions o;
+    o.domain = domain;
+    if (workers) o.workers = workers;
+    if (queue_capacity) o.queue_capacity = queue_capacity;
+    server = std::make_unique<DdsServer>(service, o);
+  }
+  int domain;
   TestModel model;
-  LogStore store(4, "");
-  Service service(model, store, {});
-  DdsServerOptions o;
-  o.domain = domain;
-  DdsServer server(service, o);
+  LogStore store;
+  Service service;
+  std::unique_ptr<DdsServer> server;
+};
+
+// A client that has matched the daemon both ways (a first request answered, G3) before the test.
+void warm_up(client::Client& c) {
+  ASSERT_TRUE(c.wait_for_servers(1, 10));
+  api::RetrieveRequest warm;
+  warm.text = "warm-up";
+  ASSERT_TRUE(c.retrieve(warm).info.ok());
+}
+
+TEST(DdsServer, RoundTripsEqualInProcessResults) {
+  Daemon d(0);
+  const int domain = d.domain;
   client::Client c(client_options(domain));
   ASSERT_TRUE(c.wait_for_servers(1, 10));
   for (int i = 0; i < 12; ++i) {
@@ -48,13 +69,13 @@ TEST(DdsServer, RoundTripsEqualInProcessResults) {
   q.text = "push the blue cube left";
   q.k = 4;
   const auto wire = c.retrieve(q);
-  const auto local = service.retrieve(q);
+  const auto local = d.service.retrieve(q);
   ASSERT_TRUE(wire.info.ok()) << wire.info.message;
   EXPECT_EQ(wire.hits, local.hits);
   EXPECT_EQ(wire.hits.size(), 4u);
   api::CaptionRequest cap;
   cap.behaviour_id = 3;
-  EXPECT_EQ(c.caption(cap).captions, service.caption(cap).captions);
+  EXPECT_EQ(c.caption(cap).captions, d.service.caption(cap).captions);
   const auto st = c.status();
   ASSERT_EQ(st.size(), 1u);
   EXPECT_EQ(st[0].status.index_size, 12u);
@@ -65,13 +86,8 @@ TEST(DdsServer, RoundTripsEqualInProcessResults) {
 // Replies travel on the client's reply lane (idl/endpoint.h): a client alone on its lane receives
 // no other client's replies; one sharing a lane receives (and drops) them.
 TEST(DdsServer, ClientsReceiveOnlyTheRepliesOfTheirLane) {
-  const int domain = clasp::testing::unique_domain(4);
-  TestModel model;
-  LogStore store(4, "");
-  Service service(model, store, {});
-  DdsServerOptions o;
-  o.domain = domain;
-  DdsServer server(service, o);
+  Daemon d(4);
+  const int domain = d.domain;
   // Client ids: a and a2 share lane 0, b is on another lane.
   std::vector<std::string> lane0;
   std::string b;
@@ -107,13 +123,8 @@ TEST(DdsServer, ClientsReceiveOnlyTheRepliesOfTheirLane) {
 
 // A client with another lane count finds the daemon but none of its replies: a clear error.
 TEST(DdsServer, ClientWithAnotherLaneCountGetsAClearError) {
-  const int domain = clasp::testing::unique_domain(5);
-  TestModel model;
-  LogStore store(4, "");
-  Service service(model, store, {});
-  DdsServerOptions o;
-  o.domain = domain;
-  DdsServer server(service, o);
+  Daemon d(5);
+  const int domain = d.domain;
   auto co = client_options(domain);
   co.reply_lanes = 1;
   co.discovery_timeout_s = 2;
@@ -129,13 +140,8 @@ TEST(DdsServer, ClientWithAnotherLaneCountGetsAClearError) {
 }
 
 TEST(DdsServer, BadRequestsGetErrorRepliesAndServingContinues) {
-  const int domain = clasp::testing::unique_domain(1);
-  TestModel model;
-  LogStore store(4, "");
-  Service service(model, store, {});
-  DdsServerOptions o;
-  o.domain = domain;
-  DdsServer server(service, o);
+  Daemon d(1);
+  const int domain = d.domain;
   client::Client c(client_options(domain));
   api::RetrieveRequest q;
   q.text = "";
@@ -156,20 +162,10 @@ TEST(DdsServer, BadRequestsGetErrorRepliesAndServingContinues) {
 }
 
 TEST(DdsServer, OverloadIsAnsweredBusyNeverDropped) {
-  const int domain = clasp::testing::unique_domain(2);
-  TestModel model(4, 4, /*delay_ms=*/40);
-  LogStore store(4, "");
-  Service service(model, store, {});
-  DdsServerOptions o;
-  o.domain = domain;
-  o.workers = 1;
-  o.queue_capacity = 2;
-  DdsServer server(service, o);
+  Daemon d(2, 40, 1, 2);
+  const int domain = d.domain;
   client::Client c(client_options(domain));
-  ASSERT_TRUE(c.wait_for_servers(1, 10));
-  api::RetrieveRequest warm;
-  warm.text = "warm-up";  // both directions matched before the burst (G3)
-  ASSERT_TRUE(c.retrieve(warm).info.ok());
+  ASSERT_NO_FATAL_FAILURE(warm_up(c));
   constexpr int kThreads = 16;
   std::atomic<int> ok{0}, busy{0}, other{0};
   std::vector<std::thread> threads;
@@ -194,23 +190,14 @@ TEST(DdsServer, OverloadIsAnsweredBusyNeverDropped) {
   EXPECT_GT(busy.load(), 0);
   EXPECT_GE(ok.load(), 1);
   // The daemon counts at least the busy replies the clients saw (a G3 resend can add one more).
-  EXPECT_GE(server.status().rejected_busy, static_cast<uint64_t>(busy.load()));
+  EXPECT_GE(d.server->status().rejected_busy, static_cast<uint64_t>(busy.load()));
 }
 
 TEST(DdsServer, StopAnswersQueuedWorkThenLeavesTheDomain) {
-  const int domain = clasp::testing::unique_domain(3);
-  TestModel model(4, 4, /*delay_ms=*/20);
-  LogStore store(4, "");
-  Service service(model, store, {});
-  DdsServerOptions o;
-  o.domain = domain;
-  o.workers = 1;
-  auto server = std::make_unique<DdsServer>(service, o);
+  Daemon d(3, 20, 1);
+  const int domain = d.domain;
   client::Client c(client_options(domain));
-  ASSERT_TRUE(c.wait_for_servers(1, 10));
-  api::RetrieveRequest warm;
-  warm.text = "warm-up";  // both directions matched before the timed part (G3)
-  ASSERT_TRUE(c.retrieve(warm).info.ok());
+  ASSERT_NO_FATAL_FAILURE(warm_up(c));
   std::atomic<int> answered{0};
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
@@ -227,14 +214,14 @@ TEST(DdsServer, StopAnswersQueuedWorkThenLeavesTheDomain) {
     });
   // Stop once all four are inside the daemon (queued or being served), not before.
   for (int i = 0; i < 500; ++i) {
-    const auto st = server->status();
+    const auto st = d.server->status();
     if (st.served + st.queue_depth >= 1 + 3) break;  // warm-up + >= 3 taken; the 4th is in a worker
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  server->stop();
+  d.server->stop();
   for (auto& t : threads) t.join();
   EXPECT_EQ(answered.load(), 4);  // every request got an answer, none timed out
-  server.reset();
+  d.server.reset();
   client::ClientOptions quick = client_options(domain);
   quick.discovery_timeout_s = 0.5;
   client::Client late(quick);
