@@ -21,10 +21,8 @@ OUT="$ROOT/out/models/default"
 SIM="$BUILD/sim/clasp-sim"
 TRAIN="$BUILD/models/clasp-train"
 EVAL="$BUILD/models/clasp-eval"
-if [[ ! -x "$TRAIN" || ! -x "$SIM" ]]; then
-  cmake -S "$ROOT" -B "$BUILD" -DCLASP_MODULES="common;sim;models" -DCLASP_MODELS_AUX=OFF
-  cmake --build "$BUILD" -j2 --target clasp-sim clasp-train clasp-eval clasp-model-export
-fi
+source "$ROOT/deploy/build-tools.sh"
+build_tools "$BUILD" OFF clasp-sim clasp-train clasp-eval clasp-model-export
 mkdir -p "$OUT"
 [[ -f "$OUT/train/episodes.bin" ]] || "$SIM" generate --split train --episodes 160000 --seed 1001 --out "$OUT/train" --threads 2
 # An older 80k train set left in place would silently change the deterministic recipe.

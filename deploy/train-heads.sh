@@ -19,10 +19,8 @@ OUT="$ROOT/out/heads"
 AUX="$BUILD/models/caption/clasp-eval-aux"
 SIM="$BUILD/sim/clasp-sim"
 MODEL="$ROOT/deploy/data/clasp-default.model"
-if [[ ! -x "$AUX" || ! -x "$SIM" ]]; then
-  cmake -S "$ROOT" -B "$BUILD" -DCLASP_MODULES="common;sim;models" -DCLASP_MODELS_AUX=ON
-  cmake --build "$BUILD" -j2 --target clasp-sim clasp-eval-aux
-fi
+source "$ROOT/deploy/build-tools.sh"
+build_tools "$BUILD" ON clasp-sim clasp-eval-aux
 export OMP_NUM_THREADS=1
 mkdir -p "$OUT"
 [[ -f "$OUT/train/episodes.bin" ]] || "$SIM" generate --split train --episodes 20000 --seed 1001 --out "$OUT/train" --threads 2

@@ -32,6 +32,16 @@ struct SemanticLabel {
                              // encoded as e.g. "left/near"); empty if none
   std::vector<int8_t> avoid_blocks;  // separate-blocks: the blocks to move away from
 
+  /// A label from its fields (block indices into kBlocks; -1 / "" for none).
+  static SemanticLabel make(TaskFamily family, int block, int target_block = -1, std::string location = "") {
+    SemanticLabel l;
+    l.family = family;
+    l.block = static_cast<int8_t>(block);
+    l.target_block = static_cast<int8_t>(target_block);
+    l.location = std::move(location);
+    return l;
+  }
+
   /// Canonical text key, e.g. "block2block:red_moon:blue_cube"; equal keys <=> equal labels.
   std::string key() const;
   bool operator==(const SemanticLabel& o) const { return key() == o.key(); }

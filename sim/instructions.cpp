@@ -181,38 +181,30 @@ std::string sample_instruction(const SemanticLabel& label, Rng& rng) {
 const std::vector<SemanticLabel>& all_labels() {
   static const std::vector<SemanticLabel> labels = [] {
     std::vector<SemanticLabel> out;
-    auto make = [](TaskFamily f, int a, int b, std::string loc) {
-      SemanticLabel l;
-      l.family = f;
-      l.block = static_cast<int8_t>(a);
-      l.target_block = static_cast<int8_t>(b);
-      l.location = std::move(loc);
-      return l;
-    };
     for (int a = 0; a < kNumBlocks; ++a) {
       for (int b = 0; b < kNumBlocks; ++b)
-        if (a != b) out.push_back(make(TaskFamily::kBlockToBlock, a, b, ""));
+        if (a != b) out.push_back(SemanticLabel::make(TaskFamily::kBlockToBlock, a, b, ""));
       for (const auto& loc : absolute_locations())
-        out.push_back(make(TaskFamily::kBlockToAbsoluteLocation, a, -1, std::string(loc.name)));
+        out.push_back(SemanticLabel::make(TaskFamily::kBlockToAbsoluteLocation, a, -1, std::string(loc.name)));
       for (auto dir : direction_names())
         for (const char* mag : {"near", "far"})
-          out.push_back(make(TaskFamily::kBlockToRelativeLocation, a, -1, std::string(dir) + "/" + mag));
+          out.push_back(SemanticLabel::make(TaskFamily::kBlockToRelativeLocation, a, -1, std::string(dir) + "/" + mag));
       for (int b = 0; b < kNumBlocks; ++b)
         if (a != b)
           for (auto dir : direction_names())
-            out.push_back(make(TaskFamily::kBlockToBlockRelativeLocation, a, b, std::string(dir)));
+            out.push_back(SemanticLabel::make(TaskFamily::kBlockToBlockRelativeLocation, a, b, std::string(dir)));
       // separate_blocks: every avoid set of 1-3 other blocks, then the group / rest forms.
       for (int mask = 1; mask < (1 << kNumBlocks); ++mask) {
         if (mask & (1 << a)) continue;
         const int n = __builtin_popcount(static_cast<unsigned>(mask));
         if (n > 3) continue;
-        SemanticLabel l = make(TaskFamily::kSeparateBlocks, a, -1, "");
+        SemanticLabel l = SemanticLabel::make(TaskFamily::kSeparateBlocks, a, -1, "");
         for (int b = 0; b < kNumBlocks; ++b)
           if (mask & (1 << b)) l.avoid_blocks.push_back(static_cast<int8_t>(b));
         out.push_back(l);
       }
-      out.push_back(make(TaskFamily::kSeparateBlocks, a, -1, "group"));
-      out.push_back(make(TaskFamily::kSeparateBlocks, a, -1, "rest"));
+      out.push_back(SemanticLabel::make(TaskFamily::kSeparateBlocks, a, -1, "group"));
+      out.push_back(SemanticLabel::make(TaskFamily::kSeparateBlocks, a, -1, "rest"));
     }
     return out;
   }();

@@ -10,15 +10,6 @@
 namespace clasp::sim {
 namespace {
 
-SemanticLabel label(TaskFamily f, int a, int b = -1, std::string loc = "") {
-  SemanticLabel l;
-  l.family = f;
-  l.block = static_cast<int8_t>(a);
-  l.target_block = static_cast<int8_t>(b);
-  l.location = std::move(loc);
-  return l;
-}
-
 TEST(Instructions, EveryPhrasingOfEveryLabelParsesBack) {
   size_t total = 0;
   for (const auto& l : all_labels()) {
@@ -38,33 +29,33 @@ TEST(Instructions, EveryPhrasingOfEveryLabelParsesBack) {
 
 // Phrasing counts follow LT's template and synonym lists (notes section 3).
 TEST(Instructions, CountsMatchLanguageTableLists) {
-  EXPECT_EQ(all_phrasings(label(TaskFamily::kBlockToBlock, 0, 3)).size(), 16u);  // 4 verbs x 4 preps
+  EXPECT_EQ(all_phrasings(SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 3)).size(), 16u);  // 4 verbs x 4 preps
   size_t absolute = 0;
   for (const auto& loc : absolute_locations())
-    absolute += all_phrasings(label(TaskFamily::kBlockToAbsoluteLocation, 0, -1, std::string(loc.name))).size();
+    absolute += all_phrasings(SemanticLabel::make(TaskFamily::kBlockToAbsoluteLocation, 0, -1, std::string(loc.name))).size();
   EXPECT_EQ(absolute, 31u * 4u);  // 31 location synonyms x 4 push verbs
   size_t relative = 0;
   for (auto d : direction_names())
     for (const char* m : {"/near", "/far"})
-      relative += all_phrasings(label(TaskFamily::kBlockToRelativeLocation, 0, -1, std::string(d) + m)).size();
+      relative += all_phrasings(SemanticLabel::make(TaskFamily::kBlockToRelativeLocation, 0, -1, std::string(d) + m)).size();
   EXPECT_EQ(relative, 3u * 864u);  // LT: 864 per (block, verb)
   size_t block_relative = 0;
   for (auto d : direction_names())
-    block_relative += all_phrasings(label(TaskFamily::kBlockToBlockRelativeLocation, 0, 1, std::string(d))).size();
+    block_relative += all_phrasings(SemanticLabel::make(TaskFamily::kBlockToBlockRelativeLocation, 0, 1, std::string(d))).size();
   EXPECT_EQ(block_relative, 5u * 26u);  // 5 verbs x 26 phrases
 }
 
 TEST(Instructions, TemplatesReadAsExpected) {
-  const auto b2b = all_phrasings(label(TaskFamily::kBlockToBlock, 0, 3));
+  const auto b2b = all_phrasings(SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 3));
   EXPECT_NE(std::find(b2b.begin(), b2b.end(), "push the red moon next to the blue cube"), b2b.end());
-  const auto rel = all_phrasings(label(TaskFamily::kBlockToRelativeLocation, 7, -1, "up_left/near"));
+  const auto rel = all_phrasings(SemanticLabel::make(TaskFamily::kBlockToRelativeLocation, 7, -1, "up_left/near"));
   EXPECT_NE(std::find(rel.begin(), rel.end(), "slightly move the yellow pentagon up and then to the left"), rel.end());
   EXPECT_NE(std::find(rel.begin(), rel.end(), "push the yellow pentagon upwards and left a little bit"), rel.end());
-  SemanticLabel sep = label(TaskFamily::kSeparateBlocks, 5);
+  SemanticLabel sep = SemanticLabel::make(TaskFamily::kSeparateBlocks, 5);
   sep.avoid_blocks = {6, 3};
   const auto s = all_phrasings(sep);
   EXPECT_NE(std::find(s.begin(), s.end(), "separate the green star from the blue cube and yellow star"), s.end());
-  const auto top = all_phrasings(label(TaskFamily::kBlockToAbsoluteLocation, 4, -1, "top"));
+  const auto top = all_phrasings(SemanticLabel::make(TaskFamily::kBlockToAbsoluteLocation, 4, -1, "top"));
   EXPECT_NE(std::find(top.begin(), top.end(), "slide the green cube towards your base"), top.end());
 }
 
@@ -80,7 +71,7 @@ TEST(Instructions, ParserNormalisesCasePunctuationAndSpace) {
 
 TEST(Instructions, SampledInstructionIsOneOfThePhrasings) {
   Rng rng(5);
-  const auto l = label(TaskFamily::kBlockToBlockRelativeLocation, 2, 4, "down");
+  const auto l = SemanticLabel::make(TaskFamily::kBlockToBlockRelativeLocation, 2, 4, "down");
   const auto all = all_phrasings(l);
   std::set<std::string> seen;
   for (int i = 0; i < 200; ++i) {
@@ -92,9 +83,9 @@ TEST(Instructions, SampledInstructionIsOneOfThePhrasings) {
 }
 
 TEST(Instructions, BadLabelsThrow) {
-  EXPECT_THROW(all_phrasings(label(TaskFamily::kBlockToBlock, 9, 1)), Error);
-  EXPECT_THROW(all_phrasings(label(TaskFamily::kBlockToAbsoluteLocation, 1, -1, "moon")), Error);
-  EXPECT_THROW(all_phrasings(label(TaskFamily::kSeparateBlocks, 1)), Error);  // no avoid set
+  EXPECT_THROW(all_phrasings(SemanticLabel::make(TaskFamily::kBlockToBlock, 9, 1)), Error);
+  EXPECT_THROW(all_phrasings(SemanticLabel::make(TaskFamily::kBlockToAbsoluteLocation, 1, -1, "moon")), Error);
+  EXPECT_THROW(all_phrasings(SemanticLabel::make(TaskFamily::kSeparateBlocks, 1)), Error);  // no avoid set
 }
 
 }  // namespace

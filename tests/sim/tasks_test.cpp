@@ -16,18 +16,9 @@ BoardState spread() {
   return s;
 }
 
-SemanticLabel label(TaskFamily f, int a, int b = -1, std::string loc = "") {
-  SemanticLabel l;
-  l.family = f;
-  l.block = static_cast<int8_t>(a);
-  l.target_block = static_cast<int8_t>(b);
-  l.location = std::move(loc);
-  return l;
-}
-
 TEST(Tasks, BlockToBlock) {
   const BoardState s0 = spread();
-  const Task t = Task::from_label(label(TaskFamily::kBlockToBlock, 0, 5), s0);
+  const Task t = Task::from_label(SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 5), s0);
   EXPECT_FALSE(t.succeeded(s0));
   BoardState s = s0;
   s.blocks[0].position = {s0.blocks[5].position.x + 0.049, s0.blocks[5].position.y};
@@ -40,42 +31,42 @@ TEST(Tasks, BlockToBlock) {
 
 TEST(Tasks, BlockToAbsoluteLocation) {
   const BoardState s0 = spread();
-  const Task corner = Task::from_label(label(TaskFamily::kBlockToAbsoluteLocation, 2, -1, "top_left"), s0);
+  const Task corner = Task::from_label(SemanticLabel::make(TaskFamily::kBlockToAbsoluteLocation, 2, -1, "top_left"), s0);
   BoardState s = s0;
   s.blocks[2].position = {0.125 + 0.08, -0.3048 + 0.08};  // 0.113 from (0.125, -0.3048)
   EXPECT_TRUE(corner.succeeded(s));
   s.blocks[2].position = {0.125 + 0.083, -0.3048 + 0.083};  // 0.117
   EXPECT_FALSE(corner.succeeded(s));
-  const Task centre = Task::from_label(label(TaskFamily::kBlockToAbsoluteLocation, 2, -1, "center"), s0);
+  const Task centre = Task::from_label(SemanticLabel::make(TaskFamily::kBlockToAbsoluteLocation, 2, -1, "center"), s0);
   s.blocks[2].position = {0.35 + 0.105, 0.0};  // inside 0.115 but outside center's 0.10
   EXPECT_FALSE(centre.succeeded(s));
   s.blocks[2].position = {0.35 + 0.095, 0.0};
   EXPECT_TRUE(centre.succeeded(s));
-  EXPECT_THROW(Task::from_label(label(TaskFamily::kBlockToAbsoluteLocation, 2, -1, "nowhere"), s0), Error);
+  EXPECT_THROW(Task::from_label(SemanticLabel::make(TaskFamily::kBlockToAbsoluteLocation, 2, -1, "nowhere"), s0), Error);
 }
 
 TEST(Tasks, BlockToRelativeLocation) {
   const BoardState s0 = spread();
   const Vec2 a = s0.blocks[3].position;
-  const Task far = Task::from_label(label(TaskFamily::kBlockToRelativeLocation, 3, -1, "down/far"), s0);
+  const Task far = Task::from_label(SemanticLabel::make(TaskFamily::kBlockToRelativeLocation, 3, -1, "down/far"), s0);
   EXPECT_NEAR(far.live_target(s0).x, a.x + 0.25, 1e-12);
   BoardState s = s0;
   s.blocks[3].position = {a.x + 0.25 - 0.095, a.y};
   EXPECT_TRUE(far.succeeded(s));
   s.blocks[3].position = {a.x + 0.25 - 0.105, a.y};
   EXPECT_FALSE(far.succeeded(s));
-  const Task diag = Task::from_label(label(TaskFamily::kBlockToRelativeLocation, 3, -1, "up_left/near"), s0);
+  const Task diag = Task::from_label(SemanticLabel::make(TaskFamily::kBlockToRelativeLocation, 3, -1, "up_left/near"), s0);
   const Vec2 g = diag.live_target(s0);
   EXPECT_NEAR(distance(g, a), 0.15, 1e-12);  // diagonals are unit-normalised
   EXPECT_LT(g.x, a.x);  // up = -x
   EXPECT_LT(g.y, a.y);  // left = -y
-  EXPECT_THROW(Task::from_label(label(TaskFamily::kBlockToRelativeLocation, 3, -1, "up"), s0), Error);
+  EXPECT_THROW(Task::from_label(SemanticLabel::make(TaskFamily::kBlockToRelativeLocation, 3, -1, "up"), s0), Error);
 }
 
 TEST(Tasks, BlockToBlockRelativeLocation) {
   const BoardState s0 = spread();
   const Vec2 b = s0.blocks[6].position;
-  const Task t = Task::from_label(label(TaskFamily::kBlockToBlockRelativeLocation, 1, 6, "left"), s0);
+  const Task t = Task::from_label(SemanticLabel::make(TaskFamily::kBlockToBlockRelativeLocation, 1, 6, "left"), s0);
   BoardState s = s0;
   s.blocks[1].position = {b.x, b.y - 0.08};  // exactly at the offset
   EXPECT_TRUE(t.succeeded(s));
@@ -89,7 +80,7 @@ TEST(Tasks, BlockToBlockRelativeLocation) {
   s.blocks[6].position = {b.x + 0.06, b.y};
   s.blocks[1].position = {b.x + 0.06, b.y - 0.08};
   EXPECT_FALSE(t.succeeded(s));
-  const Task d = Task::from_label(label(TaskFamily::kBlockToBlockRelativeLocation, 1, 6, "down_right"), s0);
+  const Task d = Task::from_label(SemanticLabel::make(TaskFamily::kBlockToBlockRelativeLocation, 1, 6, "down_right"), s0);
   s = s0;
   s.blocks[1].position = {b.x + 0.04, b.y + 0.04};
   EXPECT_TRUE(d.succeeded(s));

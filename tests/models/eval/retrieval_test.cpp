@@ -16,15 +16,6 @@ GaussianEmbedding emb(std::vector<float> mean, float sigma) {
 }
 
 // Block indices (sim::kBlocks): 0 red moon, 1 red pentagon, 3 blue cube, 5 green star.
-SemanticLabel label(TaskFamily f, int block, int target_block = -1, std::string location = "") {
-  SemanticLabel l;
-  l.family = f;
-  l.block = static_cast<int8_t>(block);
-  l.target_block = static_cast<int8_t>(target_block);
-  l.location = std::move(location);
-  return l;
-}
-
 // One split item; the default instruction holds no held-out word.
 void add_item(SplitEmbeddings& e, std::vector<float> text, std::vector<float> behaviour,
               SemanticLabel l, std::string instruction = "push the block") {
@@ -38,10 +29,10 @@ TEST(Retrieval, PerfectAndSemanticOnlyMatches) {
   SplitEmbeddings e;
   // Items 0 and 1 share a label and a behaviour direction; texts 0/1 are swapped, so strict
   // hits fail for them but semantic hits succeed. Item 2 is unique and right.
-  const SemanticLabel a = label(TaskFamily::kBlockToBlock, 0, 2);
+  const SemanticLabel a = SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 2);
   add_item(e, {0, 1, 0}, {1, 0, 0}, a);
   add_item(e, {1, 0, 0}, {0, 1, 0}, a);
-  add_item(e, {0, 0, 1}, {0, 0, 1}, label(TaskFamily::kBlockToBlock, 0, 4));
+  add_item(e, {0, 0, 1}, {0, 0, 1}, SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 4));
   RetrievalOptions o;
   o.gallery = 0;
   const auto r = evaluate_retrieval(e, o);
@@ -55,8 +46,8 @@ TEST(Retrieval, PerfectAndSemanticOnlyMatches) {
 TEST(Retrieval, CsdPenalisesUncertainCandidates) {
   // Two candidates equally close in mean; CSD prefers the confident one, ip cannot tell.
   SplitEmbeddings e;
-  add_item(e, {1, 0}, {1, 0}, label(TaskFamily::kBlockToBlock, 0, 2));
-  add_item(e, {1, 0}, {1, 0}, label(TaskFamily::kBlockToBlock, 0, 4));
+  add_item(e, {1, 0}, {1, 0}, SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 2));
+  add_item(e, {1, 0}, {1, 0}, SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 4));
   e.text[0].sigma = e.text[1].sigma = e.behaviour[0].sigma = {0.01f, 0.01f};
   e.behaviour[1].sigma = {1.0f, 1.0f};
   RetrievalOptions o;
@@ -71,9 +62,9 @@ TEST(Retrieval, TopOneFieldAgreement) {
   // Text 0 retrieves behaviour 1: same family and block, other target. Text 1 retrieves
   // behaviour 2: other family, same block, other target. Text 2 is right.
   SplitEmbeddings e;
-  add_item(e, {0, 1, 0}, {1, 0, 0}, label(TaskFamily::kBlockToBlock, 0, 3));
-  add_item(e, {0, 0, 1}, {0, 1, 0}, label(TaskFamily::kBlockToBlock, 0, 5));
-  add_item(e, {0, 0, 1}, {0, 0, 1}, label(TaskFamily::kBlockToRelativeLocation, 0, -1, "left"));
+  add_item(e, {0, 1, 0}, {1, 0, 0}, SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 3));
+  add_item(e, {0, 0, 1}, {0, 1, 0}, SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 5));
+  add_item(e, {0, 0, 1}, {0, 0, 1}, SemanticLabel::make(TaskFamily::kBlockToRelativeLocation, 0, -1, "left"));
   RetrievalOptions o;
   o.gallery = 0;
   const auto r = evaluate_retrieval(e, o);
@@ -88,12 +79,12 @@ TEST(Retrieval, BreakdownBySubgroupAndFamily) {
   // Item 2: seen label and phrasing (block2absolutelocation), right both ways.
   // Item 3: seen label and phrasing (block2block), its behaviour points at text 1 (wrong).
   SplitEmbeddings e;
-  add_item(e, {1, 0, 0, 0}, {1, 0, 0, 0}, label(TaskFamily::kBlockToBlock, 1, 0));
-  add_item(e, {0, 0, 1, 0}, {0, 1, 0, 0}, label(TaskFamily::kBlockToBlock, 0, 2),
+  add_item(e, {1, 0, 0, 0}, {1, 0, 0, 0}, SemanticLabel::make(TaskFamily::kBlockToBlock, 1, 0));
+  add_item(e, {0, 0, 1, 0}, {0, 1, 0, 0}, SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 2),
            "slide the red moon to the blue moon");
   add_item(e, {0, 0, 1, 0}, {0, 0, 1, 0},
-           label(TaskFamily::kBlockToAbsoluteLocation, 0, -1, "top_left"));
-  add_item(e, {0, 0, 0, 1}, {0, 0.9f, 0, 0.1f}, label(TaskFamily::kBlockToBlock, 0, 4));
+           SemanticLabel::make(TaskFamily::kBlockToAbsoluteLocation, 0, -1, "top_left"));
+  add_item(e, {0, 0, 0, 1}, {0, 0.9f, 0, 0.1f}, SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 4));
   RetrievalOptions o;
   o.gallery = 0;
   const auto r = evaluate_retrieval(e, o);
@@ -128,8 +119,8 @@ TEST(Retrieval, BreakdownBySubgroupAndFamily) {
 
 TEST(Retrieval, MismatchedInputsAreRefused) {
   SplitEmbeddings e;
-  add_item(e, {1, 0}, {1, 0}, label(TaskFamily::kBlockToBlock, 0, 2));
-  add_item(e, {0, 1}, {0, 1}, label(TaskFamily::kBlockToBlock, 0, 4));
+  add_item(e, {1, 0}, {1, 0}, SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 2));
+  add_item(e, {0, 1}, {0, 1}, SemanticLabel::make(TaskFamily::kBlockToBlock, 0, 4));
   e.instructions.pop_back();
   EXPECT_THROW(evaluate_retrieval(e, RetrievalOptions{}), Error);
 }
@@ -143,7 +134,7 @@ TEST(Retrieval, RandomGalleriesNearChance) {
     for (auto& v : b) v = static_cast<float>(rng.normal());
     // Distinct labels: family x pushed block x location index.
     add_item(e, a, b,
-             label(TaskFamily(i % sim::kNumTaskFamilies), (i / 5) % 8, -1, std::to_string(i)));
+             SemanticLabel::make(TaskFamily(i % sim::kNumTaskFamilies), (i / 5) % 8, -1, std::to_string(i)));
   }
   RetrievalOptions o;
   o.gallery = 15;
