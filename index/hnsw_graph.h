@@ -8,7 +8,11 @@
 // searches first drop the visited neighbours and call Touch on the rest, then score them, so the
 // loads overlap instead of costing one dependent miss each.
 // Parallel build: insert() may run concurrently for different nodes once reserve() sized the
-// graph; each node's links are guarded by its own mutex and the entry point by a global one.
+// graph; a node's links are guarded by one of kLockStripes mutexes (node % stripes: a lock is never
+// held while taking another, so sharing cannot deadlock, and the 2.6 MB table stays in cache where
+// one mutex per node would add a 40 MB array read at random) and the entry point by a global one.
+// The link array and visited marks are huge-page advised (aligned_buffer.h): the build reads them
+// at random, and at 1M nodes their 4 KiB pages alone would miss the TLB on most reads.
 // search() must not run concurrently with insert() (the owning index's shared_mutex ensures it).
 #pragma once
 
@@ -25,6 +29,7 @@
 #include "common/binary_io.h"
 #include "common/error.h"
 #include "common/rng.h"
+#include "index/aligned_buffer.h"
 
 namespace clasp::index {
 
@@ -54,7 +59,6 @@ class HnswGraph {
       capacity_ = std::max(n, capacity_ * 2);
       links0_.resize(capacity_ * (m0_ + 1), 0);
       upper_.resize(capacity_);
-      locks_ = std::make_unique<std::mutex[]>(capacity_);
     }
     const size_t old = levels_.size();
     levels_.resize(n, -1);
@@ -73,7 +77,7 @@ class HnswGraph {
       return;
     }
     {
-      std::lock_guard<std::mutex> l(locks_[node]);
+      std::lock_guard<std::mutex> l(lock_of(node));
       upper_[node].assign(size_t(level) * (p_.M + 1), 0);
     }
     const int max_level = max_level_;
@@ -88,7 +92,7 @@ class HnswGraph {
       const size_t mmax = l == 0 ? m0_ : p_.M;
       auto chosen = select(cands, p_.M, sim);
       {
-        std::lock_guard<std::mutex> g(locks_[node]);
+        std::lock_guard<std::mutex> g(lock_of(node));
         set_links(node, l, chosen);
       }
       for (const Cand& c : chosen) connect(c.second, node, c.first, l, mmax, sim);
@@ -148,13 +152,13 @@ class HnswGraph {
     g.entry_ = r.get<int64_t>("entry point");
     g.max_level_ = r.get<int32_t>("max level");
     g.levels_ = r.get_vector<int32_t>("levels", nodes);
-    g.links0_ = r.get_vector<uint32_t>("level-0 links", nodes * (g.m0_ + 1));
+    const auto links0 = r.get_vector<uint32_t>("level-0 links", nodes * (g.m0_ + 1));
+    g.links0_.assign(links0.begin(), links0.end());
     CLASP_CHECK_CODE(g.levels_.size() == nodes && g.links0_.size() == nodes * (g.m0_ + 1) &&
                          g.entry_ >= -1 && g.entry_ < int64_t(nodes) && (nodes == 0) == (g.entry_ < 0),
                      ErrorCode::kCorrupt, r.path(), ": HNSW graph does not match ", nodes, " items");
     g.upper_.resize(nodes);
     g.capacity_ = nodes;
-    g.locks_ = std::make_unique<std::mutex[]>(std::max<size_t>(nodes, 1));
     for (size_t i = 0; i < nodes; ++i) {
       CLASP_CHECK_CODE(g.levels_[i] >= 0 && g.levels_[i] <= 64, ErrorCode::kCorrupt, r.path(), ": bad level");
       g.upper_[i] = r.get_vector<uint32_t>("upper links", size_t(g.levels_[i]) * (p.M + 1));
@@ -183,7 +187,7 @@ class HnswGraph {
   template <bool kLocked>
   void read_links(uint32_t node, int l, std::vector<uint32_t>& out) const {
     std::unique_lock<std::mutex> g;
-    if constexpr (kLocked) g = std::unique_lock<std::mutex>(locks_[node]);
+    if constexpr (kLocked) g = std::unique_lock<std::mutex>(lock_of(node));
     auto [p, n] = links(node, l);
     out.assign(p, p + n);
   }
@@ -204,7 +208,7 @@ class HnswGraph {
 
   // Visited marks per thread: an epoch counter per node avoids clearing between searches.
   struct Visited {
-    std::vector<uint32_t> mark;
+    std::vector<uint32_t, AlignedAllocator<uint32_t>> mark;
     uint32_t epoch = 0;
     void start(size_t n) {
       if (mark.size() < n) mark.assign(n, 0), epoch = 0;
@@ -246,6 +250,7 @@ class HnswGraph {
         const uint32_t x = nb[i];
         const float s = q(x);
         if (res.size() < ef || s > res.top().first) {
+          if (l == 0) __builtin_prefetch(&links0_[size_t(x) * (m0_ + 1)]);  // x may be expanded soon
           cand.push({s, x});
           res.push({s, x});
           if (res.size() > ef) res.pop();
@@ -279,6 +284,8 @@ class HnswGraph {
     return kept;
   }
 
+  std::mutex& lock_of(uint32_t node) const { return locks_[node & (kLockStripes - 1)]; }
+
   uint32_t* link_ptr(uint32_t node, int l) {
     return l == 0 ? &links0_[size_t(node) * (m0_ + 1)] : &upper_[node][size_t(l - 1) * (p_.M + 1)];
   }
@@ -292,7 +299,7 @@ class HnswGraph {
   // Adds a back link n -> node, shrinking n's list with the heuristic when it overflows.
   template <typename PairSim>
   void connect(uint32_t n, uint32_t node, float s, int l, size_t mmax, PairSim& sim) {
-    std::lock_guard<std::mutex> g(locks_[n]);
+    std::lock_guard<std::mutex> g(lock_of(n));
     uint32_t* p = link_ptr(n, l);
     for (uint32_t i = 0; i < p[0]; ++i)
       if (p[1 + i] == node) return;
@@ -314,9 +321,10 @@ class HnswGraph {
   size_t m0_;
   double ml_;
   std::vector<int32_t> levels_;
-  std::vector<uint32_t> links0_;                // node * (2M + 1): count, then links
-  std::vector<std::vector<uint32_t>> upper_;    // per node: levels * (M + 1)
-  std::unique_ptr<std::mutex[]> locks_;
+  static constexpr size_t kLockStripes = 1 << 16;
+  std::vector<uint32_t, AlignedAllocator<uint32_t>> links0_;  // node * (2M + 1): count, then links
+  std::vector<std::vector<uint32_t>> upper_;                  // per node: levels * (M + 1)
+  std::unique_ptr<std::mutex[]> locks_ = std::make_unique<std::mutex[]>(kLockStripes);
   std::unique_ptr<std::mutex> entry_mu_ = std::make_unique<std::mutex>();  // movable graph
   size_t capacity_ = 0;
   int64_t entry_ = -1;

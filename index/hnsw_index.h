@@ -53,7 +53,7 @@ class HnswIndex final : public Index {
   HnswParams params_;
   VectorStore store_;
   HnswGraph graph_;
-  std::vector<float> norm2_;  // |mu|^2 per row, for the build distance
+  AlignedFloats norm2_;  // |mu|^2 per row, for the build distance (read at random)
 };
 
 }  // namespace clasp::index

@@ -1,11 +1,8 @@
 #include "index/vector_store.h"
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <new>
 
 #include "common/error.h"
 
@@ -14,10 +11,6 @@ namespace clasp::index {
 namespace {
 constexpr uint64_t kMaxDim = 1u << 16;
 constexpr uint64_t kMaxItems = 1ull << 32;
-constexpr size_t kHugeMin = 4u << 20, kHuge = 2u << 20;
-
-size_t huge_round(size_t bytes) { return (bytes + kHuge - 1) / kHuge * kHuge; }
-
 // Snapshot v2 writes each matrix with its element type, so a mapped load views it aligned.
 void put_codes(BinaryWriter& w, Storage s, const uint8_t* p, size_t bytes) {
   switch (s) {
@@ -39,20 +32,6 @@ std::span<const uint8_t> view_codes(BinaryReader& r, Storage s, const char* what
   return {};
 }
 }  // namespace
-
-void* allocate_rows(size_t bytes) {
-  if (bytes < kHugeMin) return ::operator new(bytes, std::align_val_t(64));
-  void* p = mmap(nullptr, huge_round(bytes), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (p == MAP_FAILED) throw std::bad_alloc();
-  madvise(p, huge_round(bytes), MADV_HUGEPAGE);  // advisory: ignored where THP is off
-  return p;
-}
-
-void free_rows(void* p, size_t bytes) {
-  if (!p) return;
-  if (bytes < kHugeMin) return ::operator delete(p, std::align_val_t(64));
-  munmap(p, huge_round(bytes));
-}
 
 VectorStore::VectorStore(size_t dim, Storage storage) : dim_(dim), dp_(round_up16(dim)), storage_(storage) {
   CLASP_CHECK(dim > 0 && dim <= kMaxDim, "index dimension must be in 1..", kMaxDim, ", got ", dim);

@@ -368,48 +368,47 @@ int main(int argc, char** argv) {
   }
 
   if (hnsw) {
-    // Both graphs are built first (build wall and CPU seconds, with the load average around each
-    // build), then measured side by side: every single query runs on clasp and on hnswlib in turn,
-    // and the throughput runs alternate (best of 2), so a neighbour's load falls on both alike.
+    // Both graphs are built first, in alternating chunks of 50k inserts (clasp's, then hnswlib's),
+    // so the load of a shared machine falls on both builds alike; wall and CPU seconds are summed
+    // per library. Then they are measured side by side: every single query runs on clasp and on
+    // hnswlib in turn, and the throughput runs alternate (best of 2).
     HnswParams hp;
     hp.M = M;
     hp.ef_construction = efc;
     HnswIndex ch(d, hp);
-    const double load0 = load_average();
-    double c_build = 0;
-    const double c_cpu0 = cpu_now();
-    {
-      // The items from the flat store (the same vectors), in chunks.
-      const auto ids = flat.ids();
-      for (size_t at = 0; at < n; at += 50000) {
-        std::vector<Item> chunk;
-        for (size_t i = at; i < std::min(n, at + 50000); ++i) chunk.push_back(*flat.get(ids[i]));
-        const auto b0 = Clock::now();
-        ch.add_batch(chunk);
-        c_build += secs(b0, Clock::now());
-      }
-    }
-    const double c_cpu = cpu_now() - c_cpu0, load1 = load_average();
     hnswlib::InnerProductSpace space(d);
     hnswlib::HierarchicalNSW<float> hh(&space, n, M, efc, 100);
     const int nt = omp_get_max_threads();
-    const double h_cpu0 = cpu_now();
-    const auto a = Clock::now();
-    hh.addPoint(means.data(), 0);
-    {
+    const double load0 = load_average();
+    double c_build = 0, c_cpu = 0, h_build = 0, h_cpu = 0;
+    const auto ids = flat.ids();
+    for (size_t at = 0; at < n; at += 50000) {
+      const size_t end = std::min(n, at + 50000);
+      std::vector<Item> chunk;  // the items from the flat store (the same vectors)
+      for (size_t i = at; i < end; ++i) chunk.push_back(*flat.get(ids[i]));
+      double cpu0 = cpu_now();
+      auto t0 = Clock::now();
+      ch.add_batch(chunk);
+      c_build += secs(t0, Clock::now());
+      c_cpu += cpu_now() - cpu0;
+      cpu0 = cpu_now();
+      t0 = Clock::now();
+      if (at == 0) hh.addPoint(means.data(), 0);  // hnswlib's entry point, before its threads
       std::vector<std::thread> th;
-      std::atomic<size_t> next{1};
+      std::atomic<size_t> next{std::max<size_t>(at, 1)};
       for (int t = 0; t < nt; ++t)
         th.emplace_back([&] {
-          for (size_t i; (i = next.fetch_add(1)) < n;) hh.addPoint(&means[i * d], i);
+          for (size_t i; (i = next.fetch_add(1)) < end;) hh.addPoint(&means[i * d], i);
         });
       for (auto& t : th) t.join();
+      h_build += secs(t0, Clock::now());
+      h_cpu += cpu_now() - cpu0;
     }
-    const double h_build = secs(a, Clock::now()), h_cpu = cpu_now() - h_cpu0, load2 = load_average();
+    const double load1 = load_average();
     const double h_bytes = double(hh.size_data_per_element_ + hh.size_links_per_element_ * 0.06 + sizeof(void*));
-    std::printf("# builds: clasp %.1f s wall, %.1f CPU-s (load %.1f -> %.1f); hnswlib %.1f s wall, %.1f CPU-s "
-                "(load %.1f -> %.1f)\n",
-                c_build, c_cpu, load0, load1, h_build, h_cpu, load1, load2);
+    std::printf("# builds in alternating 50k chunks (load %.1f -> %.1f): clasp %.1f s wall, %.1f CPU-s; hnswlib "
+                "%.1f s wall, %.1f CPU-s; clasp / hnswlib: wall %.2fx, CPU %.2fx\n",
+                load0, load1, c_build, c_cpu, h_build, h_cpu, c_build / h_build, c_cpu / h_cpu);
     std::printf("\n| impl | build s (inserts/s) | build CPU-s | bytes/item | ef | recall@10 | p50 ms (1 thr) | p99 ms | "
                 "q/s (%d thr) |\n",
                 nt);
