@@ -31,6 +31,7 @@ target_link_libraries(clasp_models PUBLIC clasp_common Eigen3::Eigen OpenMP::Ope
 
 # Training and evaluation need episodes (clasp_sim) and draw curves with OpenCV.
 add_library(clasp_models_train STATIC
+  eval/field_probe.cpp
   eval/retrieval.cpp
   train/batch_order.cpp
   train/curves.cpp

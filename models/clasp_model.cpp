@@ -1,5 +1,6 @@
 #include "models/clasp_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -25,6 +26,9 @@ ClaspModel ClaspModel::create(const ClaspConfig& config, Tokenizer tokenizer, in
   CLASP_CHECK(feature_dim > 0 && feature_dim <= kMaxFeatureDim, "bad feature_dim ", feature_dim);
   CLASP_CHECK(!config.behaviour_effector_relative || feature_dim == sim::kStateDim,
               "behaviour.effector_relative needs the state-vector layout (feature_dim ",
+              sim::kStateDim, "), got feature_dim ", feature_dim);
+  CLASP_CHECK(!config.behaviour_block_tokens || feature_dim == sim::kStateDim,
+              "behaviour.block_tokens needs the state-vector layout (feature_dim ",
               sim::kStateDim, "), got feature_dim ", feature_dim);
   ClaspModel m;
   m.config_ = config;
@@ -103,31 +107,59 @@ MatF ClaspModel::step_rows(std::span<const float> features, std::span<const floa
   const bool deltas = config_.behaviour_deltas, relative = config_.behaviour_effector_relative;
   const int relative_col = deltas ? 2 * fd : fd;
   const int action_col = relative_col + (relative ? 2 * sim::kNumBlocks : 0);
-  MatF x = MatF::Zero(rows, config_.behaviour_row_width(fd));
+  // Kept steps: 0, stride, 2 * stride, ... and always the last row (the final state).
+  const int stride = config_.behaviour_stride;
+  std::vector<int> kept;
+  for (int t = 0; t < rows; t += stride) kept.push_back(t);
+  if (kept.back() != rows - 1) kept.push_back(rows - 1);
+  const int blocks = config_.behaviour_block_tokens ? sim::kNumBlocks : 0;
+  MatF x = MatF::Zero(blocks + static_cast<int>(kept.size()), config_.behaviour_row_width(fd));
+  auto feature = [&](int t, int k) {
+    const float v = features[static_cast<size_t>(t) * fd + k];
+    CLASP_CHECK(std::isfinite(v), "behaviour: non-finite feature at step ", t, ", column ", k);
+    return v;
+  };
   const float inv = static_cast<float>(1.0 / sim::kOracleMaxStep);
-  for (int t = 0; t < rows; ++t) {
+  for (size_t i = 0; i < kept.size(); ++i) {
+    const int t = kept[i], r = blocks + static_cast<int>(i);
     for (int k = 0; k < fd; ++k) {
-      const float v = features[static_cast<size_t>(t) * fd + k];
-      CLASP_CHECK(std::isfinite(v), "behaviour: non-finite feature at step ", t, ", column ", k);
-      x(t, k) = v;
-      if (deltas) x(t, fd + k) = v - x(0, k);
+      x(r, k) = feature(t, k);
+      if (deltas) x(r, fd + k) = x(r, k) - feature(0, k);
     }
     if (relative) {
       // sim::state_vector: block i at [5i, 5i+5) = x, y, cos, sin, visible; effector x, y last.
       const int ex = sim::kNumBlocks * sim::kPerBlockDim;
-      for (int i = 0; i < sim::kNumBlocks; ++i) {
-        const int o = i * sim::kPerBlockDim;
-        const float visible = x(t, o + 4);
-        x(t, relative_col + 2 * i) = visible * (x(t, o) - x(t, ex));
-        x(t, relative_col + 2 * i + 1) = visible * (x(t, o + 1) - x(t, ex + 1));
+      for (int b = 0; b < sim::kNumBlocks; ++b) {
+        const int o = b * sim::kPerBlockDim;
+        const float visible = x(r, o + 4);
+        x(r, relative_col + 2 * b) = visible * (x(r, o) - x(r, ex));
+        x(r, relative_col + 2 * b + 1) = visible * (x(r, o + 1) - x(r, ex + 1));
       }
     }
-    if (t < T)
+    // The actions this row stands for: steps [t, next kept step), summed.
+    const int until = std::min(i + 1 < kept.size() ? kept[i + 1] : rows, T);
+    for (int s = t; s < until; ++s)
       for (int k = 0; k < 2; ++k) {
-        const float a = actions[static_cast<size_t>(t) * 2 + k];
-        CLASP_CHECK(std::isfinite(a), "behaviour: non-finite action at step ", t);
-        x(t, action_col + k) = a * inv;
+        const float a = actions[static_cast<size_t>(s) * 2 + k];
+        CLASP_CHECK(std::isfinite(a), "behaviour: non-finite action at step ", s);
+        x(r, action_col + k) += a * inv;
       }
+  }
+  if (blocks > 0) {
+    static_assert(ClaspConfig::kBlockTokenWidth == 2 * sim::kPerBlockDim + 2 + sim::kNumBlocks + 1,
+                  "block-token columns follow the state-vector layout");
+    const int c0 = config_.behaviour_step_width(fd), last = rows - 1;
+    for (int b = 0; b < sim::kNumBlocks; ++b) {
+      const int o = b * sim::kPerBlockDim;
+      for (int k = 0; k < sim::kPerBlockDim; ++k) {
+        x(b, c0 + k) = feature(0, o + k);
+        x(b, c0 + sim::kPerBlockDim + k) = feature(last, o + k);
+      }
+      x(b, c0 + 10) = feature(last, o) - feature(0, o);
+      x(b, c0 + 11) = feature(last, o + 1) - feature(0, o + 1);
+      x(b, c0 + 12 + b) = 1.0f;
+      x(b, c0 + 12 + sim::kNumBlocks) = 1.0f;
+    }
   }
   return x;
 }

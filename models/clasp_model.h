@@ -11,8 +11,10 @@
 // feature_dim. Each step row is [features[t], actions[t] / sim::kOracleMaxStep]; the extra final
 // state row gets a zero action; with behaviour.deltas the row is [features[t], features[t] -
 // features[0], action]; with behaviour.effector_relative the per-block (x, y) - effector (x, y)
-// columns (16) go before the action. Empty, NaN/Inf, wrong widths or longer than max_steps ->
-// clasp::Error (kInvalidArgument).
+// columns (16) go before the action. With behaviour.stride k only rows 0, k, 2k, ... and the last
+// are kept, each carrying the sum of the actions up to the next kept row; with
+// behaviour.block_tokens one row per block (start, end, displacement, identity; config.h) comes
+// first. Empty, NaN/Inf, wrong widths or longer than max_steps -> clasp::Error (kInvalidArgument).
 #pragma once
 
 #include <cstdint>

@@ -59,9 +59,13 @@ json tf_json(const TransformerConfig& t) {
 }
 }  // namespace
 
-int ClaspConfig::behaviour_row_width(int feature_dim) const {
+int ClaspConfig::behaviour_step_width(int feature_dim) const {
   return (behaviour_deltas ? 2 * feature_dim : feature_dim) +
          (behaviour_effector_relative ? 2 * sim::kNumBlocks : 0) + 2;
+}
+
+int ClaspConfig::behaviour_row_width(int feature_dim) const {
+  return behaviour_step_width(feature_dim) + (behaviour_block_tokens ? kBlockTokenWidth : 0);
 }
 
 ClaspNetConfig ClaspConfig::net_config(int vocab, int feature_dim) const {
@@ -104,7 +108,12 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
   if (j.contains("behaviour"))
     c.behaviour = read_tf(j["behaviour"], "behaviour", c.behaviour, &c.max_steps, "max_steps",
                           {{"deltas", &c.behaviour_deltas},
-                           {"effector_relative", &c.behaviour_effector_relative}});
+                           {"effector_relative", &c.behaviour_effector_relative},
+                           {"block_tokens", &c.behaviour_block_tokens}},
+                          {"stride"});
+  if (j.contains("behaviour")) read(j["behaviour"], "stride", c.behaviour_stride);
+  CLASP_CHECK(c.behaviour_stride >= 1 && c.behaviour_stride <= 64,
+              "config: behaviour.stride must be in [1, 64], got ", c.behaviour_stride);
   CLASP_CHECK(c.max_tokens >= 3 && c.max_steps >= 1, "config: max_tokens/max_steps too small");
   if (j.contains("head")) {
     const json& h = j["head"];
@@ -180,6 +189,8 @@ json ClaspConfig::to_json() const {
   b["max_steps"] = max_steps;
   b["deltas"] = behaviour_deltas;
   b["effector_relative"] = behaviour_effector_relative;
+  b["stride"] = behaviour_stride;
+  b["block_tokens"] = behaviour_block_tokens;
   return {{"variant", variant},
           {"embed_dim", embed_dim},
           {"text", t},

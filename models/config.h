@@ -7,7 +7,9 @@
 //                   "unk_dropout":0.0},  // training: share of words replaced by <unk>
 //     "behaviour": {"d_model":64, "layers":2, "heads":2, "ffn":128, "dropout":0.1, "max_steps":512,
 //                   "deltas":false,      // also feed each step's change since the first state
-//                   "effector_relative":false},  // and each block's position minus the effector's
+//                   "effector_relative":false,   // and each block's position minus the effector's
+//                   "stride":1,          // keep every stride-th step (actions averaged over it)
+//                   "block_tokens":false},  // one input row per block: start, end, identity
 //     "head": {"hidden":128, "sigma":"softplus"|"exp", "normalize_mean":true, "sigma_init_raw":-3},
 //     "loss": {"temperature":0.07, "learn_temperature":true, "kl_weight":0.0},
 //     "train": {"epochs":40, "batch_size":64, "lr":1e-3, "min_lr_ratio":0.05, "warmup_steps":100,
@@ -69,6 +71,15 @@ struct ClaspConfig {
   // to the others is a linear read-out. Needs the sim::state_vector layout (feature_dim 42; the
   // frame encoder writes the same layout).
   bool behaviour_effector_relative = false;
+  // Keep every stride-th step row (and the final state); each kept row's action is the sum of
+  // the actions it stands for over the stride. Attention and the per-row MLPs cost ~1/stride.
+  int behaviour_stride = 1;
+  // Prepend one row per block (sim::kNumBlocks) to the step rows: the block's start and end
+  // [x, y, cos, sin, visible], its displacement and a one-hot of its identity, in columns of
+  // their own (step rows leave them 0 and block rows leave the step columns 0). The same
+  // weights read every block, so "a block moved next to another" is learned once for all
+  // pairs instead of per column pair, which held-out (pushed, anchor) combinations need.
+  bool behaviour_block_tokens = false;
   int head_hidden = 128;
   std::string sigma = "softplus";
   bool normalize_mean = true;
@@ -81,8 +92,13 @@ struct ClaspConfig {
   bool distributional() const { return variant == "distributional"; }
   /// The network configuration for a vocabulary and a per-step feature width.
   ClaspNetConfig net_config(int vocab, int feature_dim) const;
-  /// Width of one behaviour input row for a per-step feature width.
+  /// Width of one behaviour input row for a per-step feature width (step and block columns).
   int behaviour_row_width(int feature_dim) const;
+  /// The step columns of a row: [features (, deltas)(, effector-relative), action].
+  int behaviour_step_width(int feature_dim) const;
+  /// Block-token columns: start and end [x, y, cos, sin, visible], displacement (x, y), a
+  /// one-hot of the block (sim::kNumBlocks) and a 1 marking the row as a block.
+  static constexpr int kBlockTokenWidth = 5 + 5 + 2 + 8 + 1;
 
   /// Parses and validates (unknown keys and bad values -> clasp::Error naming the key).
   static ClaspConfig from_json(const nlohmann::json& j);

@@ -3,11 +3,15 @@
 // Zero-shot retrieval, both directions, R@1/5/10 strict and semantic, R@1 by unseen subgroup and
 // by task family (models/eval/retrieval.h).
 // --gallery 0 means the whole split. With --json, one JSON object on stdout.
+// clasp-eval probe --model MODEL --reference DIR [--references N] --data DIR [--k K] [--json]
+// k-NN probe of the label fields each tower's embedding carries, by unseen subgroup
+// (models/eval/field_probe.h); the references are the first N episodes of DIR (a train split).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "models/eval/field_probe.h"
 #include "models/eval/retrieval.h"
 
 int main(int argc, char** argv) {
@@ -25,11 +29,37 @@ int main(int argc, char** argv) {
   ret->add_option("--score", score, "ip | csd | sample");
   ret->add_option("--seed", seed, "gallery / sample seed");
   ret->add_flag("--json", json, "print one JSON object on stdout");
+  auto* probe = app.add_subcommand("probe", "k-NN probe of the label fields in each embedding");
+  std::string reference_dir;
+  int references = 5000, k = 10;
+  probe->add_option("--model", model_path, "model file")->required();
+  probe->add_option("--reference", reference_dir, "labelled reference episodes (a train split)")
+      ->required();
+  probe->add_option("--references", references, "use the first N reference episodes")
+      ->check(CLI::Range(1, 1 << 30));
+  probe->add_option("--data", data_dir, "episodes to classify (e.g. the unseen split)")->required();
+  probe->add_option("--k", k, "neighbours")->check(CLI::Range(1, 1000));
+  probe->add_flag("--json", json, "print one JSON object on stdout");
   CLI11_PARSE(app, argc, argv);
   try {
     using namespace clasp::models;
     const ClaspModel model = ClaspModel::load(model_path);
     const auto data = clasp::sim::load_dataset(data_dir);
+    if (*probe) {
+      auto ref = clasp::sim::load_dataset(reference_dir);
+      if (ref.episodes.size() > static_cast<size_t>(references)) ref.episodes.resize(references);
+      const FieldProbe p = probe_fields(embed_split(model, ref), embed_split(model, data), k);
+      if (json) {
+        std::printf("%s\n", p.to_json().dump().c_str());
+        return 0;
+      }
+      std::printf("%s: k-NN (k %d) over %d reference episodes, top vote right (%%)\n",
+                  model_path.c_str(), p.k, p.references);
+      for (const auto& r : p.rows)
+        std::printf("  %-22s %-18s %4d items  family %5.1f  block %5.1f  target %5.1f\n",
+                    r.probe.c_str(), r.subgroup.c_str(), r.items, r.family, r.block, r.target);
+      return 0;
+    }
     RetrievalOptions o;
     o.gallery = gallery;
     o.galleries = galleries;

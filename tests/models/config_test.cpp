@@ -50,6 +50,24 @@ TEST(ClaspConfig, EffectorRelativeUnkDropoutAndHardNegativesParseAndRoundTrip) {
   EXPECT_EQ(d.train.hard_negative_group, 0);
 }
 
+TEST(ClaspConfig, StrideAndBlockTokensParseWidenAndRoundTrip) {
+  const ClaspConfig d = ClaspConfig::from_json(nlohmann::json::object());
+  EXPECT_EQ(d.behaviour_stride, 1);  // what older model files hold
+  EXPECT_FALSE(d.behaviour_block_tokens);
+  const ClaspConfig c = ClaspConfig::from_json(
+      {{"behaviour", {{"deltas", true}, {"stride", 4}, {"block_tokens", true}}}});
+  EXPECT_EQ(c.behaviour_stride, 4);
+  EXPECT_TRUE(c.behaviour_block_tokens);
+  EXPECT_EQ(c.behaviour_step_width(42), 86);
+  EXPECT_EQ(c.behaviour_row_width(42), 86 + ClaspConfig::kBlockTokenWidth);
+  EXPECT_EQ(c.net_config(10, 42).behaviour.in_dim, 86 + ClaspConfig::kBlockTokenWidth);
+  EXPECT_EQ(ClaspConfig::from_json(c.to_json()).to_json(), c.to_json());
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"stride", 0}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"stride", 65}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"stride", "4"}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"block_tokens", 2}}}}), Error);
+}
+
 TEST(ClaspConfig, RefusesUnknownKeysAndBadValues) {
   using nlohmann::json;
   EXPECT_THROW(ClaspConfig::from_json({{"bogus", 1}}), Error);

@@ -189,6 +189,78 @@ TEST(ClaspModelApi, EffectorRelativeColumnsHoldEachVisibleBlockMinusTheEffector)
   EXPECT_THROW(ClaspModel::create(c, m.tokenizer(), sim::kStateDim + 1, 1), Error);
 }
 
+TEST(ClaspModelApi, StrideKeepsEveryKthStepAndTheFinalStateWithNoActionLost) {
+  ClaspConfig c = small_config("distributional", 1);
+  c.behaviour_deltas = true;
+  c.behaviour_stride = 3;
+  ClaspModel m = fresh(c);
+  const sim::Episode& e = small_train().episodes[4];
+  const int fd = e.feature_dim, T = e.num_steps();
+  ASSERT_GE(T, 4);
+  const MatF rows = m.step_rows(e.features, flat_actions(e), T);
+  std::vector<int> kept;
+  for (int t = 0; t <= T; t += 3) kept.push_back(t);
+  if (kept.back() != T) kept.push_back(T);
+  ASSERT_EQ(rows.rows(), static_cast<Eigen::Index>(kept.size()));
+  ASSERT_EQ(rows.cols(), 2 * fd + 2);
+  for (size_t i = 0; i < kept.size(); ++i) {
+    const int t = kept[i];
+    for (int k = 0; k < fd; ++k) {
+      ASSERT_EQ(rows(i, k), e.features[static_cast<size_t>(t) * fd + k]) << t;
+      ASSERT_EQ(rows(i, fd + k), e.features[static_cast<size_t>(t) * fd + k] - e.features[k]);
+    }
+    // Row i stands for the actions of steps [t, next kept step).
+    double ax = 0;
+    const int until = std::min(i + 1 < kept.size() ? kept[i + 1] : T + 1, T);
+    for (int s = t; s < until; ++s) ax += e.actions[static_cast<size_t>(s)].x;
+    EXPECT_NEAR(rows(i, 2 * fd), ax / sim::kOracleMaxStep, 1e-5) << t;
+  }
+  EXPECT_EQ(rows(rows.rows() - 1, 2 * fd + 1), 0.0f);  // the final state has no action
+  double total = 0;
+  for (const auto& a : e.actions) total += a.y;
+  EXPECT_NEAR(rows.col(2 * fd + 1).cast<double>().sum(), total / sim::kOracleMaxStep, 1e-4);
+  EXPECT_EQ(m.encode_behaviour(e.features, flat_actions(e), T).mean.size(), 16u);
+  // Stride 1 is the plain layout, row for row; stride 3's row 1 is its step 3 (but for actions).
+  c.behaviour_stride = 1;
+  const MatF plain = fresh(c).step_rows(e.features, flat_actions(e), T);
+  EXPECT_EQ(plain.rows(), T + 1);
+  EXPECT_EQ(plain.row(3).head(2 * fd), rows.row(1).head(2 * fd));
+  EXPECT_NEAR(plain(3, 2 * fd), e.actions[3].x / sim::kOracleMaxStep, 1e-6);
+}
+
+TEST(ClaspModelApi, BlockTokensDescribeEachBlocksStartEndAndIdentity) {
+  ClaspConfig c = small_config("distributional", 1);
+  c.behaviour_deltas = true;
+  c.behaviour_block_tokens = true;
+  ClaspModel m = fresh(c);
+  const sim::Episode& e = small_train().episodes[5];
+  const int fd = e.feature_dim, T = e.num_steps(), nb = sim::kNumBlocks;
+  const MatF rows = m.step_rows(e.features, flat_actions(e), T);
+  const int c0 = 2 * fd + 2;
+  ASSERT_EQ(rows.cols(), c0 + ClaspConfig::kBlockTokenWidth);
+  ASSERT_EQ(rows.rows(), nb + T + 1);
+  const float* first = e.features.data();
+  const float* last = e.features.data() + static_cast<size_t>(T) * fd;
+  for (int b = 0; b < nb; ++b) {
+    const int o = b * sim::kPerBlockDim;
+    EXPECT_EQ(rows.row(b).head(c0).squaredNorm(), 0.0f) << "block rows leave step columns 0";
+    for (int k = 0; k < sim::kPerBlockDim; ++k) {
+      EXPECT_EQ(rows(b, c0 + k), first[o + k]);
+      EXPECT_EQ(rows(b, c0 + 5 + k), last[o + k]);
+    }
+    EXPECT_EQ(rows(b, c0 + 10), last[o] - first[o]);
+    EXPECT_EQ(rows(b, c0 + 11), last[o + 1] - first[o + 1]);
+    for (int j = 0; j < nb; ++j) EXPECT_EQ(rows(b, c0 + 12 + j), j == b ? 1.0f : 0.0f);
+    EXPECT_EQ(rows(b, c0 + 12 + nb), 1.0f);
+  }
+  for (int t = 0; t <= T; ++t) {
+    ASSERT_EQ(rows.row(nb + t).tail(ClaspConfig::kBlockTokenWidth).squaredNorm(), 0.0f);
+    ASSERT_EQ(rows(nb + t, 0), e.features[static_cast<size_t>(t) * fd]);
+  }
+  EXPECT_EQ(m.encode_behaviour(e.features, flat_actions(e), T).mean.size(), 16u);
+  EXPECT_THROW(ClaspModel::create(c, m.tokenizer(), sim::kStateDim + 1, 1), Error);
+}
+
 TEST(ClaspModelApi, SaveLoadEncodeAndValidate) {
   ClaspModel m = fresh(small_config("distributional", 1));
   const std::string path = temp_dir() + "/api.model";
