@@ -50,7 +50,12 @@ void HnswIndex::insert_rows(size_t first, size_t count) {
     // -||mu_a - mu_b||^2 via norms and one dot product
     return 2.0f * kernels::dot(store_.mean(a), store_.mean(b), dp) - norm2_[a] - norm2_[b];
   };
-  auto touch = [&](uint32_t x) { prefetch_row(store_.mean(x), dp); };
+  // The norm is read at random beside the row: at 1M rows (4 MB of norms) an unprefetched read
+  // was a quarter of the build's time in the graph search (perf, session 4).
+  auto touch = [&](uint32_t x) {
+    prefetch_row(store_.mean(x), dp);
+    __builtin_prefetch(&norm2_[x]);
+  };
   graph_.reserve(first + count);
   size_t start = first;
   if (first == 0 && count > 0) {
@@ -139,9 +144,11 @@ std::vector<std::vector<Hit>> HnswIndex::search(std::span<const GaussianView> qu
       if (plan.with_sigma) dot += kernels::dot(q.data() + dp, store_.sigma(node), dp);
       return plan.key_of(dot, store_, node);
     };
+    const float* constants = plan.row_constants(store_);
     auto touch = [&](uint32_t node) {
       prefetch_row(store_.mean(node), dp);
       if (plan.with_sigma) prefetch_row(store_.sigma(node), dp);
+      if (constants) __builtin_prefetch(constants + node);
     };
     std::vector<std::pair<float, uint32_t>> kept;
     // Tombstones and the modality filter can leave fewer than k hits in the beam: widen it.

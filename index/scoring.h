@@ -61,6 +61,17 @@ struct QueryPlan {
     if (key == Key::kBiased) key_add = static_cast<float>(-(mm + ss));
   }
 
+  /// The per-row constants key_of reads (nullptr for a plain key): a graph search prefetches
+  /// them with the row, as they are read at random too.
+  const float* row_constants(const VectorStore& s) const {
+    switch (key) {
+      case Key::kPlain: return nullptr;
+      case Key::kInvNorm: return s.inv_norms();
+      case Key::kBiased: return s.biases();
+    }
+    return nullptr;
+  }
+
   /// Ranking key of a dot product against row r.
   float key_of(float dot, const VectorStore& s, size_t r) const {
     switch (key) {
