@@ -30,6 +30,9 @@ ClaspModel ClaspModel::create(const ClaspConfig& config, Tokenizer tokenizer, in
   CLASP_CHECK(!config.behaviour_block_tokens || feature_dim == sim::kStateDim,
               "behaviour.block_tokens needs the state-vector layout (feature_dim ",
               sim::kStateDim, "), got feature_dim ", feature_dim);
+  CLASP_CHECK(config.behaviour_step_features == "all" || feature_dim == sim::kStateDim,
+              "behaviour.step_features 'effector' needs the state-vector layout (feature_dim ",
+              sim::kStateDim, "), got feature_dim ", feature_dim);
   ClaspModel m;
   m.config_ = config;
   m.tokenizer_ = std::move(tokenizer);
@@ -104,8 +107,17 @@ MatF ClaspModel::step_rows(std::span<const float> features, std::span<const floa
               "behaviour: features hold ", n, " values, expected T x ", fd, " or (T+1) x ", fd,
               " for T = ", T);
   const int rows = static_cast<int>(n / fd);
+  // Every value is checked, also those of steps a stride leaves out.
+  for (size_t i = 0; i < n; ++i)
+    CLASP_CHECK(std::isfinite(features[i]), "behaviour: non-finite feature at step ", i / fd,
+                ", column ", i % fd);
+  for (size_t i = 0; i < actions.size(); ++i)
+    CLASP_CHECK(std::isfinite(actions[i]), "behaviour: non-finite action at step ", i / 2);
   const bool deltas = config_.behaviour_deltas, relative = config_.behaviour_effector_relative;
-  const int relative_col = deltas ? 2 * fd : fd;
+  // The step columns read from each state: all of them, or only the effector's (x, y).
+  const int sf = config_.behaviour_step_feature_width(fd);
+  const int f0 = fd - sf;
+  const int relative_col = deltas ? 2 * sf : sf;
   const int action_col = relative_col + (relative ? 2 * sim::kNumBlocks : 0);
   // Kept steps: 0, stride, 2 * stride, ... and always the last row (the final state).
   const int stride = config_.behaviour_stride;
@@ -114,36 +126,28 @@ MatF ClaspModel::step_rows(std::span<const float> features, std::span<const floa
   if (kept.back() != rows - 1) kept.push_back(rows - 1);
   const int blocks = config_.behaviour_block_tokens ? sim::kNumBlocks : 0;
   MatF x = MatF::Zero(blocks + static_cast<int>(kept.size()), config_.behaviour_row_width(fd));
-  auto feature = [&](int t, int k) {
-    const float v = features[static_cast<size_t>(t) * fd + k];
-    CLASP_CHECK(std::isfinite(v), "behaviour: non-finite feature at step ", t, ", column ", k);
-    return v;
-  };
+  auto feature = [&](int t, int k) { return features[static_cast<size_t>(t) * fd + k]; };
   const float inv = static_cast<float>(1.0 / sim::kOracleMaxStep);
   for (size_t i = 0; i < kept.size(); ++i) {
     const int t = kept[i], r = blocks + static_cast<int>(i);
-    for (int k = 0; k < fd; ++k) {
-      x(r, k) = feature(t, k);
-      if (deltas) x(r, fd + k) = x(r, k) - feature(0, k);
+    for (int k = 0; k < sf; ++k) {
+      x(r, k) = feature(t, f0 + k);
+      if (deltas) x(r, sf + k) = x(r, k) - feature(0, f0 + k);
     }
     if (relative) {
       // sim::state_vector: block i at [5i, 5i+5) = x, y, cos, sin, visible; effector x, y last.
       const int ex = sim::kNumBlocks * sim::kPerBlockDim;
       for (int b = 0; b < sim::kNumBlocks; ++b) {
         const int o = b * sim::kPerBlockDim;
-        const float visible = x(r, o + 4);
-        x(r, relative_col + 2 * b) = visible * (x(r, o) - x(r, ex));
-        x(r, relative_col + 2 * b + 1) = visible * (x(r, o + 1) - x(r, ex + 1));
+        const float visible = feature(t, o + 4);
+        x(r, relative_col + 2 * b) = visible * (feature(t, o) - feature(t, ex));
+        x(r, relative_col + 2 * b + 1) = visible * (feature(t, o + 1) - feature(t, ex + 1));
       }
     }
     // The actions this row stands for: steps [t, next kept step), summed.
     const int until = std::min(i + 1 < kept.size() ? kept[i + 1] : rows, T);
     for (int s = t; s < until; ++s)
-      for (int k = 0; k < 2; ++k) {
-        const float a = actions[static_cast<size_t>(s) * 2 + k];
-        CLASP_CHECK(std::isfinite(a), "behaviour: non-finite action at step ", s);
-        x(r, action_col + k) += a * inv;
-      }
+      for (int k = 0; k < 2; ++k) x(r, action_col + k) += actions[static_cast<size_t>(s) * 2 + k] * inv;
   }
   if (blocks > 0) {
     static_assert(ClaspConfig::kBlockTokenWidth == 2 * sim::kPerBlockDim + 2 + sim::kNumBlocks + 1,

@@ -59,8 +59,13 @@ json tf_json(const TransformerConfig& t) {
 }
 }  // namespace
 
+int ClaspConfig::behaviour_step_feature_width(int feature_dim) const {
+  return behaviour_step_features == "effector" ? 2 : feature_dim;
+}
+
 int ClaspConfig::behaviour_step_width(int feature_dim) const {
-  return (behaviour_deltas ? 2 * feature_dim : feature_dim) +
+  const int f = behaviour_step_feature_width(feature_dim);
+  return (behaviour_deltas ? 2 * f : f) +
          (behaviour_effector_relative ? 2 * sim::kNumBlocks : 0) + 2;
 }
 
@@ -105,13 +110,22 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
     CLASP_CHECK(c.text_unk_dropout >= 0 && c.text_unk_dropout < 1,
                 "config: text.unk_dropout must be in [0, 1), got ", c.text_unk_dropout);
   }
-  if (j.contains("behaviour"))
+  if (j.contains("behaviour")) {
     c.behaviour = read_tf(j["behaviour"], "behaviour", c.behaviour, &c.max_steps, "max_steps",
                           {{"deltas", &c.behaviour_deltas},
                            {"effector_relative", &c.behaviour_effector_relative},
                            {"block_tokens", &c.behaviour_block_tokens}},
-                          {"stride"});
-  if (j.contains("behaviour")) read(j["behaviour"], "stride", c.behaviour_stride);
+                          {"stride", "step_features"});
+    read(j["behaviour"], "stride", c.behaviour_stride);
+    read(j["behaviour"], "step_features", c.behaviour_step_features);
+  }
+  CLASP_CHECK(c.behaviour_step_features == "all" || c.behaviour_step_features == "effector",
+              "config: behaviour.step_features must be 'all' or 'effector', got '",
+              c.behaviour_step_features, "'");
+  CLASP_CHECK(c.behaviour_step_features == "all" ||
+                  (c.behaviour_block_tokens && !c.behaviour_effector_relative),
+              "config: behaviour.step_features 'effector' needs block_tokens (the blocks' only "
+              "input) and excludes effector_relative");
   CLASP_CHECK(c.behaviour_stride >= 1 && c.behaviour_stride <= 64,
               "config: behaviour.stride must be in [1, 64], got ", c.behaviour_stride);
   CLASP_CHECK(c.max_tokens >= 3 && c.max_steps >= 1, "config: max_tokens/max_steps too small");
@@ -191,6 +205,7 @@ json ClaspConfig::to_json() const {
   b["effector_relative"] = behaviour_effector_relative;
   b["stride"] = behaviour_stride;
   b["block_tokens"] = behaviour_block_tokens;
+  b["step_features"] = behaviour_step_features;
   return {{"variant", variant},
           {"embed_dim", embed_dim},
           {"text", t},

@@ -9,7 +9,8 @@
 //                   "deltas":false,      // also feed each step's change since the first state
 //                   "effector_relative":false,   // and each block's position minus the effector's
 //                   "stride":1,          // keep every stride-th step (actions averaged over it)
-//                   "block_tokens":false},  // one input row per block: start, end, identity
+//                   "block_tokens":false,  // one input row per block: start, end, identity
+//                   "step_features":"all"},  // or "effector": step rows without block columns
 //     "head": {"hidden":128, "sigma":"softplus"|"exp", "normalize_mean":true, "sigma_init_raw":-3},
 //     "loss": {"temperature":0.07, "learn_temperature":true, "kl_weight":0.0},
 //     "train": {"epochs":40, "batch_size":64, "lr":1e-3, "min_lr_ratio":0.05, "warmup_steps":100,
@@ -80,6 +81,9 @@ struct ClaspConfig {
   // weights read every block, so "a block moved next to another" is learned once for all
   // pairs instead of per column pair, which held-out (pushed, anchor) combinations need.
   bool behaviour_block_tokens = false;
+  // "all": a step row holds the whole state; "effector": only the effector's (x, y), so the
+  // blocks enter through the block tokens alone (needs block_tokens).
+  std::string behaviour_step_features = "all";
   int head_hidden = 128;
   std::string sigma = "softplus";
   bool normalize_mean = true;
@@ -96,6 +100,8 @@ struct ClaspConfig {
   int behaviour_row_width(int feature_dim) const;
   /// The step columns of a row: [features (, deltas)(, effector-relative), action].
   int behaviour_step_width(int feature_dim) const;
+  /// The state columns a step row reads: feature_dim, or 2 with step_features "effector".
+  int behaviour_step_feature_width(int feature_dim) const;
   /// Block-token columns: start and end [x, y, cos, sin, visible], displacement (x, y), a
   /// one-hot of the block (sim::kNumBlocks) and a 1 marking the row as a block.
   static constexpr int kBlockTokenWidth = 5 + 5 + 2 + 8 + 1;

@@ -66,6 +66,19 @@ TEST(ClaspConfig, StrideAndBlockTokensParseWidenAndRoundTrip) {
   EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"stride", 65}}}}), Error);
   EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"stride", "4"}}}}), Error);
   EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"block_tokens", 2}}}}), Error);
+  // Step rows without block columns: the blocks come only from the block tokens.
+  EXPECT_EQ(d.behaviour_step_features, "all");
+  const ClaspConfig e = ClaspConfig::from_json(
+      {{"behaviour", {{"deltas", true}, {"block_tokens", true}, {"step_features", "effector"}}}});
+  EXPECT_EQ(e.behaviour_step_width(42), 2 * 2 + 2);
+  EXPECT_EQ(e.behaviour_row_width(42), 6 + ClaspConfig::kBlockTokenWidth);
+  EXPECT_EQ(ClaspConfig::from_json(e.to_json()).to_json(), e.to_json());
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"step_features", "blocks"}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"step_features", "effector"}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"step_features", "effector"},
+                                                      {"block_tokens", true},
+                                                      {"effector_relative", true}}}}),
+               Error);
 }
 
 TEST(ClaspConfig, RefusesUnknownKeysAndBadValues) {

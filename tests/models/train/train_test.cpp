@@ -2,6 +2,7 @@
 // for a seed and thread count, and a resumed run equals an uninterrupted one.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -259,6 +260,31 @@ TEST(ClaspModelApi, BlockTokensDescribeEachBlocksStartEndAndIdentity) {
   }
   EXPECT_EQ(m.encode_behaviour(e.features, flat_actions(e), T).mean.size(), 16u);
   EXPECT_THROW(ClaspModel::create(c, m.tokenizer(), sim::kStateDim + 1, 1), Error);
+}
+
+TEST(ClaspModelApi, EffectorStepFeaturesLeaveTheBlocksToTheBlockTokens) {
+  ClaspConfig c = small_config("distributional", 1);
+  c.behaviour_deltas = true;
+  c.behaviour_block_tokens = true;
+  c.behaviour_step_features = "effector";
+  ClaspModel m = fresh(c);
+  sim::Episode e = small_train().episodes[6];
+  const int fd = e.feature_dim, T = e.num_steps(), nb = sim::kNumBlocks, ex = fd - 2;
+  const MatF rows = m.step_rows(e.features, flat_actions(e), T);
+  ASSERT_EQ(rows.cols(), 2 * 2 + 2 + ClaspConfig::kBlockTokenWidth);
+  ASSERT_EQ(rows.rows(), nb + T + 1);
+  for (int t = 0; t <= T; ++t)
+    for (int k = 0; k < 2; ++k) {
+      const float f = e.features[static_cast<size_t>(t) * fd + ex + k];
+      ASSERT_EQ(rows(nb + t, k), f);
+      ASSERT_EQ(rows(nb + t, 2 + k), f - e.features[static_cast<size_t>(ex + k)]);
+    }
+  EXPECT_NEAR(rows(nb, 4), e.actions[0].x / sim::kOracleMaxStep, 1e-6);
+  EXPECT_EQ(rows(0, 6 + 12), 1.0f);  // block 0's one-hot, right after the step columns
+  EXPECT_EQ(m.encode_behaviour(e.features, flat_actions(e), T).mean.size(), 16u);
+  // A non-finite value is refused even where the row layout does not read it.
+  e.features[static_cast<size_t>(fd) + 3] = std::nanf("");
+  EXPECT_THROW(m.step_rows(e.features, flat_actions(e), T), Error);
 }
 
 TEST(ClaspModelApi, SaveLoadEncodeAndValidate) {
