@@ -6,9 +6,9 @@
 #      only on (seed, i), so the first 80000 are the previous 80k set); unseen split, 300 episodes,
 #      seed 2002
 #   2. clasp-train both variants (deploy/configs/clasp-{distributional,deterministic}.json), seed 1,
-#      one after the other (~20-40 min each on one core depending on load; run them on two cores by
-#      hand to halve it). Their recipes differ (docs/models.md): distributional = the first 80000
-#      episodes, batch 64, 12 epochs; deterministic = all 160000, batch 128, 6 epochs
+#      one after the other (~8-12 min each on one core at load 4-6). One recipe for both
+#      (docs/models.md, "Session 4"): all 160000 episodes, batch 128, 6 epochs, behaviour rows
+#      strided by 4 plus one input row per block (behaviour.stride, behaviour.block_tokens)
 #   3. export the distributional model (no optimiser state) to deploy/data/clasp-default.model
 #   4. clasp-eval retrieval on unseen: gallery 15 (200 random galleries, seed 1) and the whole split,
 #      scores ip and csd; the markdown table goes to out/models/results-table.md
@@ -25,7 +25,7 @@ source "$ROOT/deploy/build-tools.sh"
 build_tools "$BUILD" OFF clasp-sim clasp-train clasp-eval clasp-model-export
 mkdir -p "$OUT"
 [[ -f "$OUT/train/episodes.bin" ]] || "$SIM" generate --split train --episodes 160000 --seed 1001 --out "$OUT/train" --threads 2
-# An older 80k train set left in place would silently change the deterministic recipe.
+# An older 80k train set left in place would silently change both recipes.
 count="$(jq -r .count "$OUT/train/manifest.json")"
 if [[ "$count" != 160000 ]]; then
   echo "train-default: $OUT/train holds $count episodes, expected 160000 (remove it to regenerate)" >&2
