@@ -13,6 +13,7 @@ add_library(clasp_models STATIC
   layers/linear.cpp
   layers/positional_encoding.cpp
   layers/transformer_block.cpp
+  losses/bce.cpp
   losses/clip_loss.cpp
   losses/cross_entropy.cpp
   losses/gaussian.cpp

@@ -7,6 +7,7 @@
 
 #include "models/caption/aux_train.h"
 #include "models/caption/captioner.h"
+#include "models/losses/bce.h"
 #include "models/policy/rollout.h"
 #include "models/train/episode_data.h"
 #include "sim/demonstrator.h"
@@ -194,7 +195,11 @@ LabelProbe probe_labels(const models::ClaspModel& model, const sim::Dataset& tra
 }
 
 json ImitationEval::to_json() const {
-  return {{"episodes", episodes}, {"pairs", pairs}, {"mse", mse}, {"zero_action_mse", zero_mse}};
+  json j = {{"episodes", episodes}, {"pairs", pairs}, {"mse", mse}, {"zero_action_mse", zero_mse}};
+  if (has_done)
+    j["done"] = {{"accuracy", done_accuracy}, {"share_done", done_share}, {"bce", done_bce},
+                 {"recall", done_recall}, {"precision", done_precision}};
+  return j;
 }
 
 ImitationEval evaluate_imitation(const models::ClaspModel& model, const AuxHeads& heads,
@@ -204,9 +209,12 @@ ImitationEval evaluate_imitation(const models::ClaspModel& model, const AuxHeads
   for (const auto& e : data.episodes) texts.push_back(e.instruction);
   const auto zl = model.encode_texts(texts);
   ImitationEval ev;
-  double se = 0, zero = 0;
+  ev.has_done = heads.config.done.enabled;
+  const double threshold = heads.config.done.threshold;
+  double se = 0, zero = 0, bce = 0;
+  long right = 0, positives = 0, predicted = 0, hits = 0;
   for (size_t i = 0; i < data.episodes.size(); ++i) {
-    models::MatF states, actions, pred;
+    models::MatF states, actions, pred, logits;
     policy::episode_pairs(data.episodes[i], states, actions);
     models::MatF z(states.rows(), model.embed_dim());
     for (Eigen::Index d = 0; d < z.cols(); ++d) z.col(d).setConstant(zl[i].mean[static_cast<size_t>(d)]);
@@ -214,12 +222,36 @@ ImitationEval evaluate_imitation(const models::ClaspModel& model, const AuxHeads
     heads.policy.forward(z, states, pred, cache);
     se += (pred - actions).squaredNorm();
     zero += actions.squaredNorm();
+    if (ev.has_done) {
+      const models::MatF done = policy::episode_done_labels(data.episodes[i]);
+      const models::MatF s0 = states.topRows(1).replicate(states.rows(), 1);
+      typename policy::DoneHead::Cache dc;
+      heads.done.forward(z, s0, states, logits, dc);
+      const models::MatF p = models::sigmoid<float>(logits);
+      bce += models::bce_with_logits_loss<float>(logits, done, nullptr) *
+             static_cast<double>(done.rows());
+      for (Eigen::Index t = 0; t < done.rows(); ++t) {
+        const bool truth = done(t, 0) > 0.5f, said = p(t, 0) >= threshold;
+        right += truth == said;
+        positives += truth;
+        predicted += said;
+        hits += truth && said;
+      }
+    }
     ev.pairs += states.rows();
     ev.episodes += 1;
   }
   const double n = static_cast<double>(ev.pairs) * policy::kActionDim;
   ev.mse = se / n;
   ev.zero_mse = zero / n;
+  if (ev.has_done) {
+    const double m = static_cast<double>(ev.pairs);
+    ev.done_accuracy = right / m;
+    ev.done_share = positives / m;
+    ev.done_bce = bce / m;
+    ev.done_recall = positives ? double(hits) / positives : 0;
+    ev.done_precision = predicted ? double(hits) / predicted : 0;
+  }
   return ev;
 }
 
@@ -232,19 +264,32 @@ GenerationMode parse_generation_mode(const std::string& name) {
               "generation mode must be random|text|prior|demonstrator, got '" + name + "'");
 }
 
+StopMode parse_stop_mode(const std::string& name) {
+  if (name == "auto") return StopMode::kAuto;
+  if (name == "none") return StopMode::kNone;
+  if (name == "done") return StopMode::kDone;
+  if (name == "oracle") return StopMode::kOracle;
+  if (name == "still") return StopMode::kStill;
+  throw Error(ErrorCode::kInvalidArgument,
+              "stop mode must be auto|none|done|oracle|still, got '" + name + "'");
+}
+
 json GenerationEval::to_json() const {
   json fam = json::object();
   for (int f = 0; f < sim::kNumTaskFamilies; ++f) {
     const int n = family_episodes[static_cast<size_t>(f)];
     fam[std::string(sim::family_name(static_cast<sim::TaskFamily>(f)))] = {
         {"episodes", n},
-        {"success_rate", n ? double(family_success[static_cast<size_t>(f)]) / n : 0.0}};
+        {"success_rate", n ? double(family_success[static_cast<size_t>(f)]) / n : 0.0},
+        {"final_success_rate", n ? double(family_final_success[static_cast<size_t>(f)]) / n : 0.0},
+        {"useful_rate", n ? double(family_useful[static_cast<size_t>(f)]) / n : 0.0}};
   }
   const double n = episodes ? episodes : 1;
   return {{"episodes", episodes},         {"useful_rate", useful_rate()},
           {"success_rate", success_rate()}, {"by_family", fam},
           {"pushed_off_rate", pushed_off / n}, {"still_rate", still / n},
-          {"final_success_rate", final_success / n}};
+          {"final_success_rate", final_success / n}, {"stopped_rate", stopped / n},
+          {"mean_steps", static_cast<double>(steps) / n}};
 }
 
 GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHeads* heads,
@@ -256,6 +301,26 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
   gc.split = sim::parse_split(o.split);
   gc.seed = o.seed;
   gc.max_steps = o.horizon;
+  policy::StopRule stop;
+  if (needs_model) {
+    const bool head = heads->config.done.enabled;
+    CLASP_CHECK(o.stop != StopMode::kDone || head,
+                "generation eval: --stop done needs heads with a done head (these have none: use "
+                "--stop none, or train them with a \"done\" section)");
+    if (head && (o.stop == StopMode::kAuto || o.stop == StopMode::kDone))
+      stop = policy::StopRule::from_head(heads->done);
+    if (o.stop_threshold > 0) stop.threshold = o.stop_threshold;
+    if (o.stop_patience > 0) stop.patience = o.stop_patience;
+    if (o.stop_hold >= 0) stop.hold = o.stop_hold == 1;
+    if (o.stop == StopMode::kStill) {
+      CLASP_CHECK(o.stop_still_action > 0, "generation eval: --stop still needs --stop-action > 0");
+      stop.still_action = o.stop_still_action;
+    }
+  }
+  const double temperature =
+      o.prior_temperature > 0 ? o.prior_temperature : (heads ? heads->config.prior.temperature : 1.0);
+  const bool normalise = o.prior_normalise >= 0 ? o.prior_normalise == 1
+                                               : (heads && heads->config.prior.normalise);
   GenerationEval ev;
   sim::World world(gc.world);
   Rng noise = Rng::stream(o.seed, 0xA11CEull);
@@ -280,13 +345,19 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
         } else {
           models::MatF s0(1, sim::kStateDim);
           sim::state_vector(start, std::span<float>(s0.data(), static_cast<size_t>(sim::kStateDim)));
-          z = heads->prior.sample(s0, noise);
+          z = heads->prior.sample(s0, noise, temperature);
+          // The text means the policy follows are unit length; a flow sample need not be.
+          if (normalise && z.norm() > 0) z /= z.norm();
         }
-        tr = policy::rollout_policy(world, heads->policy, z, o.horizon);
+        if (o.stop == StopMode::kOracle)
+          stop.oracle = [&task](const sim::BoardState& s) { return task.succeeded(s); };
+        tr = policy::rollout_policy(world, heads->policy, z, o.horizon, stop);
+        ev.stopped += tr.stopped_at >= 0;
       }
       for (const auto& s : tr.states) success = success || task.succeeded(s);
       states = std::move(tr.states);
     }
+    ev.steps += static_cast<long>(states.size()) - 1;
     const int f = static_cast<int>(task.label().family);
     const bool useful = policy::useful_trajectory(start, states.back());
     bool off = false, moved = false;
@@ -305,6 +376,8 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
     ev.success += success;
     ev.family_episodes[static_cast<size_t>(f)] += 1;
     ev.family_success[static_cast<size_t>(f)] += success;
+    ev.family_final_success[static_cast<size_t>(f)] += task.succeeded(states.back());
+    ev.family_useful[static_cast<size_t>(f)] += useful;
   }
   return ev;
 }

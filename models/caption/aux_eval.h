@@ -65,11 +65,16 @@ CaptionEval oracle_captions(const AuxConfig& config, const sim::Dataset& train,
 /// The policy's open-loop imitation error on demonstrations (held-out ones: another split or
 /// seed): the mean squared error of pi(z, s_t), z the mean text embedding of the instruction (as
 /// in text-conditioned generation), against the demonstrator's normalised actions at every step;
-/// zero_mse is that of the zero action, the reference a policy must beat.
+/// zero_mse is that of the zero action, the reference a policy must beat. With a done head, also
+/// its classification of every state (p(done) >= the done head's threshold against
+/// policy::episode_done_labels) and the share of done states (a constant guess's reference).
 struct ImitationEval {
   int episodes = 0;
   long pairs = 0;
   double mse = 0, zero_mse = 0;
+  bool has_done = false;
+  double done_accuracy = 0, done_share = 0, done_bce = 0;
+  double done_recall = 0, done_precision = 0;  // of the "done" class
   nlohmann::json to_json() const;
 };
 ImitationEval evaluate_imitation(const models::ClaspModel& model, const AuxHeads& heads,
@@ -79,12 +84,24 @@ enum class GenerationMode { kRandom, kText, kPrior, kDemonstrator };
 /// "random" | "text" | "prior" | "demonstrator"; anything else -> clasp::Error.
 GenerationMode parse_generation_mode(const std::string& name);
 
+/// When a generated behaviour ends (policy/rollout.h, StopRule): kAuto = the done head if the
+/// heads have one, else the full horizon; kNone = the full horizon; kDone = the done head (heads
+/// without one -> clasp::Error); kOracle = the task's own success predicate (a diagnostic:
+/// the ceiling of a perfect done head); kStill = the policy's own action norm falls below
+/// stop_still_action (no head needed).
+enum class StopMode { kAuto, kNone, kDone, kOracle, kStill };
+/// "auto" | "none" | "done" | "oracle" | "still"; anything else -> clasp::Error.
+StopMode parse_stop_mode(const std::string& name);
+
 struct GenerationEval {
   int episodes = 0, useful = 0, success = 0;
   // Why a trajectory is not useful, and whether the task still holds at the end (success counts
   // the predicate at any step): diagnostics beside the paper's figures.
   int pushed_off = 0, still = 0, final_success = 0;
+  int stopped = 0;      // behaviours the stop rule ended before the horizon
+  long steps = 0;       // control steps executed, all episodes
   std::array<int, sim::kNumTaskFamilies> family_episodes{}, family_success{};
+  std::array<int, sim::kNumTaskFamilies> family_final_success{}, family_useful{};
   double useful_rate() const { return episodes ? double(useful) / episodes : 0; }
   double success_rate() const { return episodes ? double(success) / episodes : 0; }
   nlohmann::json to_json() const;
@@ -94,7 +111,14 @@ struct GenerationOptions {
   int episodes = 200;
   uint64_t seed = 1;         // episode layouts (sim::setup_episode) and sampling noise
   std::string split = "unseen";
-  int horizon = 100;         // control steps per generated behaviour
+  int horizon = 100;         // control steps per generated behaviour (at most)
+  StopMode stop = StopMode::kAuto;
+  double stop_threshold = 0;                     // > 0: override the done head's threshold
+  int stop_patience = 0;                         // > 0: override the done head's patience
+  int stop_hold = -1;                            // 0 / 1: override the done head's hold
+  double stop_still_action = 0;                  // > 0: kStill's action-norm threshold
+  double prior_temperature = 0;                  // > 0: override the heads' prior.temperature
+  int prior_normalise = -1;                      // 0 / 1: override the heads' prior.normalise
   /// Called after each episode with its command, the states visited (start first) and the
   /// outcome (for contact sheets); may be empty.
   std::function<void(int index, const std::string& instruction,

@@ -35,7 +35,7 @@ AuxConfig AuxConfig::from_json(const json& j) {
   AuxConfig c;
   c.lm.max_len = 40;
   if (j.is_null()) return c;  // no config: every default
-  only_keys(j, "aux", {"lm", "mapper", "prior", "policy", "train"});
+  only_keys(j, "aux", {"lm", "mapper", "prior", "policy", "done", "train"});
   if (j.contains("lm")) {
     const auto& s = j["lm"];
     only_keys(s, "lm", {"dim", "layers", "heads", "ffn", "max_len", "dropout"});
@@ -56,10 +56,12 @@ AuxConfig AuxConfig::from_json(const json& j) {
   }
   if (j.contains("prior")) {
     const auto& s = j["prior"];
-    only_keys(s, "prior", {"couplings", "hidden", "hidden_layers"});
+    only_keys(s, "prior", {"couplings", "hidden", "hidden_layers", "temperature", "normalise"});
     get(s, "prior", "couplings", c.prior.couplings);
     get(s, "prior", "hidden", c.prior.hidden);
     get(s, "prior", "hidden_layers", c.prior.hidden_layers);
+    get(s, "prior", "temperature", c.prior.temperature);
+    get(s, "prior", "normalise", c.prior.normalise);
   }
   if (j.contains("policy")) {
     const auto& s = j["policy"];
@@ -67,13 +69,24 @@ AuxConfig AuxConfig::from_json(const json& j) {
     get(s, "policy", "hidden", c.policy.hidden);
     get(s, "policy", "layers", c.policy.layers);
   }
+  if (j.contains("done")) {  // the section's presence turns the done head on
+    const auto& s = j["done"];
+    only_keys(s, "done", {"hidden", "layers", "threshold", "patience", "hold"});
+    c.done.enabled = true;
+    get(s, "done", "hidden", c.done.hidden);
+    get(s, "done", "layers", c.done.layers);
+    get(s, "done", "threshold", c.done.threshold);
+    get(s, "done", "patience", c.done.patience);
+    get(s, "done", "hold", c.done.hold);
+  }
   if (j.contains("train")) {
     const auto& s = j["train"];
     only_keys(s, "train", {"lm_steps", "lm_corpus", "caption_steps", "prior_steps", "policy_steps",
                            "batch_size", "lr", "seed", "beta_align", "beta_caption",
                            "beta_policy", "policy_pairs", "policy_batch", "policy_lr",
-                           "policy_sample_z", "policy_z",
-                           "dart_episodes", "dart_noise", "dart_seed", "dart_idle_steps"});
+                           "policy_sample_z", "policy_z", "prior_z",
+                           "dart_episodes", "dart_noise", "dart_seed", "dart_idle_steps",
+                           "done_steps", "done_batch", "done_lr"});
     auto& t = c.train;
     get(s, "train", "lm_steps", t.lm_steps);
     get(s, "train", "lm_corpus", t.lm_corpus);
@@ -91,12 +104,19 @@ AuxConfig AuxConfig::from_json(const json& j) {
     get(s, "train", "policy_lr", t.policy_lr);
     get(s, "train", "policy_sample_z", t.policy_sample_z);
     get(s, "train", "policy_z", t.policy_z);
+    get(s, "train", "prior_z", t.prior_z);
     get(s, "train", "dart_episodes", t.dart_episodes);
     get(s, "train", "dart_noise", t.dart_noise);
     get(s, "train", "dart_seed", t.dart_seed);
     get(s, "train", "dart_idle_steps", t.dart_idle_steps);
+    get(s, "train", "done_steps", t.done_steps);
+    get(s, "train", "done_batch", t.done_batch);
+    get(s, "train", "done_lr", t.done_lr);
   }
   const auto& t = c.train;
+  CLASP_CHECK(t.prior_z == "behaviour" || t.prior_z == "text",
+              "aux config: train.prior_z must be \"behaviour\" or \"text\", got \"", t.prior_z,
+              "\"");
   CLASP_CHECK(t.policy_z == "text" || t.policy_z == "text+behaviour",
               "aux config: train.policy_z must be \"text\" or \"text+behaviour\", got \"",
               t.policy_z, "\"");
@@ -107,20 +127,28 @@ AuxConfig AuxConfig::from_json(const json& j) {
                   t.policy_steps >= 0 && t.batch_size >= 1 && t.lr > 0 && t.beta_align >= 0 &&
                   t.beta_caption >= 0 && t.beta_policy >= 0 && t.policy_pairs >= 1 &&
                   t.policy_batch >= 1 && t.policy_lr >= 0 && t.dart_episodes >= 0 &&
-                  t.dart_noise >= 0 && t.dart_idle_steps >= 0,
-              "aux config: train steps, betas, policy_lr, dart_* must be >= 0, "
-              "batch_size, policy_pairs, policy_batch >= 1, lr > 0");
+                  t.dart_noise >= 0 && t.dart_idle_steps >= 0 && t.done_steps >= 0 &&
+                  t.done_batch >= 1 && t.done_lr >= 0,
+              "aux config: train steps, betas, policy_lr, dart_*, done_lr must be >= 0, "
+              "batch_size, policy_pairs, policy_batch, done_batch >= 1, lr > 0");
+  CLASP_CHECK(c.done.threshold > 0 && c.done.threshold < 1 && c.done.patience >= 1 &&
+                  c.done.hidden >= 1 && c.done.layers >= 2,
+              "aux config: done.threshold must be in (0, 1), done.patience and done.hidden >= 1, "
+              "done.layers >= 2");
+  CLASP_CHECK(c.prior.temperature > 0, "aux config: prior.temperature must be > 0, got ",
+              c.prior.temperature);
   return c;
 }
 
 json AuxConfig::to_json() const {
-  return json{
+  json j{
       {"lm", {{"dim", lm.dim}, {"layers", lm.layers}, {"heads", lm.heads}, {"ffn", lm.ffn_dim},
               {"max_len", lm.max_len}, {"dropout", lm.dropout}}},
       {"mapper", {{"prefix_len", mapper.prefix_len}, {"layers", mapper.layers},
                   {"heads", mapper.heads}, {"ffn", mapper.ffn_dim}}},
       {"prior", {{"couplings", prior.couplings}, {"hidden", prior.hidden},
-                 {"hidden_layers", prior.hidden_layers}}},
+                 {"hidden_layers", prior.hidden_layers}, {"temperature", prior.temperature},
+                 {"normalise", prior.normalise}}},
       {"policy", {{"hidden", policy.hidden}, {"layers", policy.layers}}},
       {"train", {{"lm_steps", train.lm_steps}, {"lm_corpus", train.lm_corpus},
                  {"caption_steps", train.caption_steps},
@@ -130,8 +158,15 @@ json AuxConfig::to_json() const {
                  {"beta_policy", train.beta_policy}, {"policy_pairs", train.policy_pairs},
                  {"policy_batch", train.policy_batch}, {"policy_lr", train.policy_lr},
                  {"policy_sample_z", train.policy_sample_z}, {"policy_z", train.policy_z},
+                 {"prior_z", train.prior_z},
                  {"dart_episodes", train.dart_episodes}, {"dart_noise", train.dart_noise},
-                 {"dart_seed", train.dart_seed}, {"dart_idle_steps", train.dart_idle_steps}}}};
+                 {"dart_seed", train.dart_seed}, {"dart_idle_steps", train.dart_idle_steps},
+                 {"done_steps", train.done_steps}, {"done_batch", train.done_batch},
+                 {"done_lr", train.done_lr}}}};
+  if (done.enabled)
+    j["done"] = {{"hidden", done.hidden}, {"layers", done.layers}, {"threshold", done.threshold},
+                 {"patience", done.patience}, {"hold", done.hold}};
+  return j;
 }
 
 AuxHeads AuxHeads::create(AuxConfig c, int vocab, int z_dim) {
@@ -150,6 +185,12 @@ AuxHeads AuxHeads::create(AuxConfig c, int vocab, int z_dim) {
   h.mapper = Mapper("aux.mapper", c.mapper, rng);
   h.prior = prior::RealNvp("aux.prior", c.prior, rng);
   h.policy = policy::Policy("aux.policy", c.policy, rng);
+  if (c.done.enabled) {  // its own stream: the others initialise as in heads without it
+    h.config.done.z_dim = z_dim;
+    h.config.done.state_dim = sim::kStateDim;
+    Rng done_rng(c.train.seed * 7919 + 29);
+    h.done = policy::DoneHead("aux.done", h.config.done, done_rng);
+  }
   return h;
 }
 
@@ -159,6 +200,7 @@ models::ParamList<float> AuxHeads::params() {
   mapper.collect(p);
   prior.collect(p);
   policy.collect(p);
+  if (config.done.enabled) done.collect(p);
   return p;
 }
 

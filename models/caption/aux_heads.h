@@ -4,12 +4,14 @@
 //   {
 //     "lm":     {"dim":64, "layers":2, "heads":4, "ffn":128, "max_len":40},
 //     "mapper": {"prefix_len":10, "layers":2, "heads":4, "ffn":128},
-//     "prior":  {"couplings":4, "hidden":128, "hidden_layers":2},
+//     "prior":  {"couplings":4, "hidden":128, "hidden_layers":2, "temperature":1, "normalise":false},
 //     "policy": {"hidden":128, "layers":6},
+//     "done":   {"hidden":128, "layers":4, "threshold":0.5, "patience":2, "hold":true}, (optional: the done head)
 //     "train":  {"lm_steps":800, "lm_corpus":"train", "caption_steps":1500, "prior_steps":1500, "policy_steps":3000,
 //                "batch_size":32, "lr":1e-3, "seed":1, "beta_align":1.0, "beta_caption":1.0,
 //                "beta_policy":1.0, "policy_pairs":4, "policy_batch":128, "policy_lr":0,
-//                "dart_episodes":0, "dart_noise":0.3, "dart_seed":3003, "dart_idle_steps":3}
+//                "dart_episodes":0, "dart_noise":0.3, "dart_seed":3003, "dart_idle_steps":3,
+//                "done_steps":0, "done_batch":512, "done_lr":0}
 //   }
 #pragma once
 
@@ -19,6 +21,7 @@
 
 #include "models/caption/mapper.h"
 #include "models/clasp_model.h"
+#include "models/policy/done_head.h"
 #include "models/policy/policy.h"
 #include "models/prior/real_nvp.h"
 
@@ -52,6 +55,10 @@ struct AuxTrainConfig {
   // demonstration draws z_l or that episode's own behaviour embedding z_b with equal odds, so
   // the policy also decodes the behaviour embeddings the prior samples).
   std::string policy_z = "text";
+  // What the prior p(z | s_0) is fitted to: "behaviour" (the paper: the behaviour embeddings z_b)
+  // or "text" (the text embeddings z_l of the episodes' commands, the z the policy learned to
+  // follow; in a perfectly aligned space the two coincide).
+  std::string prior_z = "behaviour";
   // Noise-injected demonstrations for the policy (policy/noisy_demos.h; beyond the paper): this
   // many extra train-split episodes, seed `dart_seed`, executed-action noise `dart_noise` (std,
   // units of the demonstrator's step). 0 episodes: clean demonstrations only, as the paper.
@@ -59,6 +66,12 @@ struct AuxTrainConfig {
   double dart_noise = 0.3;
   uint64_t dart_seed = 3003;
   int dart_idle_steps = 3;  // idle (zero-action) steps recorded after success, as sim's extra_steps
+  // The done head (AuxConfig::done; heads on a frozen encoder): steps of done_batch (state, done
+  // label) pairs drawn uniformly over the clean and noise-injected demonstrations, learning rate
+  // (0: `lr`).
+  int done_steps = 0;
+  int done_batch = 512;
+  double done_lr = 0.0;
 };
 
 struct AuxConfig {
@@ -66,6 +79,7 @@ struct AuxConfig {
   MapperConfig mapper;     // z_dim, dim set from the encoder and the LM
   prior::RealNvpConfig prior;  // dim, cond_dim set from the encoder and sim::kStateDim
   policy::PolicyConfig policy;  // z_dim, state_dim likewise
+  policy::DoneHeadConfig done;  // enabled by a "done" section; z_dim, state_dim likewise
   AuxTrainConfig train;
 
   /// Defaults sized for 2 cores (null JSON: all defaults); unknown keys or bad values -> clasp::Error naming the key.
@@ -79,6 +93,7 @@ struct AuxHeads {
   Mapper mapper;
   prior::RealNvp prior;
   policy::Policy policy;
+  policy::DoneHead done;  // only when config.done.enabled
 
   /// Fresh heads for a vocabulary of `vocab` tokens and embeddings of width `z_dim`.
   static AuxHeads create(AuxConfig config, int vocab, int z_dim);

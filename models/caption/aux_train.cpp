@@ -84,6 +84,7 @@ std::vector<AuxEpisode> prepare_aux_episodes(const models::ClaspModel& model,
     sim::state_vector(e.states.front(),
                       std::span<float>(a.s0.data(), static_cast<size_t>(sim::kStateDim)));
     policy::episode_pairs(e, a.states, a.actions);
+    a.done = policy::episode_done_labels(e);
     out.push_back(std::move(a));
   }
   return out;
@@ -159,6 +160,7 @@ void train_prior(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episod
   Tail tail;
   models::ParamList<float> p;
   h.prior.collect(p);
+  const bool text = t.prior_z == "text";
   models::AdamW opt({.lr = t.lr, .weight_decay = 0.0, .clip_norm = 5.0});
   const Eigen::Index B = t.batch_size, D = episodes[0].z_b_mu.cols();
   StageBar bar(progress, "prior", t.prior_steps);
@@ -166,7 +168,8 @@ void train_prior(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episod
     models::MatF z(B, D), c(B, sim::kStateDim);
     for (Eigen::Index i = 0; i < B; ++i) {
       const auto& e = episodes[rng.below(episodes.size())];
-      z.row(i) = draw(e.z_b_mu, e.z_b_sigma, sample, rng);
+      z.row(i) = text ? draw(e.z_l_mu, e.z_l_sigma, sample, rng)
+                      : draw(e.z_b_mu, e.z_b_sigma, sample, rng);
       c.row(i) = e.s0;
     }
     models::zero_grads(p);
@@ -269,6 +272,58 @@ void train_policy_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& 
   }
 }
 
+void train_done_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episodes,
+                     AuxTrainStats* stats, bool progress, const std::vector<AuxEpisode>& extra) {
+  CLASP_CHECK(h.config.done.enabled, "aux training: these heads have no done head");
+  const auto& t = h.config.train;
+  // (state, done label) pairs drawn uniformly over both sets, as the policy's pairs.
+  std::vector<const AuxEpisode*> all;
+  for (const auto* set : {&episodes, &extra})
+    for (const auto& e : *set)
+      if (e.states.rows() > 0) all.push_back(&e);
+  std::vector<uint64_t> first;
+  uint64_t pairs = 0;
+  for (const auto* e : all) {
+    CLASP_CHECK(e->done.rows() == e->states.rows() && e->s0.cols() == sim::kStateDim,
+                "aux training: the done head needs a start state and a done label per state");
+    first.push_back(pairs);
+    pairs += static_cast<uint64_t>(e->states.rows());
+  }
+  CLASP_CHECK(pairs > 0, "aux training: no states for the done head");
+  Rng rng = Rng::stream(t.seed, 15);
+  Tail tail;
+  models::ParamList<float> p;
+  h.done.collect(p);
+  const double lr = t.done_lr > 0 ? t.done_lr : t.lr;
+  models::AdamW opt({.lr = lr, .weight_decay = 0.0, .clip_norm = 1.0});
+  AuxTrainConfig sched = t;
+  sched.lr = lr;
+  const Eigen::Index rows = t.done_batch, D = all[0]->z_l_mu.cols();
+  StageBar bar(progress, "done", t.done_steps);
+  for (int s = 0; s < t.done_steps; ++s) {
+    models::MatF z(rows, D), s0(rows, sim::kStateDim), st(rows, sim::kStateDim), y(rows, 1);
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      const uint64_t k = rng.below(pairs);
+      const size_t i = static_cast<size_t>(std::upper_bound(first.begin(), first.end(), k) -
+                                           first.begin()) - 1;
+      const auto& e = *all[i];
+      const auto step = static_cast<Eigen::Index>(k - first[i]);
+      z.row(r) = draw(e.z_l_mu, e.z_l_sigma, sample && t.policy_sample_z, rng);
+      s0.row(r) = e.s0;
+      st.row(r) = e.states.row(step);
+      y(r, 0) = e.done(step, 0);
+    }
+    models::zero_grads(p);
+    tail.add(policy::done_loss<float>(h.done, z, s0, st, y, nullptr));
+    opt.step(p, lr_at(sched, s, t.done_steps));
+    bar.tick(s, tail.mean_last());
+  }
+  if (stats) {
+    stats->done_loss = tail.mean_last();
+    stats->done_loss_first = tail.mean_first();
+  }
+}
+
 std::vector<AuxEpisode> prepare_noisy_episodes(const models::ClaspModel& model,
                                                const AuxTrainConfig& t) {
   policy::NoisyDemoConfig nc;
@@ -287,6 +342,8 @@ std::vector<AuxEpisode> prepare_noisy_episodes(const models::ClaspModel& model,
     a.z_l_sigma = row_of(zl[i].sigma);
     a.states = std::move(demos[i].states);
     a.actions = std::move(demos[i].actions);
+    a.done = std::move(demos[i].done);
+    if (a.states.rows() > 0) a.s0 = a.states.topRows(1);
     out.push_back(std::move(a));
   }
   return out;
@@ -304,13 +361,51 @@ AuxHeads train_aux(const AuxConfig& config, const models::ClaspModel& model,
   pretrain_lm(h, corpus, &st, progress);                                      // 1. then frozen
   if (t.beta_caption > 0) train_caption_head(h, sample, episodes, &st, progress);  // 2. mapper only
   train_prior(h, sample, episodes, &st, progress);                            // 3.
-  if (t.beta_policy > 0) {  // 4. (plus noise-injected demonstrations when configured)
-    const auto noisy = t.dart_episodes > 0 ? prepare_noisy_episodes(model, t)
-                                           : std::vector<AuxEpisode>{};
-    train_policy_head(h, sample, episodes, &st, progress, noisy);
-  }
+  const bool done = config.done.enabled && t.done_steps > 0;
+  // Noise-injected demonstrations when configured, for the policy and the done head.
+  const auto noisy = (t.beta_policy > 0 || done) && t.dart_episodes > 0
+                         ? prepare_noisy_episodes(model, t)
+                         : std::vector<AuxEpisode>{};
+  if (t.beta_policy > 0) train_policy_head(h, sample, episodes, &st, progress, noisy);  // 4.
+  if (done) train_done_head(h, sample, episodes, &st, progress, noisy);                // 5.
   if (stats) *stats = st;
   return h;
+}
+
+void retrain_heads(AuxHeads& heads, const AuxConfig& config, const std::string& stage,
+                   const models::ClaspModel& model, const std::vector<AuxEpisode>& episodes,
+                   AuxTrainStats* stats, bool progress) {
+  CLASP_CHECK(heads.config.mapper.z_dim == model.embed_dim(), "retraining heads: heads for width ",
+              heads.config.mapper.z_dim, ", model width ", model.embed_dim());
+  CLASP_CHECK(stage == "done" || stage == "prior",
+              "retraining heads: stage must be \"done\" or \"prior\", got \"", stage, "\"");
+  AuxConfig merged = heads.config;
+  if (stage == "prior") {
+    merged.prior = config.prior;
+    merged.train.prior_steps = config.train.prior_steps;
+    merged.train.prior_z = config.train.prior_z;
+  } else {
+    CLASP_CHECK(config.done.enabled && config.train.done_steps > 0,
+                "retraining the done head needs a \"done\" section and train.done_steps > 0");
+    merged.done = config.done;
+    merged.train.done_steps = config.train.done_steps;
+    merged.train.done_batch = config.train.done_batch;
+    merged.train.done_lr = config.train.done_lr;
+  }
+  // Fresh heads of the merged config draw the new head's initial parameters exactly as
+  // train_aux would; only that head is taken from them.
+  AuxHeads fresh = AuxHeads::create(merged, merged.lm.vocab, model.embed_dim());
+  heads.config = fresh.config;
+  if (stage == "prior") {
+    heads.prior = std::move(fresh.prior);
+    train_prior(heads, model.distributional(), episodes, stats, progress);
+    return;
+  }
+  heads.done = std::move(fresh.done);
+  const auto noisy = heads.config.train.dart_episodes > 0
+                         ? prepare_noisy_episodes(model, heads.config.train)
+                         : std::vector<AuxEpisode>{};
+  train_done_head(heads, model.distributional(), episodes, stats, progress, noisy);
 }
 
 }  // namespace clasp::caption

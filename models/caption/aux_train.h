@@ -9,6 +9,8 @@
 //   3. The prior: -log p(z_b | s_0) with z_b sampled likewise, s_0 the start state vector.
 //   4. L_pi: pi(z_l, s_t) against the demonstrator's normalised action, z_l a fresh sample of the
 //      episode instruction's text Gaussian.
+//   5. (optional) the done head: BCE of p(done | z_l, s_0, s_t) on the demonstrator's success
+//      oracle, on the same clean and noise-injected demonstrations.
 #pragma once
 
 #include <vector>
@@ -26,6 +28,7 @@ struct AuxEpisode {
   std::vector<int> caption;            // instruction token ids, no BOS/EOS
   models::MatF s0;                     // (1, kStateDim)
   models::MatF states, actions;        // (T, kStateDim), (T, 2) normalised
+  models::MatF done;                   // (T, 1) the done head's labels (policy::episode_done_labels)
 };
 
 /// Encodes `data` with `model` (feature width checked; bad episodes -> clasp::Error).
@@ -35,6 +38,7 @@ std::vector<AuxEpisode> prepare_aux_episodes(const models::ClaspModel& model,
 struct AuxTrainStats {
   double lm_loss = 0, caption_loss = 0, prior_nll = 0, policy_loss = 0;  // last-100-step means
   double lm_loss_first = 0, caption_loss_first = 0, prior_nll_first = 0, policy_loss_first = 0;
+  double done_loss = 0, done_loss_first = 0;  // the done head's BCE (policy.done)
 };
 
 /// The LM's pre-training sentences as token ids (no BOS/EOS), by `kind` (AuxTrainConfig::lm_corpus):
@@ -61,12 +65,24 @@ void train_prior(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& ep
 void train_caption_head(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& episodes,
                         AuxTrainStats* stats, bool progress);
 /// Stage 4 alone: the policy on L_pi from text embeddings z_l (sampled when `sample`), on the
-/// state-action pairs of `episodes` and `extra` (e.g. prepare_noisy_episodes), drawn uniformly.
+/// state-action pairs of `episodes` and `extra` (e.g. prepare_noisy_episodes), drawn uniformly;
+/// Stage 5 (when the heads have a done head): its BCE on (z_l, s_0, s_t) -> done label, pairs
+/// drawn uniformly over `episodes` and `extra` (train.done_steps x train.done_batch).
 void train_policy_head(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& episodes,
                        AuxTrainStats* stats, bool progress,
                        const std::vector<AuxEpisode>& extra = {});
+void train_done_head(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& episodes,
+                     AuxTrainStats* stats, bool progress, const std::vector<AuxEpisode>& extra = {});
+/// Replaces one head of trained heads by a fresh one trained as in train_aux, the others kept:
+/// stage "done" (config.done, train.done_*; with the heads' own noise-injected demonstrations)
+/// or "prior" (config.prior, train.prior_steps / prior_z). Each head has its own initialisation
+/// and sampling streams, so the result equals training all heads with the merged config.
+/// Unknown stage, no "done" section for "done", width mismatch -> clasp::Error.
+void retrain_heads(AuxHeads& heads, const AuxConfig& config, const std::string& stage,
+                   const models::ClaspModel& model, const std::vector<AuxEpisode>& episodes,
+                   AuxTrainStats* stats, bool progress);
 /// config.dart_episodes noise-injected demonstrations (policy/noisy_demos.h) with the text
-/// embeddings of their instructions; only z_l, states and actions are filled.
+/// embeddings of their instructions; only z_l, s0, states, actions and done are filled.
 std::vector<AuxEpisode> prepare_noisy_episodes(const models::ClaspModel& model,
                                                const AuxTrainConfig& config);
 

@@ -80,6 +80,9 @@ AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const s
   CLASP_CHECK(data.episodes.size() >= 2, "joint training needs at least 2 episodes");
   CLASP_CHECK(t.beta_align > 0 || t.beta_caption > 0 || t.beta_policy > 0,
               "joint training: every beta is 0, nothing to train");
+  CLASP_CHECK(!config.done.enabled,
+              "joint training: the done head is trained on a frozen encoder only "
+              "(clasp-eval-aux train); remove the \"done\" section");
   Eigen::setNbThreads(tc.threads);
   omp_set_num_threads(tc.threads);
   AuxHeads h = AuxHeads::create(config, model.tokenizer().size(), model.embed_dim());

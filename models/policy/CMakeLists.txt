@@ -2,5 +2,5 @@
 if(TARGET clasp_policy)
   return()
 endif()
-add_library(clasp_policy STATIC policy.cpp rollout.cpp noisy_demos.cpp)
+add_library(clasp_policy STATIC policy.cpp done_head.cpp rollout.cpp noisy_demos.cpp)
 target_link_libraries(clasp_policy PUBLIC clasp_models clasp_sim)

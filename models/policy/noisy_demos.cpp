@@ -29,6 +29,7 @@ std::vector<NoisyDemo> noisy_demonstrations(const NoisyDemoConfig& c) {
     Rng noise = Rng::stream(c.seed ^ 0xDA27ull, i);
     std::vector<sim::BoardState> states;
     std::vector<sim::Vec2> labels;
+    std::vector<float> done;  // the task held at this or an earlier step (the done head's label)
     sim::BoardState s = world.state();
     int idle_left = -1;
     for (int t = 0; t < c.max_steps; ++t) {
@@ -42,6 +43,7 @@ std::vector<NoisyDemo> noisy_demonstrations(const NoisyDemoConfig& c) {
       }
       states.push_back(s);
       labels.push_back(clean);
+      done.push_back(idle_left >= 0 ? 1.0f : 0.0f);
       const double sd = c.noise * sim::kOracleMaxStep;
       world.step({clean.x + sd * noise.normal(), clean.y + sd * noise.normal()});
       s = world.state();
@@ -52,11 +54,13 @@ std::vector<NoisyDemo> noisy_demonstrations(const NoisyDemoConfig& c) {
     const auto T = static_cast<Eigen::Index>(states.size());
     d.states.resize(T, sim::kStateDim);
     d.actions.resize(T, 2);
+    d.done.resize(T, 1);
     for (Eigen::Index k = 0; k < T; ++k) {
       sim::state_vector(states[static_cast<size_t>(k)], row);
       for (int j = 0; j < sim::kStateDim; ++j) d.states(k, j) = row[static_cast<size_t>(j)];
       d.actions(k, 0) = static_cast<float>(labels[static_cast<size_t>(k)].x / sim::kOracleMaxStep);
       d.actions(k, 1) = static_cast<float>(labels[static_cast<size_t>(k)].y / sim::kOracleMaxStep);
+      d.done(k, 0) = done[static_cast<size_t>(k)];
     }
     if (T > 0) out.push_back(std::move(d));
   }

@@ -27,6 +27,7 @@ struct NoisyDemoConfig {
 struct NoisyDemo {
   std::string instruction;       // the episode's command (one train phrasing of its label)
   models::MatF states, actions;  // (T, kStateDim) visited states, (T, 2) clean normalised actions
+  models::MatF done;             // (T, 1): 1 from the first state in which the task holds on
   bool success = false;          // the task's predicate held at the end
 };
 

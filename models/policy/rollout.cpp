@@ -30,18 +30,58 @@ void episode_pairs(const sim::Episode& e, models::MatF& states, models::MatF& ac
   CLASP_CHECK(actions.allFinite(), "episode ", e.id, ": non-finite action");
 }
 
+models::MatF episode_done_labels(const sim::Episode& e) {
+  CLASP_CHECK(e.num_steps() >= 1 && static_cast<int>(e.states.size()) == e.num_steps() + 1,
+              "episode ", e.id, ": ", e.states.size(), " states for ", e.num_steps(), " actions");
+  const sim::Task task = sim::Task::from_label(e.label, e.states.front());
+  models::MatF done(e.num_steps(), 1);
+  bool reached = false;
+  for (int t = 0; t < e.num_steps(); ++t) {
+    reached = reached || task.succeeded(e.states[static_cast<size_t>(t)]);
+    done(t, 0) = reached ? 1.0f : 0.0f;
+  }
+  return done;
+}
+
+StopRule StopRule::from_head(const DoneHead& head) {
+  StopRule r;
+  r.head = &head;
+  r.threshold = head.config().threshold;
+  r.patience = head.config().patience;
+  r.hold = head.config().hold;
+  return r;
+}
+
 Trajectory rollout_policy(sim::World& world, const Policy& policy, const models::MatF& z,
-                          int steps) {
+                          int steps, const StopRule& stop) {
   CLASP_CHECK(steps >= 0, "rollout: negative step count");
   CLASP_CHECK(z.rows() == 1, "rollout: one embedding, got ", z.rows(), " rows");
+  CLASP_CHECK(stop.threshold > 0 && stop.threshold < 1 && stop.patience >= 1,
+              "rollout: stop threshold must be in (0, 1) and patience >= 1 (got ", stop.threshold,
+              ", ", stop.patience, ")");
   Trajectory tr;
   tr.states.push_back(world.state());
+  const models::MatF s0 = state_row(stop.start ? *stop.start : tr.states.front());
   typename Policy::Cache cache;
   models::MatF a;
+  int firing = 0;
   for (int t = 0; t < steps; ++t) {
-    policy.forward(z, state_row(tr.states.back()), a, cache);
-    const sim::Vec2 act{std::clamp(static_cast<double>(a(0, 0)), -1.0, 1.0) * sim::kOracleMaxStep,
-                        std::clamp(static_cast<double>(a(0, 1)), -1.0, 1.0) * sim::kOracleMaxStep};
+    const models::MatF st = state_row(tr.states.back());
+    policy.forward(z, st, a, cache);
+    const bool fires = stop.oracle         ? stop.oracle(tr.states.back())
+                       : stop.head         ? stop.head->probability(z, s0, st) >= stop.threshold
+                       : stop.still_action > 0 ? a.norm() < stop.still_action
+                                               : false;
+    firing = fires ? firing + 1 : 0;
+    if (firing >= stop.patience) {
+      tr.stopped_at = t;
+      break;
+    }
+    auto scaled = [](float v) {
+      return std::clamp(static_cast<double>(v), -1.0, 1.0) * sim::kOracleMaxStep;
+    };
+    const sim::Vec2 act = fires && stop.hold ? sim::Vec2{0, 0}
+                                             : sim::Vec2{scaled(a(0, 0)), scaled(a(0, 1))};
     world.step(act);
     tr.actions.push_back(act);
     tr.states.push_back(world.state());

@@ -3,8 +3,10 @@
 // rearranged, none pushed off the board).
 #pragma once
 
+#include <functional>
 #include <vector>
 
+#include "models/policy/done_head.h"
 #include "models/policy/policy.h"
 #include "sim/episode.h"
 #include "sim/world.h"
@@ -15,15 +17,43 @@ namespace clasp::policy {
 /// of states[0..T-1], actions (T, 2) divided by sim::kOracleMaxStep.
 void episode_pairs(const sim::Episode& episode, models::MatF& states, models::MatF& actions);
 
+/// Labels for the done head: (T, 1), 1 at every step at or after the first state in which the
+/// episode's task predicate holds (sim::Task::from_label on its start state; this includes the
+/// idle steps the demonstrator records after success), else 0.
+models::MatF episode_done_labels(const sim::Episode& episode);
+
 struct Trajectory {
   std::vector<sim::BoardState> states;  // T+1
   std::vector<sim::Vec2> actions;       // T, metres
+  int stopped_at = -1;                  // the step at which the stop rule ended it; -1: never
 };
 
-/// Runs pi(z, s_t) for `steps` control steps from the world's current state; z is (1, Dz). Each
-/// normalised action is clipped to [-1, 1] per axis, then scaled by sim::kOracleMaxStep.
+/// When a closed-loop behaviour ends before its step budget. A step "fires" when the done head
+/// says p(done | z, s_0, s_t) >= threshold (or, for the diagnostic `oracle`, when it holds for
+/// s_t). A firing step holds still (zero action) when `hold`, else acts as usual; the behaviour
+/// ends at the `patience`-th firing step in a row (patience 1: at the first), without acting. A
+/// step that does not fire resets the count. No head and no oracle: the whole budget.
+struct StopRule {
+  const DoneHead* head = nullptr;
+  double threshold = 0.5;
+  int patience = 2;
+  bool hold = true;
+  std::function<bool(const sim::BoardState&)> oracle;  // replaces the head when set
+  // > 0: a step also fires when the policy's own normalised action is shorter than this (the
+  // demonstrations idle after success, so a policy that has cloned them slows down at the goal).
+  double still_action = 0;
+  // The behaviour's start state s_0 the head reads, when a rollout resumes a behaviour midway
+  // (default: the world's state when the rollout begins).
+  const sim::BoardState* start = nullptr;
+  /// The rule `head`'s config asks for (DoneHeadConfig threshold, patience).
+  static StopRule from_head(const DoneHead& head);
+};
+
+/// Runs pi(z, s_t) for up to `steps` control steps from the world's current state (s_0); z is
+/// (1, Dz). Each normalised action is clipped to [-1, 1] per axis, then scaled by
+/// sim::kOracleMaxStep. `stop` may end it earlier (bad threshold / patience -> clasp::Error).
 Trajectory rollout_policy(sim::World& world, const Policy& policy, const models::MatF& z,
-                          int steps);
+                          int steps, const StopRule& stop = {});
 /// Random exploration: i.i.d. actions uniform in [-kOracleMaxStep, kOracleMaxStep]^2.
 Trajectory rollout_random(sim::World& world, int steps, Rng& rng);
 

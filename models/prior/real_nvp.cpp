@@ -140,9 +140,11 @@ ColVec<S> RealNvpT<S>::log_prob(const Mat<S>& z, const Mat<S>& cond) const {
 }
 
 template <typename S>
-Mat<S> RealNvpT<S>::sample(const Mat<S>& cond, Rng& rng) const {
+Mat<S> RealNvpT<S>::sample(const Mat<S>& cond, Rng& rng, double temperature) const {
   CLASP_CHECK(cond.rows() > 0, "RealNVP sample: no conditions");
-  const Mat<S> g = models::standard_normal<S>(cond.rows(), config_.dim, rng);
+  CLASP_CHECK(temperature > 0, "RealNVP sample: temperature must be > 0, got ", temperature);
+  const Mat<S> g =
+      models::standard_normal<S>(cond.rows(), config_.dim, rng) * static_cast<S>(temperature);
   Mat<S> z;
   inverse(g, cond, z);
   return z;

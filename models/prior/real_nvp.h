@@ -31,6 +31,11 @@ struct RealNvpConfig {
   int couplings = 4;    // the paper's value
   int hidden = 128;     // MLP width (ReSkill: 512)
   int hidden_layers = 2;
+  // Scale of the base Gaussian when sampling (g ~ N(0, T^2 I)); T < 1 draws from nearer the
+  // mode (the "temperature" of Glow / RealNVP sampling). Training ignores it.
+  double temperature = 1.0;
+  // Generation only: scale each sample to unit length (the length of the embedding means).
+  bool normalise = false;
 };
 
 template <typename S>
@@ -60,8 +65,13 @@ class RealNvpT {
 
   /// log p(z | cond) per row (N), in nats.
   ColVec<S> log_prob(const Mat<S>& z, const Mat<S>& cond) const;
-  /// N samples z = f^-1(g; cond), g ~ N(0, I) from `rng`; cond has N rows.
-  Mat<S> sample(const Mat<S>& cond, Rng& rng) const;
+  /// N samples z = f^-1(g; cond), g ~ N(0, T^2 I) from `rng` with T = config().temperature;
+  /// cond has N rows.
+  Mat<S> sample(const Mat<S>& cond, Rng& rng) const {
+    return sample(cond, rng, config_.temperature);
+  }
+  /// The same with an explicit temperature T > 0 (else clasp::Error).
+  Mat<S> sample(const Mat<S>& cond, Rng& rng, double temperature) const;
 
   void collect(models::ParamList<S>& out);
   const RealNvpConfig& config() const { return config_; }

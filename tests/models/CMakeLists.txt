@@ -9,7 +9,7 @@ clasp_test(models_layers_test LIBS clasp_gradcheck SOURCES
   layers/l2_normalize_test.cpp layers/attention_test.cpp layers/transformer_block_test.cpp)
 clasp_test(models_losses_test LIBS clasp_gradcheck SOURCES
   losses/clip_loss_test.cpp losses/cross_entropy_test.cpp losses/mse_test.cpp
-  losses/gaussian_test.cpp)
+  losses/gaussian_test.cpp losses/bce_test.cpp)
 clasp_test(models_gradcheck_test LIBS clasp_gradcheck SOURCES support/gradcheck_test.cpp)
 # Tests of the auxiliary heads (issue 4), each guarded by its own target check.
 foreach(aux_dir caption prior policy)

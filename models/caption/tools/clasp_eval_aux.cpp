@@ -1,5 +1,6 @@
 // clasp-eval-aux: trains the auxiliary heads on a frozen CLASP model and measures them.
 //   clasp-eval-aux train    --model M --data DIR --out AUX [--config FILE] [--seed N]
+//                           [--init HEADS --only done|prior]   (keep HEADS, retrain one head)
 //   clasp-eval-aux joint    --config CLASP.json --data DIR --out MODEL [--aux-config FILE] [--seed N]
 //   clasp-eval-aux all      --spec deploy/configs/tables.json --out DIR [--no-reuse] [--threads N]
 //   clasp-eval-aux bundle   --model M --aux AUX --out MODEL
@@ -9,7 +10,9 @@
 //   clasp-eval-aux imitate  --model M [--aux AUX] --data DIR [--json]
 //   clasp-eval-aux generate [--model M [--aux AUX]] --mode random|text|prior|demonstrator
 //                           [--episodes N] [--split unseen|train] [--seed S] [--horizon H] [--json]
-//                           [--sheet PNG [--sheet-examples N]]
+//                           [--stop auto|none|done|oracle] [--stop-threshold P] [--stop-patience K]
+//                           [--stop-hold 0|1] [--stop still --stop-action A]
+//                           [--temperature T] [--normalise 0|1] [--sheet PNG [--sheet-examples N]]
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
@@ -40,6 +43,11 @@ int main(int argc, char** argv) {
   train->add_option("--config", config_path, "aux config JSON (defaults if omitted)");
   train->add_option("--seed", seed, "training seed (overrides the config)")
       ->each([&](const std::string&) { seed_given = true; });
+  std::string init_path, only_stage = "done";
+  train->add_option("--init", init_path,
+                    "trained heads (or a bundle) to keep but for the head named by --only");
+  train->add_option("--only", only_stage, "with --init: the head to (re)train from the config")
+      ->check(CLI::IsMember({"done", "prior"}));
 
   std::string clasp_config_path;
   int threads = 1;
@@ -105,6 +113,28 @@ int main(int argc, char** argv) {
   gen->add_option("--seed", seed);
   gen->add_option("--horizon", horizon)->check(CLI::Range(1, 2000));
   gen->add_flag("--json", as_json);
+  std::string stop = "auto";
+  double stop_threshold = 0, temperature = 0;
+  int stop_patience = 0;
+  gen->add_option("--stop", stop,
+                  "when a behaviour ends: auto (the done head if the policy has one), none (the "
+                  "horizon), done, oracle (the task's predicate: a diagnostic)")
+      ->check(CLI::IsMember({"auto", "none", "done", "oracle", "still"}));
+  double stop_action = 0;
+  gen->add_option("--stop-action", stop_action, "--stop still: normalised action norm that counts as still")
+      ->check(CLI::Range(1e-6, 10.0));
+  gen->add_option("--stop-threshold", stop_threshold, "p(done) that holds still (default: the heads')")
+      ->check(CLI::Range(1e-6, 1 - 1e-6));
+  gen->add_option("--stop-patience", stop_patience, "firing steps in a row that end it (default: the heads')")
+      ->check(CLI::Range(1, 1000));
+  int stop_hold = -1;
+  gen->add_option("--stop-hold", stop_hold, "1: hold still while the head fires, 0: act on (default: the heads')")
+      ->check(CLI::Range(0, 1));
+  int normalise = -1;
+  gen->add_option("--normalise", normalise, "prior mode: 1 scales samples to unit length (default: the heads')")
+      ->check(CLI::Range(0, 1));
+  gen->add_option("--temperature", temperature, "prior mode: base-Gaussian scale (default: the heads')")
+      ->check(CLI::Range(1e-6, 100.0));
   std::string sheet_path;
   int sheet_examples = 8;
   gen->add_option("--sheet", sheet_path, "contact sheet PNG of the first episodes (start | end)");
@@ -166,12 +196,19 @@ int main(int argc, char** argv) {
       spdlog::info("{} episodes, {} LM sentences ({} corpus), seed {}", eps.size(), corpus.size(),
                    cfg.train.lm_corpus, cfg.train.seed);
       caption::AuxTrainStats st;
-      const auto heads = caption::train_aux(cfg, model, eps, corpus, &st, true);
+      caption::AuxHeads heads;
+      if (init_path.empty()) {
+        heads = caption::train_aux(cfg, model, eps, corpus, &st, true);
+      } else {
+        heads = caption::AuxHeads::load(init_path);
+        caption::retrain_heads(heads, cfg, only_stage, model, eps, &st, true);
+      }
       heads.save(out_path);
       spdlog::info("lm {:.3f} -> {:.3f}, caption {:.3f} -> {:.3f}, prior nll {:.3f} -> {:.3f}, "
-                   "policy {:.4f} -> {:.4f}; wrote {}",
+                   "policy {:.4f} -> {:.4f}, done {:.4f} -> {:.4f}; wrote {}",
                    st.lm_loss_first, st.lm_loss, st.caption_loss_first, st.caption_loss,
-                   st.prior_nll_first, st.prior_nll, st.policy_loss_first, st.policy_loss, out_path);
+                   st.prior_nll_first, st.prior_nll, st.policy_loss_first, st.policy_loss,
+                   st.done_loss_first, st.done_loss, out_path);
     } else if (*caption) {
       const auto model = models::ClaspModel::load(model_path);
       const auto heads = load_heads();
@@ -204,6 +241,11 @@ int main(int argc, char** argv) {
       } else {
         std::printf("policy imitation MSE %.4f (zero action %.4f) over %ld pairs of %d episodes\n",
                     ev.mse, ev.zero_mse, ev.pairs, ev.episodes);
+        if (ev.has_done)
+          std::printf("done head: accuracy %.1f%% (done states %.1f%%), recall %.1f%%, precision "
+                      "%.1f%%, BCE %.4f\n",
+                      100 * ev.done_accuracy, 100 * ev.done_share, 100 * ev.done_recall,
+                      100 * ev.done_precision, ev.done_bce);
       }
     } else if (*probe) {
       const auto model = models::ClaspModel::load(model_path);
@@ -224,6 +266,13 @@ int main(int argc, char** argv) {
       o.seed = seed;
       o.split = split;
       o.horizon = horizon;
+      o.stop = caption::parse_stop_mode(stop);
+      o.stop_threshold = stop_threshold;
+      o.stop_patience = stop_patience;
+      o.stop_hold = stop_hold;
+      o.stop_still_action = stop_action;
+      o.prior_temperature = temperature;
+      o.prior_normalise = normalise;
       std::optional<models::ClaspModel> model;
       std::optional<caption::AuxHeads> heads;
       if (!model_path.empty()) model = models::ClaspModel::load(model_path);
@@ -243,10 +292,12 @@ int main(int argc, char** argv) {
         std::cout << j.dump() << "\n";
       } else {
         std::printf("%s: useful %.1f%%  success %.1f%%  (at the end %.1f%%; pushed off %.1f%%, "
-                    "nothing moved %.1f%%; %d episodes, horizon %d)\n",
+                    "nothing moved %.1f%%; stopped %.1f%%, mean %.1f steps; %d episodes, horizon "
+                    "%d)\n",
                     mode.c_str(), 100 * ev.useful_rate(), 100 * ev.success_rate(),
                     100.0 * ev.final_success / ev.episodes, 100.0 * ev.pushed_off / ev.episodes,
-                    100.0 * ev.still / ev.episodes, ev.episodes, horizon);
+                    100.0 * ev.still / ev.episodes, 100.0 * ev.stopped / ev.episodes,
+                    static_cast<double>(ev.steps) / ev.episodes, ev.episodes, horizon);
       }
     }
   } catch (const Error& e) {

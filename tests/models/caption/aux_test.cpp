@@ -9,7 +9,9 @@
 
 #include "models/caption/aux_eval.h"
 #include "models/caption/aux_train.h"
+#include "models/caption/joint_train.h"
 #include "models/policy/noisy_demos.h"
+#include "models/policy/rollout.h"
 #include "sim/generate.h"
 #include "sim/instructions.h"
 #include "sim/split.h"
@@ -248,6 +250,143 @@ TEST(AuxHeads, PolicyImitatesOffPathStates) {
   EXPECT_EQ(ev.episodes, 60);
   EXPECT_LT(ev.mse, ev.zero_mse);
   EXPECT_THROW(evaluate_imitation(f.model, dart, sim::Dataset{}), Error);
+}
+
+// The done head (a "done" section) trained after the policy. Held out: the training commands on
+// perturbed paths (as above) with their own done labels; the head must classify those states
+// well above the constant guess. Closed loop in the simulator with the learned head: started on a
+// board where the task already holds, the behaviour must end within the stop rule's patience;
+// started at the beginning of the task, it must not end before acting.
+TEST(AuxHeads, DoneHeadClassifiesHeldOutStatesAndStopsAtTheGoal) {
+  const Fixture f = make_fixture();
+  sim::GenerateConfig gc;
+  gc.episodes = 60;
+  gc.seed = 4;
+  gc.max_steps = 80;
+  gc.extra_steps = 10;  // more states after success, as the DART idle steps
+  const sim::Dataset train = sim::generate_dataset(gc, sim::make_true_state_features);
+  AuxConfig c = tiny_config();
+  c.policy.hidden = 64;
+  c.done.enabled = true;
+  c.done.hidden = 64;
+  c.train.lm_steps = 0;
+  c.train.beta_caption = 0;
+  c.train.prior_steps = 0;
+  c.train.policy_steps = 400;
+  c.train.policy_batch = 256;
+  c.train.done_steps = 800;
+  c.train.done_batch = 256;
+  const auto eps = prepare_aux_episodes(f.model, train);
+  ASSERT_EQ(eps[0].done.rows(), eps[0].states.rows());
+  AuxTrainStats st;
+  const AuxHeads h = train_aux(c, f.model, eps, {{4, 5}}, &st, false);
+  EXPECT_LT(st.done_loss, 0.5 * st.done_loss_first);
+
+  policy::NoisyDemoConfig hc;
+  hc.episodes = 60;
+  hc.seed = 4;
+  hc.noise = 0.2;
+  hc.max_steps = 80;
+  hc.extra_steps = 10;
+  long right = 0, done_states = 0, n = 0;
+  for (const auto& d : policy::noisy_demonstrations(hc)) {
+    const auto g = f.model.encode_text(d.instruction);
+    models::MatF z(d.states.rows(), f.model.embed_dim()), logit;
+    for (Eigen::Index k = 0; k < z.cols(); ++k) z.col(k).setConstant(g.mean[static_cast<size_t>(k)]);
+    const models::MatF s0 = d.states.topRows(1).replicate(d.states.rows(), 1);
+    typename policy::DoneHead::Cache cache;
+    h.done.forward(z, s0, d.states, logit, cache);
+    for (Eigen::Index t = 0; t < logit.rows(); ++t) {
+      right += (logit(t, 0) >= 0) == (d.done(t, 0) > 0.5f);  // p >= 0.5
+      done_states += d.done(t, 0) > 0.5f;
+      ++n;
+    }
+  }
+  const double accuracy = double(right) / n, share = double(done_states) / n;
+  const double constant = std::max(share, 1 - share);
+  std::printf("done head, held-out states: accuracy %.3f, constant guess %.3f (%ld states)\n",
+              accuracy, constant, n);
+  EXPECT_GT(share, 0.15);
+  // measured 0.827 against a constant 0.688
+  EXPECT_GT(accuracy, constant + 0.35 * (1 - constant)) << "share done " << share;
+
+  policy::StopRule rule = policy::StopRule::from_head(h.done);
+  sim::World world(gc.world);
+  int at_goal = 0, ended_at_goal = 0, at_start = 0, acted_at_start = 0;
+  for (size_t i = 0; i < train.episodes.size(); ++i) {
+    const auto& e = train.episodes[i];
+    const auto g = f.model.encode_text(e.instruction);
+    models::MatF z(1, f.model.embed_dim());
+    for (Eigen::Index k = 0; k < z.cols(); ++k) z(0, k) = g.mean[static_cast<size_t>(k)];
+    world.set_state(e.states.front());
+    rule.start = nullptr;
+    ++at_start;
+    acted_at_start += policy::rollout_policy(world, h.policy, z, 5, rule).stopped_at < 0;
+    if (!e.success) continue;
+    world.set_state(e.states.back());  // resuming the behaviour at its goal
+    rule.start = &e.states.front();
+    ++at_goal;
+    const auto tr = policy::rollout_policy(world, h.policy, z, 20, rule);
+    ended_at_goal += tr.stopped_at >= 0 && tr.stopped_at < rule.patience + 2;
+  }
+  std::printf("closed loop: ended at the goal %d/%d, acted at the start %d/%d\n", ended_at_goal,
+              at_goal, acted_at_start, at_start);
+  ASSERT_GE(at_goal, 30);
+  EXPECT_GE(ended_at_goal, 0.8 * at_goal);
+  EXPECT_GE(acted_at_start, 0.9 * at_start);
+
+  // The head survives a save/load round trip, and retraining it on the finished heads gives the
+  // same head as training it with them (one initialisation stream, one sampling stream).
+  const std::string path = ::testing::TempDir() + "/done_heads.aux";
+  h.save(path);
+  AuxHeads loaded = AuxHeads::load(path);
+  ASSERT_TRUE(loaded.config.done.enabled);
+  models::MatF zq = models::MatF::Constant(1, f.model.embed_dim(), 0.1f);
+  models::MatF sq = eps[0].states.topRows(1);
+  EXPECT_EQ(loaded.done.probability(zq, sq, sq), h.done.probability(zq, sq, sq));
+  AuxHeads again = AuxHeads::load(path);
+  retrain_heads(again, c, "done", f.model, eps, nullptr, false);
+  EXPECT_EQ(again.done.probability(zq, sq, sq), h.done.probability(zq, sq, sq));
+  std::remove(path.c_str());
+
+  const auto ev = evaluate_imitation(f.model, h, train);
+  EXPECT_TRUE(ev.has_done);
+  EXPECT_GT(ev.done_accuracy, 0.8);
+}
+
+// Heads without a done head (every file before it) load, run to the horizon under --stop auto
+// and refuse --stop done; bad done settings are refused; joint training refuses the head.
+TEST(AuxHeads, DoneHeadIsOptional) {
+  EXPECT_FALSE(AuxConfig::from_json({{"policy", {{"hidden", 16}}}}).done.enabled);
+  EXPECT_TRUE(AuxConfig::from_json({{"done", nlohmann::json::object()}}).done.enabled);
+  EXPECT_THROW(AuxConfig::from_json({{"done", {{"threshold", 1.5}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"done", {{"patience", 0}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"done", {{"width", 3}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"done_batch", 0}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"prior", {{"temperature", 0}}}}), Error);
+  const Fixture f = make_fixture();
+  const AuxConfig c = tiny_config();
+  const AuxHeads h = AuxHeads::create(c, f.model.tokenizer().size(), f.model.embed_dim());
+  EXPECT_EQ(h.config.to_json().count("done"), 0u);  // written as before
+  GenerationOptions o;
+  o.episodes = 3;
+  o.horizon = 10;
+  o.stop = StopMode::kAuto;
+  const auto ev = evaluate_generation(&f.model, &h, o);
+  EXPECT_EQ(ev.stopped, 0);
+  EXPECT_EQ(ev.steps, 30);
+  o.stop = StopMode::kDone;
+  EXPECT_THROW(evaluate_generation(&f.model, &h, o), Error);
+  EXPECT_THROW(parse_stop_mode("sometimes"), Error);
+  o.stop = StopMode::kOracle;  // the diagnostic needs no head
+  EXPECT_LE(evaluate_generation(&f.model, &h, o).steps, 30);
+  AuxHeads none = h;
+  EXPECT_THROW(retrain_heads(none, c, "done", f.model, {}, nullptr, false), Error);  // no "done"
+  EXPECT_THROW(retrain_heads(none, c, "policy", f.model, {}, nullptr, false), Error);
+  AuxConfig joint = c;
+  joint.done.enabled = true;
+  models::ClaspModel m = f.model;
+  EXPECT_THROW(train_joint(m, joint, f.data, JointRun{}, nullptr, nullptr), Error);
 }
 
 }  // namespace

@@ -32,6 +32,7 @@ TEST(NoisyDemos, ZeroNoiseReproducesTheCleanDemonstrations) {
     ASSERT_EQ(demos[i].states.rows(), s.rows()) << i;
     EXPECT_EQ(demos[i].states, s) << i;
     EXPECT_EQ(demos[i].actions, a) << i;
+    EXPECT_EQ(demos[i].done, episode_done_labels(d.episodes[i])) << i;  // the same done labels
   }
 }
 
@@ -55,6 +56,10 @@ TEST(NoisyDemos, NoiseMovesTheStatesNotTheLabels) {
     // Labels are the demonstrator's clean actions: within its step bound (normalised <= 1).
     EXPECT_LE(noisy[i].actions.rowwise().norm().maxCoeff(), 1.0f + 1e-5f);
     EXPECT_TRUE(noisy[i].states.allFinite());
+    ASSERT_EQ(noisy[i].done.rows(), noisy[i].states.rows());
+    EXPECT_EQ(noisy[i].done(0, 0), 0.0f);  // done from the first success on: monotone
+    for (Eigen::Index t = 1; t < noisy[i].done.rows(); ++t)
+      EXPECT_GE(noisy[i].done(t, 0), noisy[i].done(t - 1, 0));
   }
   EXPECT_EQ(differ, 10);
   EXPECT_GE(successes, 7) << "the demonstrator should still correct its way to most goals";

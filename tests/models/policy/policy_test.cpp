@@ -8,6 +8,7 @@
 #include "models/policy/rollout.h"
 #include "sim/generate.h"
 #include "sim/state.h"
+#include "sim/tasks.h"
 #include "tests/support/gradcheck.h"
 
 namespace clasp::policy {
@@ -44,6 +45,73 @@ TEST(Policy, GradCheckLoss) {
   EXPECT_TRUE(res.ok) << res.worst;
 }
 
+DoneHeadConfig tiny_done() {
+  DoneHeadConfig c;
+  c.enabled = true;
+  c.z_dim = 4;
+  c.state_dim = 6;
+  c.hidden = 8;
+  c.layers = 4;
+  return c;
+}
+
+// The done head's BCE on [z, s_0, s_t]: parameters and z.
+TEST(DoneHead, GradCheckLoss) {
+  Rng rng(21);
+  DoneHeadT<double> head("done", tiny_done(), rng);
+  models::ParamList<double> params;
+  head.collect(params);
+  EXPECT_EQ(params.size(), 8u);  // 4 linear layers
+  models::MatD z = test::random_matrix(6, 4, 22), s0 = test::random_matrix(6, 6, 25),
+               s = test::random_matrix(6, 6, 23), done(6, 1), dz;
+  done << 0, 1, 1, 0, 1, 0;
+  models::zero_grads(params);
+  EXPECT_GT(done_loss<double>(head, z, s0, s, done, &dz), 0.0);
+  std::vector<models::MatD> grads;
+  for (auto* p : params) grads.push_back(p->grad);
+  auto targets = test::param_targets(params);
+  for (size_t i = 0; i < params.size(); ++i) targets[i].grad = grads[i].data();
+  targets.push_back(test::target("z", z, dz));
+  auto loss = [&] { return done_loss<double>(head, z, s0, s, done, nullptr); };
+  test::GradCheckOptions o;
+  o.max_coords = 20;
+  const auto res = test::gradcheck(loss, targets, o);
+  EXPECT_TRUE(res.ok) << res.worst;
+}
+
+// The start state is an input: the same s_t under another s_0 gets another p(done).
+TEST(DoneHead, ReadsTheStartStateAndRejectsBadInput) {
+  Rng rng(31);
+  DoneHead head("done", tiny_done(), rng);
+  const models::MatF z = test::random_matrix(1, 4, 32).cast<float>(),
+                     s = test::random_matrix(1, 6, 33).cast<float>(),
+                     s0 = test::random_matrix(1, 6, 34).cast<float>();
+  const double p = head.probability(z, s0, s);
+  EXPECT_GT(p, 0.0);
+  EXPECT_LT(p, 1.0);
+  EXPECT_NE(p, head.probability(z, s, s));
+  models::MatF logits;
+  typename DoneHead::Cache c;
+  EXPECT_THROW(head.forward(z, models::MatF::Zero(2, 6), s, logits, c), Error);
+  EXPECT_THROW(head.forward(z, s0, models::MatF::Zero(1, 5), logits, c), Error);
+  EXPECT_THROW(head.probability(models::MatF::Zero(2, 4), models::MatF::Zero(2, 6),
+                                models::MatF::Zero(2, 6)),
+               Error);
+  models::MatF bad = models::MatF::Zero(1, 1);
+  bad(0, 0) = 2.0f;  // not a probability
+  EXPECT_THROW(done_loss<float>(head, z, s0, s, bad, nullptr), Error);
+  EXPECT_THROW(done_loss<float>(head, z, s0, s, models::MatF::Zero(2, 1), nullptr), Error);
+  models::MatF nan_state = s;
+  nan_state(0, 0) = std::nanf("");
+  EXPECT_THROW(head.probability(z, s0, nan_state), Error);
+  DoneHeadConfig t = tiny_done();
+  t.threshold = 1.0;
+  EXPECT_THROW(DoneHead("done", t, rng), Error);
+  t.threshold = 0.5;
+  t.patience = 0;
+  EXPECT_THROW(DoneHead("done", t, rng), Error);
+}
+
 TEST(Policy, RejectsBadInput) {
   Rng rng(5);
   Policy pi("pi", tiny(), rng);
@@ -75,6 +143,90 @@ TEST(Rollout, UsefulTrajectoryJudgement) {
   sim::BoardState off = moved;
   off.blocks[5].position = {2.0, 2.0};  // far off the board
   EXPECT_FALSE(useful_trajectory(start, off));
+}
+
+// Done labels come from the task's own predicate: 0 until the first success, then 1 (the idle
+// steps after success included); an episode that never succeeds has none.
+TEST(Rollout, DoneLabelsFollowTheSuccessOracle) {
+  sim::GenerateConfig gc;
+  gc.episodes = 6;
+  gc.seed = 13;
+  gc.max_steps = 120;
+  const sim::Dataset d = sim::generate_dataset(gc, sim::make_true_state_features);
+  int with_done = 0;
+  for (const auto& e : d.episodes) {
+    const models::MatF done = episode_done_labels(e);
+    ASSERT_EQ(done.rows(), e.num_steps());
+    const sim::Task task = sim::Task::from_label(e.label, e.states.front());
+    int first = -1;
+    for (int t = 0; t < e.num_steps() && first < 0; ++t)
+      if (task.succeeded(e.states[static_cast<size_t>(t)])) first = t;
+    for (int t = 0; t < e.num_steps(); ++t)
+      EXPECT_EQ(done(t, 0), first >= 0 && t >= first ? 1.0f : 0.0f) << "episode " << e.id << " step " << t;
+    EXPECT_EQ(done(0, 0), 0.0f);  // no task starts solved
+    with_done += first >= 0;
+    if (e.success) {
+      EXPECT_GE(first, 0);
+      EXPECT_EQ(done(e.num_steps() - 1, 0), 1.0f);  // the recorded idle steps
+    }
+  }
+  EXPECT_GE(with_done, 4);
+}
+
+// The stop rule in closed loop: an oracle that fires from step 5 holds still for patience - 1
+// steps and then ends the behaviour; a done head that is sure (bias +20) ends it at once, one that
+// is sure of the opposite (bias -20) never; no head and no oracle: the whole budget.
+TEST(Rollout, StopRuleHoldsThenEnds) {
+  PolicyConfig cfg;
+  cfg.z_dim = 4;
+  cfg.state_dim = sim::kStateDim;
+  cfg.hidden = 16;
+  Rng rng(14);
+  Policy pi("pi", cfg, rng);
+  models::ParamList<float> pp;
+  pi.collect(pp);
+  pp.back()->value(0, 0) = 0.5f;  // last bias: always act
+  pp.back()->value(0, 1) = -0.5f;
+  DoneHeadConfig dc;
+  dc.enabled = true;
+  dc.z_dim = 4;
+  dc.state_dim = sim::kStateDim;
+  dc.hidden = 16;
+  DoneHead head("done", dc, rng);
+  models::ParamList<float> dp;
+  head.collect(dp);
+  sim::World world;
+  Rng layout(15);
+  const models::MatF z = models::MatF::Zero(1, 4);
+  StopRule oracle;
+  int calls = 0;
+  oracle.oracle = [&calls](const sim::BoardState&) { return ++calls > 5; };  // fires from step 5
+  oracle.patience = 3;
+  world.reset(layout);
+  const auto tr = rollout_policy(world, pi, z, 50, oracle);
+  EXPECT_EQ(tr.stopped_at, 7);  // steps 5, 6 hold; step 7 ends it
+  ASSERT_EQ(tr.actions.size(), 7u);
+  EXPECT_EQ(tr.states.size(), 8u);
+  EXPECT_NE(tr.actions[4].x, 0.0);  // acting before the oracle fires
+  EXPECT_EQ(tr.actions[5].x, 0.0);  // holding still
+  EXPECT_EQ(tr.actions[6].y, 0.0);
+
+  StopRule rule = StopRule::from_head(head);
+  EXPECT_EQ(rule.patience, dc.patience);
+  rule.patience = 1;
+  dp.back()->value(0, 0) = 20.0f;
+  world.reset(layout);
+  EXPECT_EQ(rollout_policy(world, pi, z, 50, rule).stopped_at, 0);
+  dp.back()->value(0, 0) = -20.0f;
+  world.reset(layout);
+  const auto full = rollout_policy(world, pi, z, 50, rule);
+  EXPECT_EQ(full.stopped_at, -1);
+  EXPECT_EQ(full.actions.size(), 50u);
+  world.reset(layout);
+  EXPECT_EQ(rollout_policy(world, pi, z, 20).actions.size(), 20u);  // no rule
+  StopRule bad = rule;
+  bad.patience = 0;
+  EXPECT_THROW(rollout_policy(world, pi, z, 5, bad), Error);
 }
 
 TEST(Rollout, RandomExplorationIsSeededAndBounded) {

@@ -188,6 +188,31 @@ TEST(RealNvp, LearnsAConditionalDensityAndSamplesFromIt) {
   EXPECT_NEAR(mean(2), 1.5f, 0.1f);
 }
 
+// Sampling at temperature T draws the latent from N(0, T^2 I): mapping the samples back through
+// the flow gives latents of standard deviation T, from the same noise (T = 1: the plain sample).
+TEST(RealNvp, TemperatureScalesTheBaseGaussian) {
+  Rng rng(31);
+  RealNvpT<double> flow("prior", tiny(), rng);
+  models::ParamList<double> params;
+  flow.collect(params);
+  perturb(params, 32);
+  const models::MatD cond = test::random_matrix(4000, 3, 33);
+  for (double T : {1.0, 0.5, 0.2}) {
+    Rng a(34), b(34);
+    const models::MatD z = flow.sample(cond, a, T);
+    models::MatD g;
+    ColVec<double> ld;
+    typename RealNvpT<double>::Cache c;
+    flow.forward(z, cond, g, ld, c);
+    const double sd = std::sqrt(g.squaredNorm() / static_cast<double>(g.size()));
+    EXPECT_NEAR(sd, T, 0.03 * T) << "T " << T;
+    if (T == 1.0) EXPECT_EQ(z, flow.sample(cond, b));  // config temperature 1 by default
+  }
+  Rng r(35);
+  EXPECT_THROW(flow.sample(cond, r, 0.0), Error);
+  EXPECT_THROW(flow.sample(cond, r, -1.0), Error);
+}
+
 TEST(RealNvp, RejectsBadInput) {
   Rng rng(23);
   RealNvp flow("prior", tiny(), rng);
