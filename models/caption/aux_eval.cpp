@@ -12,6 +12,7 @@
 #include "models/train/episode_data.h"
 #include "sim/demonstrator.h"
 #include "sim/generate.h"
+#include "sim/instructions.h"
 #include "sim/split.h"
 #include "sim/tasks.h"
 #include "sim/state.h"
@@ -76,6 +77,33 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
     for (size_t d = 0; d < zb[i].mean.size(); ++d) z(0, static_cast<Eigen::Index>(d)) = zb[i].mean[d];
     const auto hyps = caption_beam(heads.lm, heads.mapper, z, o);
     ev.add(judged(model.tokenizer(), hyps, data.episodes[i].instruction));
+  }
+  return ev;
+}
+
+CaptionEval retrieve_captions(const models::ClaspModel& model, const sim::Dataset& data) {
+  CLASP_CHECK(!data.episodes.empty(), "caption retrieval: no episodes");
+  std::vector<std::string> sentences;
+  for (const auto& label : sim::all_labels())
+    for (auto& p : sim::all_phrasings(label))
+      if (!sim::phrasing_held_out(p)) sentences.push_back(std::move(p));
+  const auto zl = model.encode_texts(sentences);
+  const int D = model.embed_dim();
+  models::MatF text(static_cast<Eigen::Index>(zl.size()), D);
+  for (size_t i = 0; i < zl.size(); ++i)
+    for (int d = 0; d < D; ++d) text(static_cast<Eigen::Index>(i), d) = zl[i].mean[static_cast<size_t>(d)];
+  const auto zb = models::encode_dataset_behaviours(model, data);
+  CaptionEval ev;
+  for (size_t i = 0; i < data.episodes.size(); ++i) {
+    Eigen::RowVectorXf b(D);
+    for (int d = 0; d < D; ++d) b(d) = zb[i].mean[static_cast<size_t>(d)];
+    Eigen::Index best = 0;
+    const Eigen::VectorXf scores = text * b.transpose();  // means are unit length: cosines
+    scores.maxCoeff(&best);
+    Hypothesis h;
+    h.tokens = model.tokenizer().encode(sentences[static_cast<size_t>(best)], false, false);
+    h.log_prob = scores(best);
+    ev.add(judged(model.tokenizer(), {h}, data.episodes[i].instruction));
   }
   return ev;
 }

@@ -41,6 +41,13 @@ struct CaptionEval {
 CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& heads,
                               const sim::Dataset& data, int beam, int max_length);
 
+/// A captioner without a decoder (a diagnostic beside the paper's): each episode's behaviour
+/// embedding (mean) takes the phrasing whose text embedding (mean) is nearest by cosine among
+/// every phrasing the instruction grammar gives every label (sim::all_labels), held-out label
+/// combinations included and phrasings with held-out words left out (as the "grammar" LM corpus).
+/// Retrieval in the aligned space, judged as evaluate_captions.
+CaptionEval retrieve_captions(const models::ClaspModel& model, const sim::Dataset& data);
+
 /// How much of each label field the behaviour embedding carries, independent of any head: each
 /// test episode takes the majority field value of its k nearest training embeddings (cosine of
 /// the means). A diagnostic for the captioner, whose accuracy cannot exceed what z_b holds.

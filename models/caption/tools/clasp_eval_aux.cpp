@@ -5,6 +5,7 @@
 //   clasp-eval-aux all      --spec deploy/configs/tables.json --out DIR [--no-reuse] [--threads N]
 //   clasp-eval-aux bundle   --model M --aux AUX --out MODEL
 //   clasp-eval-aux caption  --model M [--aux AUX] --data DIR [--beam N] [--max-length L] [--json]
+//                           [--retrieve]   (nearest grammar phrasing in the aligned space)
 //   clasp-eval-aux probe    --model M --train DIR --data DIR [--k K] [--json]
 //   clasp-eval-aux oracle   --train DIR --data DIR [--config FILE] [--beam N] [--json]
 //   clasp-eval-aux imitate  --model M [--aux AUX] --data DIR [--json]
@@ -80,6 +81,9 @@ int main(int argc, char** argv) {
   caption->add_option("--beam", beam, "beam width")->check(CLI::Range(1, 64));
   caption->add_option("--max-length", max_length)->check(CLI::Range(1, 64));
   caption->add_flag("--json", as_json);
+  bool retrieve = false;
+  caption->add_flag("--retrieve", retrieve,
+                    "no decoder: the grammar phrasing whose text embedding is nearest to z_b");
 
   std::string train_dir;
   int k = 10;
@@ -211,16 +215,18 @@ int main(int argc, char** argv) {
                    st.done_loss_first, st.done_loss, out_path);
     } else if (*caption) {
       const auto model = models::ClaspModel::load(model_path);
-      const auto heads = load_heads();
-      const auto ev = caption::evaluate_captions(model, heads, sim::load_dataset(data_dir), beam,
-                                                 max_length);
+      const auto data = sim::load_dataset(data_dir);
+      const auto ev = retrieve ? caption::retrieve_captions(model, data)
+                               : caption::evaluate_captions(model, load_heads(), data, beam,
+                                                            max_length);
       if (as_json) {
         std::cout << ev.to_json().dump() << "\n";
       } else {
         std::printf("caption accuracy %.1f%%  well-formed %.1f%%  family %.1f%%  block %.1f%%  "
-                    "target %.1f%%  (%d episodes, beam %d)\n",
+                    "target %.1f%%  (%d episodes, %s)\n",
                     100 * ev.accuracy(), 100 * ev.well_formed_share(), 100 * ev.share(ev.family),
-                    100 * ev.share(ev.block), 100 * ev.share(ev.target), ev.episodes, beam);
+                    100 * ev.share(ev.block), 100 * ev.share(ev.target), ev.episodes,
+                    retrieve ? "retrieval" : ("beam " + std::to_string(beam)).c_str());
       }
     } else if (*oracle) {
       const auto ev = caption::oracle_captions(aux_config(), sim::load_dataset(train_dir),

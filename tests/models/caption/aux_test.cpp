@@ -354,6 +354,18 @@ TEST(AuxHeads, DoneHeadClassifiesHeldOutStatesAndStopsAtTheGoal) {
   EXPECT_GT(ev.done_accuracy, 0.8);
 }
 
+// Caption retrieval (no decoder): every caption is one of the grammar's phrasings, so it parses
+// back to a label; the figures are deterministic; no episodes -> Error.
+TEST(AuxHeads, RetrievedCaptionsAreGrammarPhrasings) {
+  const Fixture f = make_fixture();
+  const CaptionEval a = retrieve_captions(f.model, f.data), b = retrieve_captions(f.model, f.data);
+  EXPECT_EQ(a.episodes, static_cast<int>(f.data.episodes.size()));
+  EXPECT_GE(a.well_formed_share(), 0.9);
+  for (size_t i = 0; i < a.examples.size(); ++i)
+    EXPECT_EQ(a.examples[i].caption, b.examples[i].caption);
+  EXPECT_THROW(retrieve_captions(f.model, sim::Dataset{}), Error);
+}
+
 // Heads without a done head (every file before it) load, run to the horizon under --stop auto
 // and refuse --stop done; bad done settings are refused; joint training refuses the head.
 TEST(AuxHeads, DoneHeadIsOptional) {
