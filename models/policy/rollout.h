@@ -39,13 +39,13 @@ struct StopRule {
   int patience = 2;
   bool hold = true;
   std::function<bool(const sim::BoardState&)> oracle;  // replaces the head when set
-  // > 0: a step also fires when the policy's own normalised action is shorter than this (the
-  // demonstrations idle after success, so a policy that has cloned them slows down at the goal).
+  // > 0 and neither head nor oracle set: a step fires when the policy's own normalised action is
+  // shorter than this (the demonstrations idle after success; measured weaker than the head).
   double still_action = 0;
   // The behaviour's start state s_0 the head reads, when a rollout resumes a behaviour midway
   // (default: the world's state when the rollout begins).
   const sim::BoardState* start = nullptr;
-  /// The rule `head`'s config asks for (DoneHeadConfig threshold, patience).
+  /// The rule `head`'s config asks for (DoneHeadConfig threshold, patience, hold).
   static StopRule from_head(const DoneHead& head);
 };
 
