@@ -108,6 +108,35 @@ struct StageBar {
   }
 };
 
+// Every (episode, step) of two episode sets, drawn uniformly (episodes without steps skipped):
+// first_[i] is the index of episode i's first step in the sets' concatenation.
+class StepSampler {
+ public:
+  StepSampler(const std::vector<AuxEpisode>& a, const std::vector<AuxEpisode>& b) {
+    for (const auto* set : {&a, &b})
+      for (const auto& e : *set)
+        if (e.states.rows() > 0) {
+          all_.push_back(&e);
+          first_.push_back(size_);
+          size_ += static_cast<uint64_t>(e.states.rows());
+        }
+  }
+  uint64_t size() const { return size_; }
+  const std::vector<const AuxEpisode*>& episodes() const { return all_; }
+  /// One uniform draw (one rng.below call): the episode and the step within it.
+  std::pair<const AuxEpisode*, Eigen::Index> draw(Rng& rng) const {
+    const uint64_t k = rng.below(size_);
+    const size_t i =
+        static_cast<size_t>(std::upper_bound(first_.begin(), first_.end(), k) - first_.begin()) - 1;
+    return {all_[i], static_cast<Eigen::Index>(k - first_[i])};
+  }
+
+ private:
+  std::vector<const AuxEpisode*> all_;
+  std::vector<uint64_t> first_;
+  uint64_t size_ = 0;
+};
+
 }  // namespace
 
 std::vector<std::vector<int>> lm_corpus(const std::string& kind, const models::Tokenizer& tokenizer,
@@ -221,19 +250,8 @@ void train_policy_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& 
                        const std::vector<AuxEpisode>& extra) {
   CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
   const auto& t = h.config.train;
-  // Pairs are drawn uniformly over every (episode, step) of both sets: first[i] is the index of
-  // episode i's first pair in that concatenation.
-  std::vector<const AuxEpisode*> all;
-  for (const auto* set : {&episodes, &extra})
-    for (const auto& e : *set)
-      if (e.states.rows() > 0) all.push_back(&e);
-  std::vector<uint64_t> first;
-  uint64_t pairs = 0;
-  for (const auto* e : all) {
-    first.push_back(pairs);
-    pairs += static_cast<uint64_t>(e->states.rows());
-  }
-  CLASP_CHECK(pairs > 0, "aux training: no state-action pairs for the policy");
+  const StepSampler steps(episodes, extra);
+  CLASP_CHECK(steps.size() > 0, "aux training: no state-action pairs for the policy");
   Rng rng = Rng::stream(t.seed, 14);
   Tail tail;
   models::ParamList<float> p;
@@ -249,11 +267,8 @@ void train_policy_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& 
   for (int s = 0; s < t.policy_steps; ++s) {
     models::MatF z(rows, D), st_rows(rows, sim::kStateDim), act(rows, 2);
     for (Eigen::Index r = 0; r < rows; ++r) {
-      const uint64_t k = rng.below(pairs);
-      const size_t i = static_cast<size_t>(std::upper_bound(first.begin(), first.end(), k) -
-                                           first.begin()) - 1;
-      const auto& e = *all[i];
-      const auto step = static_cast<Eigen::Index>(k - first[i]);
+      const auto [ep, step] = steps.draw(rng);
+      const auto& e = *ep;
       // Noise-injected episodes carry no behaviour embedding (z_b_mu empty): always z_l.
       const bool use_b = both && e.z_b_mu.size() > 0 && rng.bernoulli(0.5);
       z.row(r) = use_b ? draw(e.z_b_mu, e.z_b_sigma, sample, rng)
@@ -277,19 +292,11 @@ void train_done_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& ep
   CLASP_CHECK(h.config.done.enabled, "aux training: these heads have no done head");
   const auto& t = h.config.train;
   // (state, done label) pairs drawn uniformly over both sets, as the policy's pairs.
-  std::vector<const AuxEpisode*> all;
-  for (const auto* set : {&episodes, &extra})
-    for (const auto& e : *set)
-      if (e.states.rows() > 0) all.push_back(&e);
-  std::vector<uint64_t> first;
-  uint64_t pairs = 0;
-  for (const auto* e : all) {
+  const StepSampler steps(episodes, extra);
+  CLASP_CHECK(steps.size() > 0, "aux training: no states for the done head");
+  for (const auto* e : steps.episodes())
     CLASP_CHECK(e->done.rows() == e->states.rows() && e->s0.cols() == sim::kStateDim,
                 "aux training: the done head needs a start state and a done label per state");
-    first.push_back(pairs);
-    pairs += static_cast<uint64_t>(e->states.rows());
-  }
-  CLASP_CHECK(pairs > 0, "aux training: no states for the done head");
   Rng rng = Rng::stream(t.seed, 15);
   Tail tail;
   models::ParamList<float> p;
@@ -298,16 +305,13 @@ void train_done_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& ep
   models::AdamW opt({.lr = lr, .weight_decay = 0.0, .clip_norm = 1.0});
   AuxTrainConfig sched = t;
   sched.lr = lr;
-  const Eigen::Index rows = t.done_batch, D = all[0]->z_l_mu.cols();
+  const Eigen::Index rows = t.done_batch, D = steps.episodes()[0]->z_l_mu.cols();
   StageBar bar(progress, "done", t.done_steps);
   for (int s = 0; s < t.done_steps; ++s) {
     models::MatF z(rows, D), s0(rows, sim::kStateDim), st(rows, sim::kStateDim), y(rows, 1);
     for (Eigen::Index r = 0; r < rows; ++r) {
-      const uint64_t k = rng.below(pairs);
-      const size_t i = static_cast<size_t>(std::upper_bound(first.begin(), first.end(), k) -
-                                           first.begin()) - 1;
-      const auto& e = *all[i];
-      const auto step = static_cast<Eigen::Index>(k - first[i]);
+      const auto [ep, step] = steps.draw(rng);
+      const auto& e = *ep;
       z.row(r) = draw(e.z_l_mu, e.z_l_sigma, sample && t.policy_sample_z, rng);
       s0.row(r) = e.s0;
       st.row(r) = e.states.row(step);

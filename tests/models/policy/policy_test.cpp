@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "models/optim/adamw.h"
 #include "models/policy/rollout.h"
@@ -23,6 +24,21 @@ PolicyConfig tiny() {
   return c;
 }
 
+// The gradients one loss call accumulated into `params` and wrote to dz, against central
+// differences of `loss` (a call that accumulates nothing) in the parameters and z.
+void expect_gradients(models::ParamList<double>& params, models::MatD& z, const models::MatD& dz,
+                      const std::function<double()>& loss) {
+  std::vector<models::MatD> grads;
+  for (auto* p : params) grads.push_back(p->grad);
+  auto targets = test::param_targets(params);
+  for (size_t i = 0; i < params.size(); ++i) targets[i].grad = grads[i].data();
+  targets.push_back(test::target("z", z, dz));
+  test::GradCheckOptions o;
+  o.max_coords = 20;
+  const auto res = test::gradcheck(loss, targets, o);
+  EXPECT_TRUE(res.ok) << res.worst;
+}
+
 TEST(Policy, GradCheckLoss) {
   Rng rng(1);
   PolicyT<double> pi("pi", tiny(), rng);
@@ -33,16 +49,7 @@ TEST(Policy, GradCheckLoss) {
                a = test::random_matrix(5, 2, 4), dz;
   models::zero_grads(params);
   policy_loss(pi, z, s, a, &dz);
-  std::vector<models::MatD> grads;
-  for (auto* p : params) grads.push_back(p->grad);
-  auto targets = test::param_targets(params);
-  for (size_t i = 0; i < params.size(); ++i) targets[i].grad = grads[i].data();
-  targets.push_back(test::target("z", z, dz));
-  auto loss = [&] { return policy_loss<double>(pi, z, s, a, nullptr); };
-  test::GradCheckOptions o;
-  o.max_coords = 20;
-  const auto res = test::gradcheck(loss, targets, o);
-  EXPECT_TRUE(res.ok) << res.worst;
+  expect_gradients(params, z, dz, [&] { return policy_loss<double>(pi, z, s, a, nullptr); });
 }
 
 DoneHeadConfig tiny_done() {
@@ -67,16 +74,7 @@ TEST(DoneHead, GradCheckLoss) {
   done << 0, 1, 1, 0, 1, 0;
   models::zero_grads(params);
   EXPECT_GT(done_loss<double>(head, z, s0, s, done, &dz), 0.0);
-  std::vector<models::MatD> grads;
-  for (auto* p : params) grads.push_back(p->grad);
-  auto targets = test::param_targets(params);
-  for (size_t i = 0; i < params.size(); ++i) targets[i].grad = grads[i].data();
-  targets.push_back(test::target("z", z, dz));
-  auto loss = [&] { return done_loss<double>(head, z, s0, s, done, nullptr); };
-  test::GradCheckOptions o;
-  o.max_coords = 20;
-  const auto res = test::gradcheck(loss, targets, o);
-  EXPECT_TRUE(res.ok) << res.worst;
+  expect_gradients(params, z, dz, [&] { return done_loss<double>(head, z, s0, s, done, nullptr); });
 }
 
 // The start state is an input: the same s_t under another s_0 gets another p(done).
