@@ -105,11 +105,16 @@ std::string train_run(const TablesSpec& spec, const TablesSpec::Run& run, uint64
   jr.progress = o.progress;
   std::vector<JointEpoch> epochs;
   AuxTrainStats st;
-  AuxHeads heads = train_joint(model, ac, train, jr, &epochs, &st);
-  if (run.beta_caption == 0 || run.beta_policy == 0) {  // the switched-off heads, post hoc
+  // The done head is not in the paper's total loss: it is trained after the joint run, on the
+  // final (frozen) encoder, as clasp-eval-aux train does for the shipped heads.
+  AuxConfig joint = ac;
+  joint.done.enabled = false;
+  AuxHeads heads = train_joint(model, joint, train, jr, &epochs, &st);
+  if (run.beta_caption == 0 || run.beta_policy == 0 || ac.done.enabled) {  // post-hoc heads
     const auto eps = prepare_aux_episodes(model, train);
     if (run.beta_caption == 0) train_caption_head(heads, model.distributional(), eps, &st, o.progress);
     if (run.beta_policy == 0) train_policy_head(heads, model.distributional(), eps, &st, o.progress);
+    if (ac.done.enabled) retrain_heads(heads, ac, "done", model, eps, &st, o.progress);
   }
   fs::create_directories(fs::path(path).parent_path());
   save_bundle(model, heads, path);

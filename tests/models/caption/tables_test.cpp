@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "models/caption/aux_heads.h"
 #include "models/caption/tables.h"
 #include "models/config.h"
 
@@ -39,8 +40,9 @@ json tiny_spec() {
             {"mapper", {{"prefix_len", 3}, {"layers", 1}, {"heads", 2}, {"ffn", 32}}},
             {"prior", {{"hidden", 16}}},
             {"policy", {{"hidden", 16}}},
+            {"done", {{"hidden", 16}, {"layers", 2}}},
             {"train", {{"lm_steps", 5}, {"caption_steps", 5}, {"prior_steps", 5}, {"policy_steps", 5},
-                       {"batch_size", 4}}}}},
+                       {"done_steps", 5}, {"done_batch", 8}, {"batch_size", 4}}}}},
           {"runs",
            {{{"name", "distributional"}, {"config", "dist.json"}, {"betas", {1, 1, 1}}},
             {{"name", "seq2seq"}, {"config", "det.json"}, {"betas", {0, 1, 0}}}}},
@@ -77,6 +79,9 @@ TEST(Tables, TinySpecEndToEnd) {
   for (const char* f : {"results.json", "results.md", "captions.png", "generated.png",
                         "runs/distributional-s1.model", "runs/seq2seq-s1.model"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  // The done head (not in the joint loss) is trained afterwards on each run's encoder.
+  for (const char* f : {"runs/distributional-s1.model", "runs/seq2seq-s1.model"})
+    EXPECT_TRUE(AuxHeads::load((dir / "out" / f).string()).config.done.enabled) << f;
   // Again: the bundles are reused, and the figures are the same.
   const json again = run_tables(spec, o);
   EXPECT_FALSE(again["runs"][0]["per_seed"][0]["trained"].get<bool>());
