@@ -1,6 +1,7 @@
 #include "models/caption/aux_eval.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <functional>
 #include <numeric>
@@ -81,28 +82,46 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
   return ev;
 }
 
-CaptionEval retrieve_captions(const models::ClaspModel& model, const sim::Dataset& data) {
-  CLASP_CHECK(!data.episodes.empty(), "caption retrieval: no episodes");
-  std::vector<std::string> sentences;
+PhrasingIndex PhrasingIndex::build(const models::ClaspModel& model) {
+  PhrasingIndex ix;
   for (const auto& label : sim::all_labels())
     for (auto& p : sim::all_phrasings(label))
-      if (!sim::phrasing_held_out(p)) sentences.push_back(std::move(p));
-  const auto zl = model.encode_texts(sentences);
+      if (!sim::phrasing_held_out(p)) {
+        ix.sentences.push_back(std::move(p));
+        ix.labels.push_back(label);
+      }
+  const auto zl = model.encode_texts(ix.sentences);
   const int D = model.embed_dim();
-  models::MatF text(static_cast<Eigen::Index>(zl.size()), D);
+  ix.means.resize(static_cast<Eigen::Index>(zl.size()), D);
   for (size_t i = 0; i < zl.size(); ++i)
-    for (int d = 0; d < D; ++d) text(static_cast<Eigen::Index>(i), d) = zl[i].mean[static_cast<size_t>(d)];
+    for (int d = 0; d < D; ++d)
+      ix.means(static_cast<Eigen::Index>(i), d) = zl[i].mean[static_cast<size_t>(d)];
+  return ix;
+}
+
+std::pair<Eigen::Index, double> PhrasingIndex::nearest(const models::MatF& z) const {
+  CLASP_CHECK(z.rows() == 1 && z.cols() == means.cols() && means.rows() > 0,
+              "phrasing index: one embedding of width ", means.cols(), " expected");
+  const Eigen::VectorXf scores = means * z.transpose();  // means are unit length
+  Eigen::Index best = 0;
+  scores.maxCoeff(&best);
+  const double n = z.norm();
+  return {best, n > 0 ? scores(best) / n : 0.0};
+}
+
+CaptionEval retrieve_captions(const models::ClaspModel& model, const sim::Dataset& data) {
+  CLASP_CHECK(!data.episodes.empty(), "caption retrieval: no episodes");
+  const PhrasingIndex ix = PhrasingIndex::build(model);
   const auto zb = models::encode_dataset_behaviours(model, data);
+  const int D = model.embed_dim();
   CaptionEval ev;
   for (size_t i = 0; i < data.episodes.size(); ++i) {
-    Eigen::RowVectorXf b(D);
-    for (int d = 0; d < D; ++d) b(d) = zb[i].mean[static_cast<size_t>(d)];
-    Eigen::Index best = 0;
-    const Eigen::VectorXf scores = text * b.transpose();  // means are unit length: cosines
-    scores.maxCoeff(&best);
+    models::MatF b(1, D);
+    for (int d = 0; d < D; ++d) b(0, d) = zb[i].mean[static_cast<size_t>(d)];
+    const auto [best, score] = ix.nearest(b);
     Hypothesis h;
-    h.tokens = model.tokenizer().encode(sentences[static_cast<size_t>(best)], false, false);
-    h.log_prob = scores(best);
+    h.tokens = model.tokenizer().encode(ix.sentences[static_cast<size_t>(best)], false, false);
+    h.log_prob = score;
     ev.add(judged(model.tokenizer(), {h}, data.episodes[i].instruction));
   }
   return ev;
@@ -317,7 +336,59 @@ json GenerationEval::to_json() const {
           {"success_rate", success_rate()}, {"by_family", fam},
           {"pushed_off_rate", pushed_off / n}, {"still_rate", still / n},
           {"final_success_rate", final_success / n}, {"stopped_rate", stopped / n},
-          {"mean_steps", static_cast<double>(steps) / n}};
+          {"mean_steps", static_cast<double>(steps) / n},
+          {"prior_draws_per_episode", prior_draws / n}};
+}
+
+namespace {
+// What the heads say about following z from s_0, before acting (GenerationTrace).
+void describe_start(const AuxHeads& heads, const models::MatF& z, const sim::BoardState& start,
+                    GenerationTrace& trace) {
+  models::MatF s0(1, sim::kStateDim), a;
+  sim::state_vector(start, std::span<float>(s0.data(), static_cast<size_t>(sim::kStateDim)));
+  typename policy::Policy::Cache cache;
+  heads.policy.forward(z, s0, a, cache);
+  trace.action0 = a.norm();
+  if (heads.config.done.enabled) trace.done_p0 = heads.done.probability(z, s0, s0);
+  trace.z.assign(z.data(), z.data() + z.size());
+}
+}  // namespace
+
+models::MatF draw_prior_command(const AuxHeads& heads, const sim::BoardState& start, Rng& rng,
+                                double temperature, bool normalise, const PriorDrawConfig& rule,
+                                int* draws, double* raw_norm) {
+  CLASP_CHECK(rule.resample >= 1 && rule.min_action >= 0 && rule.reach_steps >= 0 &&
+                  rule.reach_distance > 0,
+              "prior draw: resample must be >= 1, min_action and reach_steps >= 0, "
+              "reach_distance > 0");
+  models::MatF s0(1, sim::kStateDim);
+  sim::state_vector(start, std::span<float>(s0.data(), static_cast<size_t>(sim::kStateDim)));
+  CLASP_CHECK(!rule.reject_done || heads.config.done.enabled,
+              "prior draw: reject_done needs heads with a done head");
+  const double threshold = heads.config.done.threshold;
+  models::MatF z, a;
+  int n = 0;
+  while (true) {
+    z = heads.prior.sample(s0, rng, temperature);
+    ++n;
+    if (raw_norm) *raw_norm = z.norm();
+    // The text means the policy follows are unit length; a flow sample need not be.
+    if (normalise && z.norm() > 0) z /= z.norm();
+    if (n >= rule.resample) break;
+    bool pass = true;
+    if (rule.reject_done) pass = heads.done.probability(z, s0, s0) < threshold;
+    if (pass && rule.min_action > 0) {
+      typename policy::Policy::Cache cache;
+      heads.policy.forward(z, s0, a, cache);
+      pass = a.norm() >= rule.min_action;
+    }
+    if (pass && rule.reach_steps > 0)
+      pass = policy::imagined_reach(heads.policy, z, start, rule.reach_steps) <=
+             rule.reach_distance;
+    if (pass) break;
+  }
+  if (draws) *draws = n;
+  return z;
 }
 
 GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHeads* heads,
@@ -349,6 +420,14 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
       o.prior_temperature > 0 ? o.prior_temperature : (heads ? heads->config.prior.temperature : 1.0);
   const bool normalise = o.prior_normalise >= 0 ? o.prior_normalise == 1
                                                : (heads && heads->config.prior.normalise);
+  PriorDrawConfig draw = heads ? heads->config.prior_draw : PriorDrawConfig{};
+  if (o.prior_resample > 0) draw.resample = o.prior_resample;
+  if (o.prior_reject_done >= 0) draw.reject_done = o.prior_reject_done == 1;
+  if (o.prior_min_action >= 0) draw.min_action = o.prior_min_action;
+  if (o.prior_reach_steps >= 0) draw.reach_steps = o.prior_reach_steps;
+  if (o.prior_reach_distance > 0) draw.reach_distance = o.prior_reach_distance;
+  CLASP_CHECK(!draw.reject_done || !heads || heads->config.done.enabled,
+              "generation eval: prior.reject_done needs heads with a done head");
   GenerationEval ev;
   sim::World world(gc.world);
   Rng noise = Rng::stream(o.seed, 0xA11CEull);
@@ -358,6 +437,7 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
     const sim::BoardState start = world.state();
     bool success = false;
     std::vector<sim::BoardState> states;
+    GenerationTrace trace;
     if (o.mode == GenerationMode::kDemonstrator) {
       std::vector<sim::Vec2> actions;
       success = sim::run_demonstration(world, task, o.horizon, 0, states, actions, gc.demonstrator);
@@ -371,17 +451,21 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
           const auto g = model->encode_text(e.instruction);
           for (int d = 0; d < z.cols(); ++d) z(0, d) = g.mean[static_cast<size_t>(d)];
         } else {
-          models::MatF s0(1, sim::kStateDim);
-          sim::state_vector(start, std::span<float>(s0.data(), static_cast<size_t>(sim::kStateDim)));
-          z = heads->prior.sample(s0, noise, temperature);
-          // The text means the policy follows are unit length; a flow sample need not be.
-          if (normalise && z.norm() > 0) z /= z.norm();
+          z = draw_prior_command(*heads, start, noise, temperature, normalise, draw,
+                                 &trace.samples, &trace.raw_norm);
+          ev.prior_draws += trace.samples;
         }
+        if (o.traces) describe_start(*heads, z, start, trace);
         if (o.stop == StopMode::kOracle)
           stop.oracle = [&task](const sim::BoardState& s) { return task.succeeded(s); };
         tr = policy::rollout_policy(world, heads->policy, z, o.horizon, stop);
         ev.stopped += tr.stopped_at >= 0;
+        trace.stopped_at = tr.stopped_at;
       }
+      double executed = 0;
+      for (const auto& a : tr.actions) executed += std::hypot(a.x, a.y) / sim::kOracleMaxStep;
+      trace.mean_action =
+          tr.actions.empty() ? 0 : executed / static_cast<double>(tr.actions.size());
       for (const auto& s : tr.states) success = success || task.succeeded(s);
       states = std::move(tr.states);
     }
@@ -399,6 +483,18 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
     ev.still += !moved;
     ev.final_success += task.succeeded(states.back());
     if (o.on_episode) o.on_episode(i, e.instruction, states, useful, success);
+    if (o.traces) {
+      trace.index = i;
+      trace.instruction = e.instruction;
+      trace.label = task.label();
+      trace.start = start;
+      trace.steps = static_cast<int>(states.size()) - 1;
+      trace.useful = useful;
+      trace.success = success;
+      trace.moved = moved;
+      trace.pushed_off = off;
+      o.traces->push_back(std::move(trace));
+    }
     ev.episodes += 1;
     ev.useful += useful;
     ev.success += success;

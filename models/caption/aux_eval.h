@@ -48,6 +48,17 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
 /// Retrieval in the aligned space, judged as evaluate_captions.
 CaptionEval retrieve_captions(const models::ClaspModel& model, const sim::Dataset& data);
 
+/// retrieve_captions' candidates: every grammar phrasing without held-out words, its label and
+/// its text-embedding mean (unit length), for nearest-command look-ups in the aligned space.
+struct PhrasingIndex {
+  std::vector<std::string> sentences;
+  std::vector<sim::SemanticLabel> labels;
+  models::MatF means;  // (sentences, D)
+  static PhrasingIndex build(const models::ClaspModel& model);
+  /// The phrasing of largest cosine with z (1, D) (z need not be unit length): index and cosine.
+  std::pair<Eigen::Index, double> nearest(const models::MatF& z) const;
+};
+
 /// How much of each label field the behaviour embedding carries, independent of any head: each
 /// test episode takes the majority field value of its k nearest training embeddings (cosine of
 /// the means). A diagnostic for the captioner, whose accuracy cannot exceed what z_b holds.
@@ -107,12 +118,30 @@ struct GenerationEval {
   int pushed_off = 0, still = 0, final_success = 0;
   int stopped = 0;      // behaviours the stop rule ended before the horizon
   long steps = 0;       // control steps executed, all episodes
+  long prior_draws = 0;  // prior mode: samples drawn (PriorDrawConfig resampling), all episodes
   std::array<int, sim::kNumTaskFamilies> family_episodes{}, family_success{};
   std::array<int, sim::kNumTaskFamilies> family_final_success{}, family_useful{};
   double useful_rate() const { return episodes ? double(useful) / episodes : 0; }
   double success_rate() const { return episodes ? double(success) / episodes : 0; }
   nlohmann::json to_json() const;
 };
+/// One generated behaviour, for diagnosis (GenerationOptions::traces): the embedding it followed
+/// and what the heads said about it at the start state, with the outcome.
+struct GenerationTrace {
+  int index = 0;
+  std::string instruction;        // the layout's command (text mode follows it, prior ignores it)
+  sim::SemanticLabel label;       // its label
+  sim::BoardState start;          // s_0
+  std::vector<float> z;           // the embedding the policy followed (after normalising)
+  double raw_norm = 0;            // |z| before normalising (prior samples)
+  double done_p0 = -1;            // p(done | z, s_0, s_0); -1 without a done head
+  double action0 = 0;             // |pi(z, s_0)| (normalised action units, before clipping)
+  double mean_action = 0;         // mean |executed action| / kOracleMaxStep
+  int samples = 1;                // prior draws made (resampling)
+  int steps = 0, stopped_at = -1;
+  bool useful = false, success = false, moved = false, pushed_off = false;
+};
+
 struct GenerationOptions {
   GenerationMode mode = GenerationMode::kText;
   int episodes = 200;
@@ -126,12 +155,26 @@ struct GenerationOptions {
   double stop_still_action = 0;                  // > 0: kStill's action-norm threshold
   double prior_temperature = 0;                  // > 0: override the heads' prior.temperature
   int prior_normalise = -1;                      // 0 / 1: override the heads' prior.normalise
+  int prior_resample = 0;                        // > 0: override the heads' prior.resample
+  int prior_reject_done = -1;                    // 0 / 1: override prior.reject_done
+  double prior_min_action = -1;                  // >= 0: override prior.min_action
+  int prior_reach_steps = -1;                    // >= 0: override prior.reach_steps
+  double prior_reach_distance = 0;               // > 0: override prior.reach_distance
   /// Called after each episode with its command, the states visited (start first) and the
   /// outcome (for contact sheets); may be empty.
   std::function<void(int index, const std::string& instruction,
                      const std::vector<sim::BoardState>& states, bool useful, bool success)>
       on_episode;
+  std::vector<GenerationTrace>* traces = nullptr;  // when set: one record per episode
 };
+/// A command for the policy from the prior at start state `start`: z = f^-1(g; s_0),
+/// g ~ N(0, T^2 I), scaled to unit length when `normalise`, redrawn under `rule`
+/// (PriorDrawConfig: up to rule.resample draws, the first passing its checks, else the last).
+/// Writes the number of draws and the last draw's length before normalising when given.
+models::MatF draw_prior_command(const AuxHeads& heads, const sim::BoardState& start, Rng& rng,
+                                double temperature, bool normalise, const PriorDrawConfig& rule,
+                                int* draws = nullptr, double* raw_norm = nullptr);
+
 /// Runs `options.episodes` generated behaviours (heads/model unused for random/demonstrator).
 GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHeads* heads,
                                    const GenerationOptions& options);

@@ -56,12 +56,20 @@ AuxConfig AuxConfig::from_json(const json& j) {
   }
   if (j.contains("prior")) {
     const auto& s = j["prior"];
-    only_keys(s, "prior", {"couplings", "hidden", "hidden_layers", "temperature", "normalise"});
+    only_keys(s, "prior", {"couplings", "hidden", "hidden_layers", "temperature", "normalise",
+                           "standardise", "resample", "reject_done", "min_action",
+                           "reach_steps", "reach_distance"});
     get(s, "prior", "couplings", c.prior.couplings);
     get(s, "prior", "hidden", c.prior.hidden);
     get(s, "prior", "hidden_layers", c.prior.hidden_layers);
     get(s, "prior", "temperature", c.prior.temperature);
     get(s, "prior", "normalise", c.prior.normalise);
+    get(s, "prior", "standardise", c.prior.standardise);
+    get(s, "prior", "resample", c.prior_draw.resample);
+    get(s, "prior", "reject_done", c.prior_draw.reject_done);
+    get(s, "prior", "min_action", c.prior_draw.min_action);
+    get(s, "prior", "reach_steps", c.prior_draw.reach_steps);
+    get(s, "prior", "reach_distance", c.prior_draw.reach_distance);
   }
   if (j.contains("policy")) {
     const auto& s = j["policy"];
@@ -84,7 +92,8 @@ AuxConfig AuxConfig::from_json(const json& j) {
     only_keys(s, "train", {"lm_steps", "lm_corpus", "caption_steps", "prior_steps", "policy_steps",
                            "batch_size", "lr", "seed", "beta_align", "beta_caption",
                            "beta_policy", "policy_pairs", "policy_batch", "policy_lr",
-                           "policy_sample_z", "policy_z", "prior_z",
+                           "policy_sample_z", "policy_z", "policy_z_noise", "prior_z",
+                           "prior_sample_z",
                            "dart_episodes", "dart_noise", "dart_seed", "dart_idle_steps",
                            "done_steps", "done_batch", "done_lr"});
     auto& t = c.train;
@@ -104,7 +113,9 @@ AuxConfig AuxConfig::from_json(const json& j) {
     get(s, "train", "policy_lr", t.policy_lr);
     get(s, "train", "policy_sample_z", t.policy_sample_z);
     get(s, "train", "policy_z", t.policy_z);
+    get(s, "train", "policy_z_noise", t.policy_z_noise);
     get(s, "train", "prior_z", t.prior_z);
+    get(s, "train", "prior_sample_z", t.prior_sample_z);
     get(s, "train", "dart_episodes", t.dart_episodes);
     get(s, "train", "dart_noise", t.dart_noise);
     get(s, "train", "dart_seed", t.dart_seed);
@@ -126,7 +137,8 @@ AuxConfig AuxConfig::from_json(const json& j) {
   CLASP_CHECK(t.lm_steps >= 0 && t.caption_steps >= 0 && t.prior_steps >= 0 &&
                   t.policy_steps >= 0 && t.batch_size >= 1 && t.lr > 0 && t.beta_align >= 0 &&
                   t.beta_caption >= 0 && t.beta_policy >= 0 && t.policy_pairs >= 1 &&
-                  t.policy_batch >= 1 && t.policy_lr >= 0 && t.dart_episodes >= 0 &&
+                  t.policy_batch >= 1 && t.policy_lr >= 0 && t.policy_z_noise >= 0 &&
+                  t.dart_episodes >= 0 &&
                   t.dart_noise >= 0 && t.dart_idle_steps >= 0 && t.done_steps >= 0 &&
                   t.done_batch >= 1 && t.done_lr >= 0,
               "aux config: train steps, betas, policy_lr, dart_*, done_lr must be >= 0, "
@@ -137,6 +149,12 @@ AuxConfig AuxConfig::from_json(const json& j) {
               "done.layers >= 2");
   CLASP_CHECK(c.prior.temperature > 0, "aux config: prior.temperature must be > 0, got ",
               c.prior.temperature);
+  CLASP_CHECK(c.prior_draw.resample >= 1 && c.prior_draw.min_action >= 0 &&
+                  c.prior_draw.reach_steps >= 0 && c.prior_draw.reach_distance > 0,
+              "aux config: prior.resample must be >= 1, prior.min_action and reach_steps >= 0, "
+              "prior.reach_distance > 0");
+  CLASP_CHECK(!c.prior_draw.reject_done || c.done.enabled,
+              "aux config: prior.reject_done needs a done head (a \"done\" section)");
   return c;
 }
 
@@ -148,7 +166,7 @@ json AuxConfig::to_json() const {
                   {"heads", mapper.heads}, {"ffn", mapper.ffn_dim}}},
       {"prior", {{"couplings", prior.couplings}, {"hidden", prior.hidden},
                  {"hidden_layers", prior.hidden_layers}, {"temperature", prior.temperature},
-                 {"normalise", prior.normalise}}},
+                 {"normalise", prior.normalise}, {"standardise", prior.standardise}}},
       {"policy", {{"hidden", policy.hidden}, {"layers", policy.layers}}},
       {"train", {{"lm_steps", train.lm_steps}, {"lm_corpus", train.lm_corpus},
                  {"caption_steps", train.caption_steps},
@@ -158,11 +176,19 @@ json AuxConfig::to_json() const {
                  {"beta_policy", train.beta_policy}, {"policy_pairs", train.policy_pairs},
                  {"policy_batch", train.policy_batch}, {"policy_lr", train.policy_lr},
                  {"policy_sample_z", train.policy_sample_z}, {"policy_z", train.policy_z},
-                 {"prior_z", train.prior_z},
+                 {"policy_z_noise", train.policy_z_noise},
+                 {"prior_z", train.prior_z}, {"prior_sample_z", train.prior_sample_z},
                  {"dart_episodes", train.dart_episodes}, {"dart_noise", train.dart_noise},
                  {"dart_seed", train.dart_seed}, {"dart_idle_steps", train.dart_idle_steps},
                  {"done_steps", train.done_steps}, {"done_batch", train.done_batch},
                  {"done_lr", train.done_lr}}}};
+  if (prior_draw.any()) {  // written only when used, so other heads are written as before
+    j["prior"]["resample"] = prior_draw.resample;
+    j["prior"]["reject_done"] = prior_draw.reject_done;
+    j["prior"]["min_action"] = prior_draw.min_action;
+    j["prior"]["reach_steps"] = prior_draw.reach_steps;
+    j["prior"]["reach_distance"] = prior_draw.reach_distance;
+  }
   if (done.enabled)
     j["done"] = {{"hidden", done.hidden}, {"layers", done.layers}, {"threshold", done.threshold},
                  {"patience", done.patience}, {"hold", done.hold}};

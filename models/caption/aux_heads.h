@@ -4,7 +4,10 @@
 //   {
 //     "lm":     {"dim":64, "layers":2, "heads":4, "ffn":128, "max_len":40},
 //     "mapper": {"prefix_len":10, "layers":2, "heads":4, "ffn":128},
-//     "prior":  {"couplings":4, "hidden":128, "hidden_layers":2, "temperature":1, "normalise":false},
+//     "prior":  {"couplings":4, "hidden":128, "hidden_layers":2, "temperature":1,
+//                "normalise":false, "standardise":false, (generation's draws, when used:)
+//                "resample":1, "reject_done":false, "min_action":0, "reach_steps":0,
+//                "reach_distance":0.05},
 //     "policy": {"hidden":128, "layers":6},
 //     "done":   {"hidden":128, "layers":4, "threshold":0.5, "patience":2, "hold":true}, (optional: the done head)
 //     "train":  {"lm_steps":800, "lm_corpus":"train", "caption_steps":1500, "prior_steps":1500, "policy_steps":3000,
@@ -55,10 +58,19 @@ struct AuxTrainConfig {
   // demonstration draws z_l or that episode's own behaviour embedding z_b with equal odds, so
   // the policy also decodes the behaviour embeddings the prior samples).
   std::string policy_z = "text";
+  // Isotropic Gaussian noise (sd per dimension) added to each z the policy and the done head
+  // learn from, length kept (beyond the paper): with collapsed encoder sigmas the "sampled" z_l
+  // are the means, and the policy never sees the neighbourhood of a command a prior sample lands
+  // in. 0: off.
+  double policy_z_noise = 0.0;
   // What the prior p(z | s_0) is fitted to: "behaviour" (the paper: the behaviour embeddings z_b)
   // or "text" (the text embeddings z_l of the episodes' commands, the z the policy learned to
   // follow; in a perfectly aligned space the two coincide).
   std::string prior_z = "behaviour";
+  // The prior learns from samples mu + eps * sigma of those embeddings (the paper's sampled z) or,
+  // false, from their means alone: the unit-length points the policy follows at run time (with
+  // this encoder's broad Gaussians a sample is mostly noise: docs/captioning.md, session 5).
+  bool prior_sample_z = true;
   // Noise-injected demonstrations for the policy (policy/noisy_demos.h; beyond the paper): this
   // many extra train-split episodes, seed `dart_seed`, executed-action noise `dart_noise` (std,
   // units of the demonstrator's step). 0 episodes: clean demonstrations only, as the paper.
@@ -74,10 +86,27 @@ struct AuxTrainConfig {
   double done_lr = 0.0;
 };
 
+/// How generation draws a command from the prior (beyond the paper; caption::draw_prior_command):
+/// up to `resample` draws from p(z | s_0), keeping the first that passes every enabled check, else
+/// the last. Checks: `reject_done`: the done head must not already say done at s_0 (p(done | z,
+/// s_0, s_0) < done.threshold); `min_action`: the policy's first normalised action |pi(z, s_0)| is
+/// at least this; `reach_steps` > 0: the policy, imagined on the effector alone for that many
+/// steps (policy::imagined_reach), brings the effector within `reach_distance` m of some block
+/// centre. resample 1 (the default) is the paper's single draw.
+struct PriorDrawConfig {
+  int resample = 1;
+  bool reject_done = false;
+  double min_action = 0.0;
+  int reach_steps = 0;
+  double reach_distance = 0.05;
+  bool any() const { return resample != 1 || reject_done || min_action > 0 || reach_steps > 0; }
+};
+
 struct AuxConfig {
   CausalLmConfig lm;       // vocab is set from the tokenizer
   MapperConfig mapper;     // z_dim, dim set from the encoder and the LM
   prior::RealNvpConfig prior;  // dim, cond_dim set from the encoder and sim::kStateDim
+  PriorDrawConfig prior_draw;  // read from and written to the "prior" section
   policy::PolicyConfig policy;  // z_dim, state_dim likewise
   policy::DoneHeadConfig done;  // enabled by a "done" section; z_dim, state_dim likewise
   AuxTrainConfig train;

@@ -52,6 +52,15 @@ models::MatF draw(const models::MatF& mu, const models::MatF& sigma, bool sample
   return z;
 }
 
+// train.policy_z_noise: z + N(0, sd^2 I), scaled back to the length it had (beyond the paper).
+void jitter(models::MatF& z, Eigen::Index row, double sd, Rng& rng) {
+  if (sd <= 0) return;
+  const float n = z.row(row).norm();
+  for (Eigen::Index d = 0; d < z.cols(); ++d) z(row, d) += static_cast<float>(sd * rng.normal());
+  const float m = z.row(row).norm();
+  if (m > 0) z.row(row) *= n / m;
+}
+
 // Cosine-decayed learning rate with a short warm-up.
 double lr_at(const AuxTrainConfig& t, int step, int total) {
   models::LrSchedule s;
@@ -192,13 +201,20 @@ void train_prior(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episod
   const bool text = t.prior_z == "text";
   models::AdamW opt({.lr = t.lr, .weight_decay = 0.0, .clip_norm = 5.0});
   const Eigen::Index B = t.batch_size, D = episodes[0].z_b_mu.cols();
+  if (h.config.prior.standardise) {  // from the embedding means the prior is fitted to
+    models::MatF all(static_cast<Eigen::Index>(episodes.size()), D);
+    for (size_t i = 0; i < episodes.size(); ++i)
+      all.row(static_cast<Eigen::Index>(i)) = text ? episodes[i].z_l_mu : episodes[i].z_b_mu;
+    h.prior.init_standardisation(all);
+  }
   StageBar bar(progress, "prior", t.prior_steps);
   for (int s = 0; s < t.prior_steps; ++s) {
     models::MatF z(B, D), c(B, sim::kStateDim);
     for (Eigen::Index i = 0; i < B; ++i) {
       const auto& e = episodes[rng.below(episodes.size())];
-      z.row(i) = text ? draw(e.z_l_mu, e.z_l_sigma, sample, rng)
-                      : draw(e.z_b_mu, e.z_b_sigma, sample, rng);
+      const bool noisy = sample && t.prior_sample_z;
+      z.row(i) = text ? draw(e.z_l_mu, e.z_l_sigma, noisy, rng)
+                      : draw(e.z_b_mu, e.z_b_sigma, noisy, rng);
       c.row(i) = e.s0;
     }
     models::zero_grads(p);
@@ -273,6 +289,7 @@ void train_policy_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& 
       const bool use_b = both && e.z_b_mu.size() > 0 && rng.bernoulli(0.5);
       z.row(r) = use_b ? draw(e.z_b_mu, e.z_b_sigma, sample, rng)
                        : draw(e.z_l_mu, e.z_l_sigma, sample && t.policy_sample_z, rng);
+      jitter(z, r, t.policy_z_noise, rng);
       st_rows.row(r) = e.states.row(step);
       act.row(r) = e.actions.row(step);
     }
@@ -306,13 +323,19 @@ void train_done_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& ep
   AuxTrainConfig sched = t;
   sched.lr = lr;
   const Eigen::Index rows = t.done_batch, D = steps.episodes()[0]->z_l_mu.cols();
+  const bool both = t.policy_z == "text+behaviour";
   StageBar bar(progress, "done", t.done_steps);
   for (int s = 0; s < t.done_steps; ++s) {
     models::MatF z(rows, D), s0(rows, sim::kStateDim), st(rows, sim::kStateDim), y(rows, 1);
     for (Eigen::Index r = 0; r < rows; ++r) {
       const auto [ep, step] = steps.draw(rng);
       const auto& e = *ep;
-      z.row(r) = draw(e.z_l_mu, e.z_l_sigma, sample && t.policy_sample_z, rng);
+      // As the policy's: with policy_z "text+behaviour" the head also learns from z_b, the
+      // embeddings a behaviour prior samples.
+      const bool use_b = both && e.z_b_mu.size() > 0 && rng.bernoulli(0.5);
+      z.row(r) = use_b ? draw(e.z_b_mu, e.z_b_sigma, sample, rng)
+                       : draw(e.z_l_mu, e.z_l_sigma, sample && t.policy_sample_z, rng);
+      jitter(z, r, t.policy_z_noise, rng);
       s0.row(r) = e.s0;
       st.row(r) = e.states.row(step);
       y(r, 0) = e.done(step, 0);
@@ -381,13 +404,34 @@ void retrain_heads(AuxHeads& heads, const AuxConfig& config, const std::string& 
                    AuxTrainStats* stats, bool progress) {
   CLASP_CHECK(heads.config.mapper.z_dim == model.embed_dim(), "retraining heads: heads for width ",
               heads.config.mapper.z_dim, ", model width ", model.embed_dim());
-  CLASP_CHECK(stage == "done" || stage == "prior",
-              "retraining heads: stage must be \"done\" or \"prior\", got \"", stage, "\"");
+  CLASP_CHECK(stage == "done" || stage == "prior" || stage == "policy",
+              "retraining heads: stage must be \"done\", \"prior\" or \"policy\", got \"", stage,
+              "\"");
   AuxConfig merged = heads.config;
-  if (stage == "prior") {
+  if (stage == "policy") {  // the policy and, when configured, the done head after it
+    merged.policy = config.policy;
+    merged.done = config.done;
+    const AuxTrainConfig& c = config.train;
+    auto& t = merged.train;
+    t.policy_steps = c.policy_steps;
+    t.policy_batch = c.policy_batch;
+    t.policy_lr = c.policy_lr;
+    t.policy_sample_z = c.policy_sample_z;
+    t.policy_z = c.policy_z;
+    t.policy_z_noise = c.policy_z_noise;
+    t.dart_episodes = c.dart_episodes;
+    t.dart_noise = c.dart_noise;
+    t.dart_seed = c.dart_seed;
+    t.dart_idle_steps = c.dart_idle_steps;
+    t.done_steps = c.done_steps;
+    t.done_batch = c.done_batch;
+    t.done_lr = c.done_lr;
+  } else if (stage == "prior") {
     merged.prior = config.prior;
     merged.train.prior_steps = config.train.prior_steps;
     merged.train.prior_z = config.train.prior_z;
+    merged.train.prior_sample_z = config.train.prior_sample_z;
+    merged.prior_draw = config.prior_draw;
   } else {
     CLASP_CHECK(config.done.enabled && config.train.done_steps > 0,
                 "retraining the done head needs a \"done\" section and train.done_steps > 0");
@@ -405,10 +449,15 @@ void retrain_heads(AuxHeads& heads, const AuxConfig& config, const std::string& 
     train_prior(heads, model.distributional(), episodes, stats, progress);
     return;
   }
-  heads.done = std::move(fresh.done);
   const auto noisy = heads.config.train.dart_episodes > 0
                          ? prepare_noisy_episodes(model, heads.config.train)
                          : std::vector<AuxEpisode>{};
+  if (stage == "policy") {
+    heads.policy = std::move(fresh.policy);
+    train_policy_head(heads, model.distributional(), episodes, stats, progress, noisy);
+    if (!heads.config.done.enabled || heads.config.train.done_steps == 0) return;
+  }
+  heads.done = std::move(fresh.done);
   train_done_head(heads, model.distributional(), episodes, stats, progress, noisy);
 }
 

@@ -75,7 +75,9 @@ void train_done_head(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>
                      AuxTrainStats* stats, bool progress, const std::vector<AuxEpisode>& extra = {});
 /// Replaces one head of trained heads by a fresh one trained as in train_aux, the others kept:
 /// stage "done" (config.done, train.done_*; with the heads' own noise-injected demonstrations)
-/// or "prior" (config.prior, train.prior_steps / prior_z). Each head has its own initialisation
+/// or "prior" (config.prior, train.prior_steps / prior_z / prior_sample_z, the prior draw rule),
+/// or "policy" (config.policy, train.policy_* / dart_*, then the done head as for "done" when the
+/// config has one, since it learns from the same z sources). Each head has its own initialisation
 /// and sampling streams, so the result equals training all heads with the merged config.
 /// Unknown stage, no "done" section for "done", width mismatch -> clasp::Error.
 void retrain_heads(AuxHeads& heads, const AuxConfig& config, const std::string& stage,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include "sim/state.h"
 #include "sim/tasks.h"
@@ -87,6 +88,35 @@ Trajectory rollout_policy(sim::World& world, const Policy& policy, const models:
     tr.states.push_back(world.state());
   }
   return tr;
+}
+
+double imagined_reach(const Policy& policy, const models::MatF& z, const sim::BoardState& start,
+                      int steps) {
+  CLASP_CHECK(steps >= 0, "imagined reach: negative step count");
+  CLASP_CHECK(z.rows() == 1, "imagined reach: one embedding, got ", z.rows(), " rows");
+  sim::BoardState s = start;
+  auto nearest = [&](const sim::BoardState& b) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& block : b.blocks)
+      if (sim::on_board(block.position)) d = std::min(d, sim::distance(block.position, b.effector));
+    return d;
+  };
+  double best = nearest(s);
+  typename Policy::Cache cache;
+  models::MatF a;
+  for (int t = 0; t < steps; ++t) {
+    policy.forward(z, state_row(s), a, cache);
+    auto step = [](float v) {
+      return std::clamp(static_cast<double>(v), -1.0, 1.0) * sim::kOracleMaxStep;
+    };
+    s.effector_target = {std::clamp(s.effector_target.x + step(a(0, 0)), sim::kWorkspaceXMin,
+                                    sim::kWorkspaceXMax),
+                         std::clamp(s.effector_target.y + step(a(0, 1)), sim::kWorkspaceYMin,
+                                    sim::kWorkspaceYMax)};
+    s.effector = s.effector_target;
+    best = std::min(best, nearest(s));
+  }
+  return best;
 }
 
 Trajectory rollout_random(sim::World& world, int steps, Rng& rng) {

@@ -54,6 +54,16 @@ struct StopRule {
 /// sim::kOracleMaxStep. `stop` may end it earlier (bad threshold / patience -> clasp::Error).
 Trajectory rollout_policy(sim::World& world, const Policy& policy, const models::MatF& z,
                           int steps, const StopRule& stop = {});
+/// How close the policy would bring the effector to a block if the blocks stayed where they are:
+/// runs pi(z, s_t) for `steps` steps from `start` on the effector alone (the target moves by each
+/// clipped action and is clipped to the workspace, the kinematic effector follows it; blocks
+/// never move) and returns the smallest effector-to-block-centre distance (m) over the start and
+/// the imagined steps, over the blocks on the board. A cheap, physics-free "will this behaviour
+/// touch anything" check for prior samples (caption::PriorDrawConfig::reach_steps); the policy
+/// sees imagined states, so it is only meaningful until the first contact. steps < 0 -> Error.
+double imagined_reach(const Policy& policy, const models::MatF& z, const sim::BoardState& start,
+                      int steps);
+
 /// Random exploration: i.i.d. actions uniform in [-kOracleMaxStep, kOracleMaxStep]^2.
 Trajectory rollout_random(sim::World& world, int steps, Rng& rng);
 

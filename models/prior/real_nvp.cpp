@@ -29,6 +29,22 @@ RealNvpT<S>::RealNvpT(const std::string& name, const RealNvpConfig& c, Rng& rng)
     cp.t_net.last().weight().value *= S(0.1);
     layers_.push_back(std::move(cp));
   }
+  if (c.standardise) {  // identity until init_standardisation
+    shift_ = models::Parameter<S>(name + ".standardise.shift", 1, c.dim, false);
+    log_scale_ = models::Parameter<S>(name + ".standardise.log_scale", 1, c.dim, false);
+  }
+}
+
+template <typename S>
+void RealNvpT<S>::init_standardisation(const Mat<S>& z) {
+  CLASP_CHECK(config_.standardise, "RealNVP: init_standardisation without standardise");
+  CLASP_CHECK(z.rows() >= 2 && z.cols() == config_.dim && z.allFinite(),
+              "RealNVP init_standardisation: need >= 2 finite rows of width ", config_.dim);
+  const Mat<S> mean = z.colwise().mean();
+  const Mat<S> centred = z.rowwise() - mean.row(0);
+  const Mat<S> var = centred.array().square().colwise().sum() / static_cast<S>(z.rows() - 1);
+  shift_.value = mean;
+  log_scale_.value = var.array().sqrt().max(S(1e-6)).log().matrix();
 }
 
 template <typename S>
@@ -58,6 +74,11 @@ void RealNvpT<S>::forward(const Mat<S>& z, const Mat<S>& cond, Mat<S>& g, ColVec
   cache.layers.resize(layers_.size());
   log_det = ColVec<S>::Zero(z.rows());
   Mat<S> x = z, s_pre;
+  if (config_.standardise) {
+    cache.centred = z.rowwise() - shift_.value.row(0);
+    x = (cache.centred.array().rowwise() * (-log_scale_.value.array()).exp().row(0)).matrix();
+    log_det.setConstant(-log_scale_.value.sum());
+  }
   for (size_t l = 0; l < layers_.size(); ++l) {
     const Coupling& cp = layers_[l];
     CouplingCache& lc = cache.layers[l];
@@ -104,6 +125,15 @@ void RealNvpT<S>::backward(const Cache& cache, const Mat<S>& dg, const ColVec<S>
     }
     if (config_.cond_dim) dcond_acc += dh.rightCols(config_.cond_dim);
   }
+  if (config_.standardise) {  // x = (z - shift) e^{-log_scale}, log_det -= sum(log_scale)
+    const Mat<S> inv = (-log_scale_.value.array()).exp().matrix();           // (1, D)
+    // dL/d(z - shift)
+    const Mat<S> dx_scaled = (dx.array().rowwise() * inv.array().row(0)).matrix();
+    shift_.grad -= dx_scaled.colwise().sum();
+    log_scale_.grad -= (dx_scaled.array() * cache.centred.array()).matrix().colwise().sum();
+    log_scale_.grad.array() -= dlog_det.sum();
+    dx = dx_scaled;
+  }
   if (dz) *dz = std::move(dx);
   if (dcond) *dcond = std::move(dcond_acc);
 }
@@ -126,6 +156,9 @@ void RealNvpT<S>::inverse(const Mat<S>& g, const Mat<S>& cond, Mat<S>& z) const 
     if (cp.kept_first) x.rightCols(nb) = b;
     else x.leftCols(nb) = b;
   }
+  if (config_.standardise)
+    x = ((x.array().rowwise() * log_scale_.value.array().exp().row(0)).rowwise() +
+         shift_.value.array().row(0)).matrix();
   z = std::move(x);
 }
 
@@ -152,6 +185,10 @@ Mat<S> RealNvpT<S>::sample(const Mat<S>& cond, Rng& rng, double temperature) con
 
 template <typename S>
 void RealNvpT<S>::collect(models::ParamList<S>& out) {
+  if (config_.standardise) {  // files without the layer list exactly the couplings, as before
+    out.push_back(&shift_);
+    out.push_back(&log_scale_);
+  }
   for (auto& cp : layers_) {
     cp.s_net.collect(out);
     cp.t_net.collect(out);

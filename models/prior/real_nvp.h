@@ -7,7 +7,8 @@
 //   h = [a, s_0]                       (N, |a| + Dc)
 //   s = tanh(MLP_s(h)),  t = MLP_t(h)  (N, |b|) each; the tanh bounds the log-scale (ReSkill)
 //   y = [a, b * exp(s) + t]            log|det dy/dz| = sum_j s_j   (per row)
-// log p(z | s_0) = log N(f(z); 0, I) + sum_l sum_j s_lj.
+// log p(z | s_0) = log N(f(z); 0, I) + sum_l sum_j s_lj (- sum_j log_scale_j with the optional
+// standardisation layer in front, RealNvpConfig::standardise).
 // Differences from ReSkill: GELU instead of LeakyReLU (smooth for gradient checks) and hidden
 // width in the config (ReSkill: 512) sized for 2 cores.
 #pragma once
@@ -36,6 +37,11 @@ struct RealNvpConfig {
   double temperature = 1.0;
   // Generation only: scale each sample to unit length (the length of the embedding means).
   bool normalise = false;
+  // A per-dimension affine layer before the couplings, x = (z - shift) * exp(-log_scale), set
+  // from the data (init_standardisation: mean and sd) and then trained (Glow's ActNorm). The
+  // couplings' log-scales are tanh-bounded, so without it the flow cannot contract to data
+  // whose spread is far from 1 per dimension (unit-length embeddings: about 1/sqrt(D)).
+  bool standardise = false;
 };
 
 template <typename S>
@@ -47,6 +53,7 @@ class RealNvpT {
   };
   struct Cache {
     std::vector<CouplingCache> layers;
+    Mat<S> centred;  // standardise: z - shift
     int rows = 0;
   };
 
@@ -73,6 +80,10 @@ class RealNvpT {
   /// The same with an explicit temperature T > 0 (else clasp::Error).
   Mat<S> sample(const Mat<S>& cond, Rng& rng, double temperature) const;
 
+  /// standardise: sets shift and log_scale to the mean and log sd of `z` (N >= 2, D) per
+  /// dimension (sd floored at 1e-6), so that the couplings start on standardised data.
+  void init_standardisation(const Mat<S>& z);
+
   void collect(models::ParamList<S>& out);
   const RealNvpConfig& config() const { return config_; }
 
@@ -87,6 +98,7 @@ class RealNvpT {
 
   RealNvpConfig config_;
   std::vector<Coupling> layers_;
+  models::Parameter<S> shift_, log_scale_;  // (1, D), only when config_.standardise
 };
 
 extern template class RealNvpT<float>;

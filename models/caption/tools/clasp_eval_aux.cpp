@@ -1,6 +1,7 @@
 // clasp-eval-aux: trains the auxiliary heads on a frozen CLASP model and measures them.
 //   clasp-eval-aux train    --model M --data DIR --out AUX [--config FILE] [--seed N]
-//                           [--init HEADS --only done|prior]   (keep HEADS, retrain one head)
+//                           [--init HEADS --only done|prior|policy]   (keep HEADS, retrain one
+//                           head; policy: the policy and the done head)
 //   clasp-eval-aux joint    --config CLASP.json --data DIR --out MODEL [--aux-config FILE] [--seed N]
 //   clasp-eval-aux all      --spec deploy/configs/tables.json --out DIR [--no-reuse] [--threads N]
 //   clasp-eval-aux bundle   --model M --aux AUX --out MODEL
@@ -14,9 +15,13 @@
 //                           [--stop auto|none|done|oracle] [--stop-threshold P] [--stop-patience K]
 //                           [--stop-hold 0|1] [--stop still --stop-action A]
 //                           [--temperature T] [--normalise 0|1] [--sheet PNG [--sheet-examples N]]
+//                           [--resample N] [--reject-done 0|1] [--min-action A]
+//                           [--reach-steps K [--reach-distance M]]   (prior draws)
+//                           [--trace JSONL]   (per-episode diagnosis)
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
@@ -25,8 +30,45 @@
 #include "models/caption/joint_train.h"
 #include "models/caption/tables.h"
 #include "models/train/episode_data.h"
+#include "sim/tasks.h"
 
 using namespace clasp;
+
+namespace {
+// generate --trace: one JSON line per episode; with a model, the grammar phrasing nearest to the
+// followed z, its cosine, and whether that command's task already holds at s_0.
+void write_traces(const std::string& path, const models::ClaspModel* model,
+                  const std::vector<caption::GenerationTrace>& traces) {
+  std::ofstream out(path);
+  CLASP_CHECK_CODE(out.good(), ErrorCode::kIo, "cannot write ", path);
+  std::optional<caption::PhrasingIndex> index;
+  if (model) index = caption::PhrasingIndex::build(*model);
+  for (const auto& t : traces) {
+    nlohmann::json j = {{"index", t.index}, {"instruction", t.instruction},
+                        {"family", sim::family_name(t.label.family)}, {"useful", t.useful},
+                        {"success", t.success}, {"moved", t.moved}, {"pushed_off", t.pushed_off},
+                        {"steps", t.steps}, {"stopped_at", t.stopped_at}, {"samples", t.samples},
+                        {"done_p0", t.done_p0}, {"action0", t.action0},
+                        {"mean_action", t.mean_action}, {"raw_norm", t.raw_norm}};
+    if (index && !t.z.empty()) {
+      models::MatF z(1, static_cast<Eigen::Index>(t.z.size()));
+      for (size_t d = 0; d < t.z.size(); ++d) z(0, static_cast<Eigen::Index>(d)) = t.z[d];
+      const auto [best, cosine] = index->nearest(z);
+      const auto& label = index->labels[static_cast<size_t>(best)];
+      j["nearest"] = index->sentences[static_cast<size_t>(best)];
+      j["nearest_cos"] = cosine;
+      j["nearest_family"] = sim::family_name(label.family);
+      try {  // a label may not fit this layout (e.g. a block off the board)
+        j["nearest_done_at_start"] = sim::Task::from_label(label, t.start).succeeded(t.start);
+      } catch (const Error&) {
+        j["nearest_done_at_start"] = nullptr;
+      }
+    }
+    out << j.dump() << "\n";
+  }
+  spdlog::info("wrote {} traces to {}", traces.size(), path);
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"CLASP auxiliary heads: captioner, behaviour generator, behaviour prior"};
@@ -48,7 +90,7 @@ int main(int argc, char** argv) {
   train->add_option("--init", init_path,
                     "trained heads (or a bundle) to keep but for the head named by --only");
   train->add_option("--only", only_stage, "with --init: the head to (re)train from the config")
-      ->check(CLI::IsMember({"done", "prior"}));
+      ->check(CLI::IsMember({"done", "prior", "policy"}));
 
   std::string clasp_config_path;
   int threads = 1;
@@ -139,10 +181,35 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1));
   gen->add_option("--temperature", temperature, "prior mode: base-Gaussian scale (default: the heads')")
       ->check(CLI::Range(1e-6, 100.0));
+  int resample = 0, reject_done = -1;
+  double min_action = -1;
+  gen->add_option("--resample", resample,
+                  "prior mode: draws at most per command (default: the heads')")
+      ->check(CLI::Range(1, 1000));
+  gen->add_option("--reject-done", reject_done,
+                  "prior mode: 1 redraws samples the done head calls done at s_0 (default: the "
+                  "heads')")
+      ->check(CLI::Range(0, 1));
+  gen->add_option("--min-action", min_action,
+                  "prior mode: redraw while |pi(z, s_0)| is below this (default: the heads')")
+      ->check(CLI::Range(0.0, 10.0));
+  int reach_steps = -1;
+  double reach_distance = 0;
+  gen->add_option("--reach-steps", reach_steps,
+                  "prior mode: redraw unless the policy, imagined on the effector alone for this "
+                  "many steps, comes near a block (default: the heads')")
+      ->check(CLI::Range(0, 1000));
+  gen->add_option("--reach-distance", reach_distance,
+                  "prior mode: that distance, m (default: the heads')")
+      ->check(CLI::Range(1e-4, 1.0));
   std::string sheet_path;
   int sheet_examples = 8;
   gen->add_option("--sheet", sheet_path, "contact sheet PNG of the first episodes (start | end)");
   gen->add_option("--sheet-examples", sheet_examples)->check(CLI::Range(1, 64));
+  std::string trace_path;
+  gen->add_option("--trace", trace_path,
+                  "JSON lines, one per episode: outcome, p(done) and |action| at s_0, the nearest "
+                  "grammar phrasing to z (text/prior modes)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -279,6 +346,11 @@ int main(int argc, char** argv) {
       o.stop_still_action = stop_action;
       o.prior_temperature = temperature;
       o.prior_normalise = normalise;
+      o.prior_resample = resample;
+      o.prior_reject_done = reject_done;
+      o.prior_min_action = min_action;
+      o.prior_reach_steps = reach_steps;
+      o.prior_reach_distance = reach_distance;
       std::optional<models::ClaspModel> model;
       std::optional<caption::AuxHeads> heads;
       if (!model_path.empty()) model = models::ClaspModel::load(model_path);
@@ -286,12 +358,15 @@ int main(int argc, char** argv) {
         heads = load_heads();
       caption::GenerationSheet sheet(sheet_path.empty() ? 0 : sheet_examples);
       o.on_episode = sheet.recorder();
+      std::vector<caption::GenerationTrace> traces;
+      if (!trace_path.empty()) o.traces = &traces;
       const auto ev = caption::evaluate_generation(model ? &*model : nullptr,
                                                    heads ? &*heads : nullptr, o);
       if (!sheet_path.empty())
         sheet.write(mode + " generation, " + split + " split, seed " + std::to_string(seed) +
                         " (start | end)",
                     sheet_path);
+      if (!trace_path.empty()) write_traces(trace_path, model ? &*model : nullptr, traces);
       if (as_json) {
         auto j = ev.to_json();
         j["mode"] = mode;

@@ -154,6 +154,19 @@ TEST(AuxHeads, ConfigPolicyAndCorpusOptions) {
   EXPECT_EQ(old.train.lm_corpus, "train");
   EXPECT_EQ(old.train.dart_episodes, 0);
   EXPECT_EQ(old.train.policy_batch, 128);
+  // Session 5: z noise for the policy, the prior's fitting target and its standardisation.
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"policy_z_noise", -0.1}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"prior_sample_z", 3}}}}), Error);
+  EXPECT_EQ(old.train.policy_z_noise, 0.0);
+  EXPECT_TRUE(old.train.prior_sample_z);
+  EXPECT_FALSE(old.prior.standardise);
+  const AuxConfig s5 = AuxConfig::from_json(
+      {{"prior", {{"standardise", true}}},
+       {"train", {{"policy_z_noise", 0.07}, {"prior_sample_z", false}}}});
+  const AuxConfig s5back = AuxConfig::from_json(s5.to_json());
+  EXPECT_TRUE(s5back.prior.standardise);
+  EXPECT_FALSE(s5back.train.prior_sample_z);
+  EXPECT_DOUBLE_EQ(s5back.train.policy_z_noise, 0.07);
 }
 
 // "train" holds the data's phrasings only; "grammar" every label's phrasings, held-out label
@@ -394,11 +407,152 @@ TEST(AuxHeads, DoneHeadIsOptional) {
   EXPECT_LE(evaluate_generation(&f.model, &h, o).steps, 30);
   AuxHeads none = h;
   EXPECT_THROW(retrain_heads(none, c, "done", f.model, {}, nullptr, false), Error);  // no "done"
-  EXPECT_THROW(retrain_heads(none, c, "policy", f.model, {}, nullptr, false), Error);
+  EXPECT_THROW(retrain_heads(none, c, "mapper", f.model, {}, nullptr, false), Error);
   AuxConfig joint = c;
   joint.done.enabled = true;
   models::ClaspModel m = f.model;
   EXPECT_THROW(train_joint(m, joint, f.data, JointRun{}, nullptr, nullptr), Error);
+}
+
+
+// Prior draws (PriorDrawConfig): one draw is the flow's sample scaled to unit length; a check no
+// sample passes uses every draw, one every sample passes only the first; the done check follows
+// the head's threshold; the keys round-trip through JSON (absent: the paper's single draw) and
+// bad values are refused.
+TEST(AuxHeads, PriorDrawsRedrawUnderTheirChecks) {
+  const Fixture f = make_fixture();
+  AuxConfig c = tiny_config();
+  c.done.enabled = true;
+  const AuxHeads h = AuxHeads::create(c, f.model.tokenizer().size(), f.model.embed_dim());
+  const auto eps = prepare_aux_episodes(f.model, f.data);
+  const models::MatF& s0 = eps[0].s0;
+  const sim::BoardState& start = f.data.episodes[0].states.front();
+  PriorDrawConfig rule;
+  int draws = 0;
+  double raw = 0;
+  Rng a(7), b(7);
+  const models::MatF z = draw_prior_command(h, start, a, 1.0, true, rule, &draws, &raw);
+  const models::MatF ref = h.prior.sample(s0, b, 1.0);
+  EXPECT_EQ(draws, 1);
+  EXPECT_NEAR(raw, ref.norm(), 1e-5);
+  EXPECT_NEAR(z.norm(), 1.0, 1e-5);
+  EXPECT_LT((z - ref / ref.norm()).cwiseAbs().maxCoeff(), 1e-6);
+
+  rule.resample = 6;
+  rule.min_action = 10.0;  // no normalised first action is this long
+  draw_prior_command(h, start, a, 1.0, true, rule, &draws);
+  EXPECT_EQ(draws, 6);
+  rule.min_action = 1e-9;  // every one is
+  draw_prior_command(h, start, a, 1.0, true, rule, &draws);
+  EXPECT_EQ(draws, 1);
+  rule.min_action = 0;
+  rule.reach_steps = 3;
+  rule.reach_distance = 1e-6;  // no effector gets this close to a block centre
+  draw_prior_command(h, start, a, 1.0, true, rule, &draws);
+  EXPECT_EQ(draws, 6);
+  rule.reach_distance = 1.0;  // every block on the board is this near
+  draw_prior_command(h, start, a, 1.0, true, rule, &draws);
+  EXPECT_EQ(draws, 1);
+  rule.reach_steps = 0;
+  rule.reject_done = true;
+  AuxHeads strict = h;
+  strict.config.done.threshold = 1e-9;  // the head calls every sample done: all redrawn
+  draw_prior_command(strict, start, a, 1.0, true, rule, &draws);
+  EXPECT_EQ(draws, 6);
+  strict.config.done.threshold = 1 - 1e-9;  // and none
+  draw_prior_command(strict, start, a, 1.0, true, rule, &draws);
+  EXPECT_EQ(draws, 1);
+  AuxHeads headless =
+      AuxHeads::create(tiny_config(), f.model.tokenizer().size(), f.model.embed_dim());
+  EXPECT_THROW(draw_prior_command(headless, start, a, 1.0, true, rule), Error);
+  rule.resample = 0;
+  EXPECT_THROW(draw_prior_command(h, start, a, 1.0, true, rule), Error);
+
+  const AuxConfig old = AuxConfig::from_json({{"prior", {{"hidden", 16}}}});
+  EXPECT_EQ(old.prior_draw.resample, 1);
+  EXPECT_FALSE(old.prior_draw.reject_done);
+  EXPECT_EQ(old.to_json()["prior"].count("resample"), 0u);  // written as before
+  const AuxConfig on = AuxConfig::from_json(
+      {{"prior", {{"resample", 8}, {"reject_done", true}, {"min_action", 0.3}}},
+       {"done", nlohmann::json::object()}});
+  const AuxConfig back = AuxConfig::from_json(on.to_json());
+  EXPECT_EQ(back.prior_draw.resample, 8);
+  EXPECT_TRUE(back.prior_draw.reject_done);
+  EXPECT_DOUBLE_EQ(back.prior_draw.min_action, 0.3);
+  EXPECT_THROW(AuxConfig::from_json({{"prior", {{"resample", 0}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"prior", {{"min_action", -1.0}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"prior", {{"reject_done", true}}}}), Error);  // no done head
+
+  // A standardised prior trains through the heads' stage (its NLL falls) and round-trips.
+  AuxConfig sc = tiny_config();
+  sc.prior.standardise = true;
+  sc.train.prior_z = "text";
+  AuxHeads sh = AuxHeads::create(sc, f.model.tokenizer().size(), f.model.embed_dim());
+  AuxTrainStats st;
+  train_prior(sh, f.model.distributional(), eps, &st, false);
+  EXPECT_LT(st.prior_nll, st.prior_nll_first);
+  const std::string path = ::testing::TempDir() + "/standardised.aux";
+  sh.save(path);
+  const AuxHeads sb = AuxHeads::load(path);
+  EXPECT_TRUE(sb.config.prior.standardise);
+  EXPECT_EQ(sb.prior.log_prob(eps[1].z_l_mu, eps[1].s0)(0),
+            sh.prior.log_prob(eps[1].z_l_mu, eps[1].s0)(0));
+  std::remove(path.c_str());
+
+  // Generation with resampling counts its draws; without, one per episode.
+  GenerationOptions o;
+  o.mode = GenerationMode::kPrior;
+  o.episodes = 4;
+  o.horizon = 5;
+  EXPECT_EQ(evaluate_generation(&f.model, &h, o).prior_draws, 4);
+  o.prior_resample = 3;
+  o.prior_min_action = 10.0;
+  EXPECT_EQ(evaluate_generation(&f.model, &h, o).prior_draws, 12);
+}
+
+// Per-episode traces agree with the totals, record the z followed (text mode: the command's mean
+// text embedding), and the phrasing index finds a phrasing's own embedding nearest to itself.
+TEST(AuxHeads, GenerationTracesMatchTheTotals) {
+  const Fixture f = make_fixture();
+  AuxConfig c = tiny_config();
+  c.done.enabled = true;
+  const AuxHeads h = AuxHeads::create(c, f.model.tokenizer().size(), f.model.embed_dim());
+  for (auto mode : {GenerationMode::kText, GenerationMode::kPrior, GenerationMode::kRandom}) {
+    std::vector<GenerationTrace> traces;
+    GenerationOptions o;
+    o.mode = mode;
+    o.episodes = 5;
+    o.horizon = 12;
+    o.traces = &traces;
+    const auto ev = evaluate_generation(&f.model, &h, o);
+    ASSERT_EQ(traces.size(), 5u);
+    int useful = 0, still = 0;
+    long steps = 0;
+    for (const auto& t : traces) {
+      useful += t.useful;
+      still += !t.moved;
+      steps += t.steps;
+      EXPECT_EQ(t.z.empty(), mode == GenerationMode::kRandom);
+      if (mode != GenerationMode::kRandom) {
+        EXPECT_GE(t.done_p0, 0.0);
+        EXPECT_LE(t.done_p0, 1.0);
+      }
+    }
+    EXPECT_EQ(useful, ev.useful);
+    EXPECT_EQ(still, ev.still);
+    EXPECT_EQ(steps, ev.steps);
+    if (mode == GenerationMode::kText) {
+      const auto g = f.model.encode_text(traces[0].instruction);
+      for (size_t d = 0; d < g.mean.size(); ++d) EXPECT_FLOAT_EQ(traces[0].z[d], g.mean[d]);
+    }
+  }
+  const PhrasingIndex ix = PhrasingIndex::build(f.model);
+  ASSERT_EQ(ix.sentences.size(), ix.labels.size());
+  ASSERT_GT(ix.means.rows(), 100);
+  const auto [best, cosine] = ix.nearest(ix.means.row(42));
+  EXPECT_NEAR(cosine, 1.0, 1e-5);
+  EXPECT_NEAR(ix.means.row(best).dot(ix.means.row(42)), 1.0, 1e-5);
+  EXPECT_THROW(ix.nearest(models::MatF::Ones(1, 3)), Error);
 }
 
 }  // namespace

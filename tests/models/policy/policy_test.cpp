@@ -300,6 +300,21 @@ TEST(Rollout, BehaviourCloningFitsDemonstrationsAndRunsClosedLoop) {
   const double dot = demo_move.x * our_move.x + demo_move.y * our_move.y;
   EXPECT_GT(dot, 0.0) << "closed-loop rollout heads away from the demonstration";
   EXPECT_THROW(rollout_policy(world, pi, models::MatF::Zero(2, 4), 3), Error);
+
+  // Imagined on the effector alone, the clone heads for a block as the demonstrator does: the
+  // nearest approach shrinks with the steps imagined, starting from the layout's own distance.
+  double start_distance = 1e9;
+  for (const auto& b : e.states[0].blocks)
+    start_distance = std::min(start_distance, sim::distance(b.position, e.states[0].effector));
+  const double r0 = imagined_reach(pi, z0, e.states[0], 0);
+  const double r10 = imagined_reach(pi, z0, e.states[0], 10);
+  const double r30 = imagined_reach(pi, z0, e.states[0], 30);
+  EXPECT_DOUBLE_EQ(r0, start_distance);
+  EXPECT_LE(r10, r0);
+  EXPECT_LE(r30, r10);
+  EXPECT_LT(r30, 0.6 * r0) << "the imagined effector does not approach any block";
+  EXPECT_THROW(imagined_reach(pi, z0, e.states[0], -1), Error);
+  EXPECT_THROW(imagined_reach(pi, models::MatF::Zero(2, 4), e.states[0], 3), Error);
 }
 
 }  // namespace

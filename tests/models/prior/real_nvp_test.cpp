@@ -11,8 +11,9 @@
 namespace clasp::prior {
 namespace {
 
-RealNvpConfig tiny(int dim = 5, int cond = 3) {
+RealNvpConfig tiny(int dim = 5, int cond = 3, bool standardise = false) {
   RealNvpConfig c;
+  c.standardise = standardise;
   c.dim = dim;
   c.cond_dim = cond;
   c.couplings = 4;
@@ -29,9 +30,10 @@ void perturb(models::ParamList<double>& params, uint64_t seed) {
 }
 
 TEST(RealNvp, InverseUndoesForward) {
+  for (bool standardise : {false, true})
   for (int dim : {2, 5, 6}) {
     Rng rng(1);
-    RealNvpT<double> flow("prior", tiny(dim), rng);
+    RealNvpT<double> flow("prior", tiny(dim, 3, standardise), rng);
     models::ParamList<double> params;
     flow.collect(params);
     perturb(params, 2);
@@ -51,9 +53,10 @@ TEST(RealNvp, InverseUndoesForward) {
 }
 
 TEST(RealNvp, LogDetMatchesNumericalJacobian) {
+  for (bool standardise : {false, true}) {
   Rng rng(5);
   const int D = 5;
-  RealNvpT<double> flow("prior", tiny(D), rng);
+  RealNvpT<double> flow("prior", tiny(D, 3, standardise), rng);
   models::ParamList<double> params;
   flow.collect(params);
   perturb(params, 6);
@@ -80,11 +83,13 @@ TEST(RealNvp, LogDetMatchesNumericalJacobian) {
     EXPECT_NEAR(ld(0), numeric, 1e-6) << "sample " << s;
     EXPECT_GT(std::abs(ld(0)), 1e-3) << "log-det is trivially zero";
   }
+  }
 }
 
 TEST(RealNvp, GradCheckNll) {
+  for (bool standardise : {false, true}) {
   Rng rng(8);
-  RealNvpT<double> flow("prior", tiny(), rng);
+  RealNvpT<double> flow("prior", tiny(5, 3, standardise), rng);
   models::ParamList<double> params;
   flow.collect(params);
   perturb(params, 9);
@@ -100,7 +105,49 @@ TEST(RealNvp, GradCheckNll) {
   test::GradCheckOptions o;
   o.max_coords = 20;
   const auto res = test::gradcheck(loss, targets, o);
-  EXPECT_TRUE(res.ok) << res.worst;
+  EXPECT_TRUE(res.ok) << "standardise " << standardise << ": " << res.worst;
+  }
+}
+
+// The standardisation layer: set from the data, it lets the flow fit data far narrower than its
+// base Gaussian (sd 0.01 per dimension), which the tanh-bounded couplings alone cannot reach; its
+// samples then have the data's spread. Without `standardise` the call is refused.
+TEST(RealNvp, StandardisationFitsNarrowData) {
+  const int D = 4, N = 256;
+  Rng data_rng(40);
+  models::MatF z(N, D), cond = models::MatF::Zero(N, 1);
+  for (Eigen::Index i = 0; i < z.size(); ++i)
+    z.data()[i] = 0.5f + 0.01f * static_cast<float>(data_rng.normal());
+  double nll[2] = {0, 0};
+  for (bool standardise : {false, true}) {
+    Rng rng(41);
+    RealNvpT<float> flow("prior", tiny(D, 1, standardise), rng);
+    if (standardise) flow.init_standardisation(z);
+    models::ParamList<float> params;
+    flow.collect(params);
+    models::AdamW opt({.lr = 3e-3, .weight_decay = 0.0, .clip_norm = 5.0});
+    for (int s = 0; s < 300; ++s) {
+      models::zero_grads(params);
+      nll[standardise] = nll_loss<float>(flow, z, cond, nullptr);
+      opt.step(params, 3e-3);
+    }
+    if (standardise) {
+      Rng srng(42);
+      const models::MatF x = flow.sample(models::MatF::Zero(2000, 1), srng);
+      const Eigen::RowVectorXf mean = x.colwise().mean();
+      const double sd = std::sqrt((x.rowwise() - mean).squaredNorm() / (2000.0 * D));
+      EXPECT_NEAR(mean.mean(), 0.5, 0.005);
+      EXPECT_NEAR(sd, 0.01, 0.004);
+    }
+  }
+  // A Gaussian of sd 0.01 has NLL 4 * (0.5 log(2 pi e) + log 0.01) = -12.7 nats.
+  EXPECT_LT(nll[1], -11.0);
+  EXPECT_LT(nll[1], nll[0] - 4.0) << "without " << nll[0];
+  Rng rng(43);
+  RealNvpT<float> plain("prior", tiny(D, 1, false), rng);
+  EXPECT_THROW(plain.init_standardisation(z), Error);
+  RealNvpT<float> std_flow("prior", tiny(D, 1, true), rng);
+  EXPECT_THROW(std_flow.init_standardisation(z.topRows(1)), Error);
 }
 
 TEST(RealNvp, GradCheckCondition) {
