@@ -64,22 +64,65 @@ void CaptionEval::add(CaptionExample ex) {
   examples.push_back(std::move(ex));
 }
 
+namespace {
+// Row-stacked text-embedding means of `texts`.
+models::MatF text_means(const models::ClaspModel& model, const std::vector<std::string>& texts) {
+  const auto zl = model.encode_texts(texts);
+  models::MatF m(static_cast<Eigen::Index>(zl.size()), model.embed_dim());
+  for (size_t i = 0; i < zl.size(); ++i)
+    for (int d = 0; d < model.embed_dim(); ++d)
+      m(static_cast<Eigen::Index>(i), d) = zl[i].mean[static_cast<size_t>(d)];
+  return m;
+}
+}  // namespace
+
 CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& heads,
-                              const sim::Dataset& data, int beam, int max_length) {
-  CLASP_CHECK(beam >= 1 && max_length >= 1, "caption eval: beam and max length must be >= 1");
+                              const sim::Dataset& data, const CaptionOptions& options) {
+  CLASP_CHECK(options.beam >= 1 && options.max_length >= 1,
+              "caption eval: beam and max length must be >= 1");
+  CLASP_CHECK(options.project_temperature >= 0, "caption eval: projection temperature must be >= 0");
   CaptionEval ev;
   const auto zb = models::encode_dataset_behaviours(model, data);
   BeamOptions o;
-  o.beam_width = beam;
-  o.max_length = max_length;
-  o.n_best = 1;
+  o.beam_width = options.beam;
+  o.max_length = options.max_length;
+  o.n_best = options.rerank_lm_weight ? options.beam : 1;
+  const auto embed = text_embedder(model);
+  const models::MatF memory = options.project_temperature > 0
+                                  ? PhrasingIndex::build(model).means
+                                  : models::MatF();
   for (size_t i = 0; i < data.episodes.size(); ++i) {
     models::MatF z(1, static_cast<Eigen::Index>(zb[i].mean.size()));
     for (size_t d = 0; d < zb[i].mean.size(); ++d) z(0, static_cast<Eigen::Index>(d)) = zb[i].mean[d];
-    const auto hyps = caption_beam(heads.lm, heads.mapper, z, o);
+    const models::MatF behaviour = z;  // what re-ranking judges against
+    if (options.project_temperature > 0) {
+      Eigen::VectorXf w = memory * z.row(0).transpose() / options.project_temperature;
+      w = (w.array() - w.maxCoeff()).exp();
+      z = (w.transpose() * memory) / w.sum();
+      z /= z.norm();
+    }
+    auto hyps = caption_beam(heads.lm, heads.mapper, z, o);
+    if (options.rerank_lm_weight)
+      hyps = rerank_hypotheses(std::move(hyps), behaviour, embed, *options.rerank_lm_weight);
     ev.add(judged(model.tokenizer(), hyps, data.episodes[i].instruction));
   }
   return ev;
+}
+
+CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& heads,
+                              const sim::Dataset& data, int beam, int max_length) {
+  CaptionOptions o;
+  o.beam = beam;
+  o.max_length = max_length;
+  return evaluate_captions(model, heads, data, o);
+}
+
+TextEmbedFn text_embedder(const models::ClaspModel& model) {
+  return [&model](const std::vector<std::vector<int>>& captions) {
+    std::vector<std::string> texts;
+    for (const auto& c : captions) texts.push_back(model.tokenizer().decode(c));
+    return text_means(model, texts);
+  };
 }
 
 PhrasingIndex PhrasingIndex::build(const models::ClaspModel& model) {
@@ -171,6 +214,8 @@ CaptionEval oracle_captions(const AuxConfig& config, const sim::Dataset& train,
     AuxEpisode a;
     a.z_b_mu = oracle_embedding(e.label, D);
     a.z_b_sigma = models::MatF::Zero(1, D);
+    a.z_l_mu = a.z_b_mu;  // the oracle's "text embedding" is the label's own vector
+    a.z_l_sigma = a.z_b_sigma;
     a.caption = tok.encode(e.instruction, false, false);
     eps.push_back(std::move(a));
   }

@@ -9,12 +9,14 @@
 
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "models/caption/aux_heads.h"
+#include "models/caption/captioner.h"
 #include "models/clasp_model.h"
 #include "sim/episode.h"
 #include "sim/episode_io.h"
@@ -37,9 +39,27 @@ struct CaptionEval {
   void add(CaptionExample ex);
   nlohmann::json to_json(size_t max_examples = 20) const;
 };
-/// Captions every episode of `data` (beam `beam`, max `max_length` tokens).
+/// How evaluate_captions decodes (the paper: beam search from the behaviour embedding's mean).
+struct CaptionOptions {
+  int beam = 5, max_length = 24;
+  /// Set: the beam's whole n-best is re-ranked in the aligned space (rerank_hypotheses with
+  /// text_embedder(model) and this LM weight) and its best is judged.
+  std::optional<double> rerank_lm_weight;
+  /// > 0: decode from z' = the softmax(cos / T)-weighted mean of the text embeddings of every
+  /// grammar_sentences() phrasing (normalised) instead of z_b itself, T this temperature: the
+  /// behaviour embedding projected onto the text side of the space (as DeCap), for a mapper
+  /// trained on text embeddings.
+  double project_temperature = 0;
+};
+/// Captions every episode of `data`.
+CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& heads,
+                              const sim::Dataset& data, const CaptionOptions& options);
+/// The paper's decoding: beam `beam`, at most `max_length` tokens.
 CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& heads,
                               const sim::Dataset& data, int beam, int max_length);
+
+/// The model's text encoder as rerank_hypotheses' embedder (means of the decoded captions).
+TextEmbedFn text_embedder(const models::ClaspModel& model);
 
 /// A captioner without a decoder (a diagnostic beside the paper's): each episode's behaviour
 /// embedding (mean) takes the phrasing whose text embedding (mean) is nearest by cosine among

@@ -89,7 +89,8 @@ AuxConfig AuxConfig::from_json(const json& j) {
   }
   if (j.contains("train")) {
     const auto& s = j["train"];
-    only_keys(s, "train", {"lm_steps", "lm_corpus", "caption_steps", "prior_steps", "policy_steps",
+    only_keys(s, "train", {"lm_steps", "lm_corpus", "caption_steps", "caption_text_share",
+                           "caption_text_corpus", "caption_noise", "prior_steps", "policy_steps",
                            "batch_size", "lr", "seed", "beta_align", "beta_caption",
                            "beta_policy", "policy_pairs", "policy_batch", "policy_lr",
                            "policy_sample_z", "policy_z", "policy_z_noise", "prior_z",
@@ -100,6 +101,9 @@ AuxConfig AuxConfig::from_json(const json& j) {
     get(s, "train", "lm_steps", t.lm_steps);
     get(s, "train", "lm_corpus", t.lm_corpus);
     get(s, "train", "caption_steps", t.caption_steps);
+    get(s, "train", "caption_text_share", t.caption_text_share);
+    get(s, "train", "caption_text_corpus", t.caption_text_corpus);
+    get(s, "train", "caption_noise", t.caption_noise);
     get(s, "train", "prior_steps", t.prior_steps);
     get(s, "train", "policy_steps", t.policy_steps);
     get(s, "train", "batch_size", t.batch_size);
@@ -134,6 +138,12 @@ AuxConfig AuxConfig::from_json(const json& j) {
   CLASP_CHECK(t.lm_corpus == "train" || t.lm_corpus == "grammar",
               "aux config: train.lm_corpus must be \"train\" or \"grammar\", got \"", t.lm_corpus,
               "\"");
+  CLASP_CHECK(t.caption_text_corpus == "train" || t.caption_text_corpus == "grammar",
+              "aux config: train.caption_text_corpus must be \"train\" or \"grammar\", got \"",
+              t.caption_text_corpus, "\"");
+  CLASP_CHECK(t.caption_text_share >= 0 && t.caption_text_share <= 1 && t.caption_noise >= 0,
+              "aux config: train.caption_text_share must be in [0, 1] and train.caption_noise >= 0, "
+              "got ", t.caption_text_share, " / ", t.caption_noise);
   CLASP_CHECK(t.lm_steps >= 0 && t.caption_steps >= 0 && t.prior_steps >= 0 &&
                   t.policy_steps >= 0 && t.batch_size >= 1 && t.lr > 0 && t.beta_align >= 0 &&
                   t.beta_caption >= 0 && t.beta_policy >= 0 && t.policy_pairs >= 1 &&
@@ -170,6 +180,9 @@ json AuxConfig::to_json() const {
       {"policy", {{"hidden", policy.hidden}, {"layers", policy.layers}}},
       {"train", {{"lm_steps", train.lm_steps}, {"lm_corpus", train.lm_corpus},
                  {"caption_steps", train.caption_steps},
+                 {"caption_text_share", train.caption_text_share},
+                 {"caption_text_corpus", train.caption_text_corpus},
+                 {"caption_noise", train.caption_noise},
                  {"prior_steps", train.prior_steps}, {"policy_steps", train.policy_steps},
                  {"batch_size", train.batch_size}, {"lr", train.lr}, {"seed", train.seed},
                  {"beta_align", train.beta_align}, {"beta_caption", train.beta_caption},

@@ -34,6 +34,16 @@ struct AuxTrainConfig {
   int lm_steps = 800;        // LM pre-training on the instruction corpus
   std::string lm_corpus = "train";  // what the LM pre-trains on (aux_train.h, lm_corpus())
   int caption_steps = 1500;  // mapper (prefix tuning) on sampled behaviour embeddings
+  // Beyond the paper (docs/captioning.md, "Captions (session 5)"): each row of a mapper batch is,
+  // with probability caption_text_share, a text embedding z_l instead of z_b. In the aligned space
+  // the two are interchangeable, so the mapper also learns the regions the text side of the
+  // space reaches. caption_text_corpus: "train" = z_l of the episode's own instruction;
+  // "grammar" = z_l of a phrasing drawn from every label of the instruction grammar (the
+  // "grammar" LM corpus: held-out label combinations included, held-out words not), text only,
+  // never paired with a behaviour. caption_noise: std of Gaussian noise added to every z.
+  double caption_text_share = 0.0;
+  std::string caption_text_corpus = "train";
+  double caption_noise = 0.0;
   int prior_steps = 1500;
   int policy_steps = 3000;
   int batch_size = 32;

@@ -148,6 +148,14 @@ class StepSampler {
 
 }  // namespace
 
+std::vector<std::string> grammar_sentences() {
+  std::vector<std::string> out;
+  for (const auto& label : sim::all_labels())
+    for (auto& p : sim::all_phrasings(label))
+      if (!sim::phrasing_held_out(p)) out.push_back(std::move(p));
+  return out;
+}
+
 std::vector<std::vector<int>> lm_corpus(const std::string& kind, const models::Tokenizer& tokenizer,
                                         const sim::Dataset& data) {
   std::vector<std::vector<int>> out;
@@ -155,9 +163,7 @@ std::vector<std::vector<int>> lm_corpus(const std::string& kind, const models::T
     for (const auto& e : data.episodes)
       for (const auto& p : e.phrasings) out.push_back(tokenizer.encode(p, false, false));
   } else if (kind == "grammar") {
-    for (const auto& label : sim::all_labels())
-      for (const auto& p : sim::all_phrasings(label))
-        if (!sim::phrasing_held_out(p)) out.push_back(tokenizer.encode(p, false, false));
+    for (const auto& p : grammar_sentences()) out.push_back(tokenizer.encode(p, false, false));
   } else {
     throw Error(ErrorCode::kInvalidArgument,
                 "LM corpus must be \"train\" or \"grammar\", got \"" + kind + "\"");
@@ -229,10 +235,23 @@ void train_prior(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episod
 }
 
 void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episodes,
-                        AuxTrainStats* stats, bool progress) {
+                        AuxTrainStats* stats, bool progress, const std::vector<AuxEpisode>& texts) {
   CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
   const auto& t = h.config.train;
+  // The text side of the batches (train.caption_text_share): the given sentences, or else the
+  // episodes' own instructions.
+  const auto& text_side = texts.empty() ? episodes : texts;
+  const bool with_text = t.caption_text_share > 0;
+  CLASP_CHECK(!with_text || t.caption_text_corpus != "grammar" || !texts.empty(),
+              "aux training: caption_text_corpus \"grammar\" needs its sentences "
+              "(prepare_caption_texts)");
+  if (with_text)
+    for (const auto& e : text_side)
+      CLASP_CHECK(e.z_l_mu.cols() == episodes[0].z_b_mu.cols() && !e.caption.empty(),
+                  "aux training: caption_text_share > 0 needs a text embedding and a caption per "
+                  "sentence");
   Rng rng = Rng::stream(t.seed, 12);
+  Rng extra = Rng::stream(t.seed, 16);  // text rows and noise: the paper's stream stays as it was
   Tail tail;
   models::ParamList<float> mp, lp;
   h.mapper.collect(mp);
@@ -247,6 +266,14 @@ void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>&
       const auto& e = episodes[rng.below(episodes.size())];
       z.row(i) = draw(e.z_b_mu, e.z_b_sigma, sample, rng);
       caps.push_back(e.caption);
+      if (with_text && extra.bernoulli(t.caption_text_share)) {
+        const auto& x = text_side[extra.below(text_side.size())];
+        z.row(i) = draw(x.z_l_mu, x.z_l_sigma, sample, extra);
+        caps.back() = x.caption;
+      }
+      if (t.caption_noise > 0)
+        for (Eigen::Index d = 0; d < D; ++d)
+          z(i, d) += static_cast<float>(t.caption_noise * extra.normal());
     }
     models::zero_grads(mp);
     const double loss = caption_loss<float>(h.lm, h.mapper, z, caps, nullptr);
@@ -259,6 +286,20 @@ void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>&
     stats->caption_loss = tail.mean_last();
     stats->caption_loss_first = tail.mean_first();
   }
+}
+
+std::vector<AuxEpisode> prepare_caption_texts(const models::ClaspModel& model,
+                                              const AuxTrainConfig& t) {
+  if (t.caption_text_share <= 0 || t.caption_text_corpus != "grammar") return {};
+  const auto sentences = grammar_sentences();
+  const auto zl = model.encode_texts(sentences);
+  std::vector<AuxEpisode> out(sentences.size());
+  for (size_t i = 0; i < sentences.size(); ++i) {
+    out[i].z_l_mu = row_of(zl[i].mean);
+    out[i].z_l_sigma = row_of(zl[i].sigma);
+    out[i].caption = model.tokenizer().encode(sentences[i], false, false);
+  }
+  return out;
 }
 
 void train_policy_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episodes,
@@ -386,7 +427,8 @@ AuxHeads train_aux(const AuxConfig& config, const models::ClaspModel& model,
   const bool sample = model.distributional();
   AuxTrainStats st;
   pretrain_lm(h, corpus, &st, progress);                                      // 1. then frozen
-  if (t.beta_caption > 0) train_caption_head(h, sample, episodes, &st, progress);  // 2. mapper only
+  if (t.beta_caption > 0)  // 2. mapper only
+    train_caption_head(h, sample, episodes, &st, progress, prepare_caption_texts(model, t));
   train_prior(h, sample, episodes, &st, progress);                            // 3.
   const bool done = config.done.enabled && t.done_steps > 0;
   // Noise-injected demonstrations when configured, for the policy and the done head.

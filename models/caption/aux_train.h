@@ -41,6 +41,10 @@ struct AuxTrainStats {
   double done_loss = 0, done_loss_first = 0;  // the done head's BCE (policy.done)
 };
 
+/// Every phrasing the instruction grammar gives every label (sim::all_labels), held-out label
+/// combinations included, phrasings with a held-out word left out (sim::phrasing_held_out).
+std::vector<std::string> grammar_sentences();
+
 /// The LM's pre-training sentences as token ids (no BOS/EOS), by `kind` (AuxTrainConfig::lm_corpus):
 ///   "train":   every phrasing of every episode of `data` (the training split's phrasings, each
 ///              label as often as it occurs in the data); held-out labels never appear;
@@ -62,8 +66,15 @@ void train_prior(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& ep
                  AuxTrainStats* stats, bool progress);
 
 /// Stage 2 alone: the mapper on the caption loss through the frozen LM (z_b sampled when `sample`).
+/// With train.caption_text_share > 0 a share of the rows are text embeddings z_l with their
+/// captions: of `texts` (prepare_caption_texts) when given, else of the episodes' instructions.
 void train_caption_head(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& episodes,
-                        AuxTrainStats* stats, bool progress);
+                        AuxTrainStats* stats, bool progress,
+                        const std::vector<AuxEpisode>& texts = {});
+/// The text-only caption pairs of train.caption_text_corpus "grammar" (every grammar_sentences()
+/// phrasing with its text embedding; only z_l, caption filled); empty for "train" or share 0.
+std::vector<AuxEpisode> prepare_caption_texts(const models::ClaspModel& model,
+                                              const AuxTrainConfig& config);
 /// Stage 4 alone: the policy on L_pi from text embeddings z_l (sampled when `sample`), on the
 /// state-action pairs of `episodes` and `extra` (e.g. prepare_noisy_episodes), drawn uniformly;
 /// Stage 5 (when the heads have a done head): its BCE on (z_l, s_0, s_t) -> done label, pairs

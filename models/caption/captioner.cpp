@@ -130,6 +130,37 @@ Hypothesis caption_greedy(const CausalLm& lm, const Mapper& mapper, const models
   return greedy_decode(cached_prefix_step(lm, prefix), max_length, kEosToken);
 }
 
+std::vector<Hypothesis> rerank_hypotheses(std::vector<Hypothesis> hyps, const models::MatF& z,
+                                          const TextEmbedFn& embed, double lm_weight) {
+  if (hyps.empty()) return hyps;
+  CLASP_CHECK(z.rows() == 1 && z.allFinite() && z.norm() > 0,
+              "rerank: one finite, non-zero embedding expected, got ", z.rows(), " rows");
+  std::vector<std::vector<int>> captions;
+  for (const auto& h : hyps) {
+    std::vector<int> words;
+    for (int t : h.tokens) {
+      if (t == kEosToken) break;
+      words.push_back(t);
+    }
+    captions.push_back(std::move(words));
+  }
+  const models::MatF e = embed(captions);
+  CLASP_CHECK(e.rows() == static_cast<Eigen::Index>(hyps.size()) && e.cols() == z.cols(),
+              "rerank: ", e.rows(), "x", e.cols(), " text embeddings for ", hyps.size(),
+              " hypotheses of width ", z.cols());
+  const Eigen::RowVectorXf zn = z.row(0) / z.norm();
+  for (size_t i = 0; i < hyps.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    const float n = e.row(r).norm();
+    const double cos = n > 0 ? zn.dot(e.row(r)) / n : -1.0;
+    const double per_token = hyps[i].log_prob / std::max<size_t>(hyps[i].tokens.size(), 1);
+    hyps[i].score = cos + lm_weight * per_token;
+  }
+  std::stable_sort(hyps.begin(), hyps.end(),
+                   [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  return hyps;
+}
+
 CaptionJudgement judge_caption(const models::Tokenizer& tokenizer, const std::vector<int>& tokens,
                                const std::string& true_instruction) {
   const auto truth = sim::parse_instruction(true_instruction);

@@ -4,6 +4,7 @@
 // episode's true label (the paper judged captions by hand).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,18 @@ std::vector<Hypothesis> caption_beam(const CausalLm& lm, const Mapper& mapper,
 /// Greedy caption for one embedding z (1, Dz).
 Hypothesis caption_greedy(const CausalLm& lm, const Mapper& mapper, const models::MatF& z,
                           int max_length);
+
+/// Text embeddings (N, D) of N captions given as token ids (EOS excluded): the CLASP text encoder's
+/// means, for rerank_hypotheses.
+using TextEmbedFn = std::function<models::MatF(const std::vector<std::vector<int>>& captions)>;
+/// Re-ranks decoded hypotheses in the aligned space (beyond the paper): the caption of each
+/// hypothesis (tokens up to EOS) is embedded by `embed`, and the hypotheses are ordered by
+///   score = cos(z, embed(caption)) + lm_weight * (log_prob / length)
+/// (z (1, D), the behaviour embedding they were decoded from); `score` is overwritten with it,
+/// ties keep the beam's order. The decoder proposes, the shared space judges. Empty in, empty out;
+/// a width mismatch or non-finite z -> clasp::Error.
+std::vector<Hypothesis> rerank_hypotheses(std::vector<Hypothesis> hyps, const models::MatF& z,
+                                          const TextEmbedFn& embed, double lm_weight);
 
 /// Outcome of judging one generated caption against a true instruction.
 struct CaptionJudgement {

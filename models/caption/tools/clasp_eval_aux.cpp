@@ -7,6 +7,8 @@
 //   clasp-eval-aux bundle   --model M --aux AUX --out MODEL
 //   clasp-eval-aux caption  --model M [--aux AUX] --data DIR [--beam N] [--max-length L] [--json]
 //                           [--retrieve]   (nearest grammar phrasing in the aligned space)
+//                           [--rerank W]   (the n-best re-ranked in the aligned space)
+//                           [--project T]  (decode from z_b projected onto the text embeddings)
 //   clasp-eval-aux probe    --model M --train DIR --data DIR [--k K] [--json]
 //   clasp-eval-aux oracle   --train DIR --data DIR [--config FILE] [--beam N] [--json]
 //   clasp-eval-aux imitate  --model M [--aux AUX] --data DIR [--json]
@@ -123,6 +125,14 @@ int main(int argc, char** argv) {
   caption->add_option("--beam", beam, "beam width")->check(CLI::Range(1, 64));
   caption->add_option("--max-length", max_length)->check(CLI::Range(1, 64));
   caption->add_flag("--json", as_json);
+  double rerank = -1;
+  caption->add_option("--rerank", rerank,
+                      "re-rank the beam's n-best by cos(z_b, text embedding) + W x mean token log-prob")
+      ->check(CLI::Range(0.0, 100.0));
+  double project = 0;
+  caption->add_option("--project", project,
+                      "decode from z_b projected onto the grammar's text embeddings at temperature T")
+      ->check(CLI::Range(1e-4, 10.0));
   bool retrieve = false;
   caption->add_flag("--retrieve", retrieve,
                     "no decoder: the grammar phrasing whose text embedding is nearest to z_b");
@@ -284,8 +294,14 @@ int main(int argc, char** argv) {
       const auto model = models::ClaspModel::load(model_path);
       const auto data = sim::load_dataset(data_dir);
       const auto ev = retrieve ? caption::retrieve_captions(model, data)
-                               : caption::evaluate_captions(model, load_heads(), data, beam,
-                                                            max_length);
+                               : caption::evaluate_captions(model, load_heads(), data, [&] {
+                                   caption::CaptionOptions o;
+                                   o.beam = beam;
+                                   o.max_length = max_length;
+                                   if (rerank >= 0) o.rerank_lm_weight = rerank;
+                                   o.project_temperature = project;
+                                   return o;
+                                 }());
       if (as_json) {
         std::cout << ev.to_json().dump() << "\n";
       } else {
@@ -293,7 +309,11 @@ int main(int argc, char** argv) {
                     "target %.1f%%  (%d episodes, %s)\n",
                     100 * ev.accuracy(), 100 * ev.well_formed_share(), 100 * ev.share(ev.family),
                     100 * ev.share(ev.block), 100 * ev.share(ev.target), ev.episodes,
-                    retrieve ? "retrieval" : ("beam " + std::to_string(beam)).c_str());
+                    retrieve ? "retrieval"
+                             : ("beam " + std::to_string(beam) +
+                                (rerank >= 0 ? ", re-ranked, LM weight " + std::to_string(rerank) : "") +
+                                (project > 0 ? ", projected, T " + std::to_string(project) : ""))
+                                   .c_str());
       }
     } else if (*oracle) {
       const auto ev = caption::oracle_captions(aux_config(), sim::load_dataset(train_dir),

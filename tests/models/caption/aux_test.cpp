@@ -167,6 +167,82 @@ TEST(AuxHeads, ConfigPolicyAndCorpusOptions) {
   EXPECT_TRUE(s5back.prior.standardise);
   EXPECT_FALSE(s5back.train.prior_sample_z);
   EXPECT_DOUBLE_EQ(s5back.train.policy_z_noise, 0.07);
+  EXPECT_EQ(old.train.caption_text_share, 0.0);
+  EXPECT_EQ(old.train.caption_text_corpus, "train");
+  EXPECT_EQ(old.train.caption_noise, 0.0);
+}
+
+TEST(AuxHeads, ConfigCaptionTextOptions) {
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"caption_text_share", 1.5}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"caption_text_share", -0.1}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"caption_noise", -0.1}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"caption_text_corpus", "web"}}}}), Error);
+  const AuxConfig c = AuxConfig::from_json(
+      {{"train", {{"caption_text_share", 0.5}, {"caption_text_corpus", "grammar"},
+                  {"caption_noise", 0.05}}}});
+  EXPECT_EQ(c.train.caption_text_share, 0.5);
+  EXPECT_EQ(c.train.caption_text_corpus, "grammar");
+  EXPECT_EQ(c.train.caption_noise, 0.05);
+  EXPECT_EQ(AuxConfig::from_json(c.to_json()).to_json(), c.to_json());
+}
+
+// The mapper on text embeddings too (caption_text_share): with the episodes' own instructions and
+// with the grammar's sentences the caption loss falls; the grammar pairs are every grammar
+// sentence with its text embedding; the paper's setting (share 0) ignores any text pairs given.
+TEST(AuxHeads, CaptionHeadTrainsOnTextEmbeddings) {
+  const Fixture f = make_fixture();
+  const auto eps = prepare_aux_episodes(f.model, f.data);
+  AuxConfig c = tiny_config();
+  EXPECT_TRUE(prepare_caption_texts(f.model, c.train).empty());  // share 0
+  c.train.caption_text_share = 0.5;
+  EXPECT_TRUE(prepare_caption_texts(f.model, c.train).empty());  // "train": the episodes' own
+  c.train.caption_text_corpus = "grammar";
+  c.train.caption_noise = 0.05;
+  // The fixture's tokenizer knows only its 10 episodes' words: a tokenizer of every word.
+  std::vector<std::string> words;
+  for (const auto& l : sim::all_labels())
+    for (const auto& p : sim::all_phrasings(l)) words.push_back(p);
+  Fixture g = make_fixture();
+  models::ClaspConfig cc;
+  cc.embed_dim = 8;
+  cc.text = {16, 1, 2, 32, 0.0};
+  cc.behaviour = {16, 1, 2, 32, 0.0};
+  cc.head_hidden = 16;
+  g.model = models::ClaspModel::create(cc, models::Tokenizer::build(words),
+                                       f.data.episodes[0].feature_dim, 5);
+  const auto texts = prepare_caption_texts(g.model, c.train);
+  EXPECT_EQ(texts.size(), grammar_sentences().size());
+  ASSERT_FALSE(texts.empty());
+  EXPECT_EQ(texts[0].z_l_mu.cols(), 8);
+  EXPECT_EQ(g.model.tokenizer().decode(texts[0].caption), sim::normalise_text(grammar_sentences()[0]));
+  const auto geps = prepare_aux_episodes(g.model, g.data);
+  for (const bool grammar : {false, true}) {
+    c.train.caption_text_corpus = grammar ? "grammar" : "train";
+    AuxHeads h = AuxHeads::create(c, g.model.tokenizer().size(), 8);
+    std::vector<std::vector<int>> corpus;
+    for (const auto& e : geps) corpus.push_back(e.caption);
+    pretrain_lm(h, corpus, nullptr, false);
+    AuxTrainStats st;
+    train_caption_head(h, true, geps, &st, false, grammar ? texts : std::vector<AuxEpisode>{});
+    EXPECT_LT(st.caption_loss, st.caption_loss_first) << grammar;
+  }
+  // Share 0: text pairs are ignored (the paper's batches, bit for bit).
+  AuxConfig paper = tiny_config();
+  AuxHeads a = AuxHeads::create(paper, g.model.tokenizer().size(), 8);
+  AuxHeads b = AuxHeads::create(paper, g.model.tokenizer().size(), 8);
+  train_caption_head(a, true, geps, nullptr, false);
+  train_caption_head(b, true, geps, nullptr, false, texts);
+  auto pa = a.mapper, pb = b.mapper;
+  models::ParamList<float> la, lb;
+  pa.collect(la);
+  pb.collect(lb);
+  for (size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i]->value, lb[i]->value) << la[i]->name;
+  // Text rows need text embeddings; the "grammar" corpus needs its sentences.
+  std::vector<AuxEpisode> bad(1);
+  bad[0].caption = {1};
+  AuxHeads h = AuxHeads::create(c, g.model.tokenizer().size(), 8);
+  EXPECT_THROW(train_caption_head(h, true, geps, nullptr, false, bad), Error);
+  EXPECT_THROW(train_caption_head(h, true, geps, nullptr, false), Error);
 }
 
 // "train" holds the data's phrasings only; "grammar" every label's phrasings, held-out label

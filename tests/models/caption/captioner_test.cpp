@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "sim/instructions.h"
 
 namespace clasp::caption {
@@ -92,6 +94,51 @@ TEST(Captioner, RejectsBadEmbeddings) {
   EXPECT_THROW(caption_greedy(lm, m, models::MatF::Zero(1, 4), 20), Error);
   const auto h = caption_greedy(lm, m, models::MatF::Zero(1, 4), 5);
   EXPECT_LE(h.tokens.size(), 5u);
+}
+
+// Re-ranking in the aligned space: the hypothesis whose caption embeds nearest to z wins whatever
+// its beam order; a large LM weight restores the order of mean log-probability; bad input -> Error.
+TEST(Captioner, RerankOrdersHypothesesByTheTextEmbedding) {
+  // Toy embedder: caption [t, ...] -> the unit vector of axis t (width 3); EOS never reaches it.
+  const TextEmbedFn embed = [](const std::vector<std::vector<int>>& captions) {
+    models::MatF e = models::MatF::Zero(static_cast<Eigen::Index>(captions.size()), 3);
+    for (size_t i = 0; i < captions.size(); ++i) {
+      EXPECT_FALSE(captions[i].empty());
+      for (int t : captions[i]) EXPECT_NE(t, kEosToken);
+      e(static_cast<Eigen::Index>(i), captions[i][0] % 3) = 1;
+    }
+    return e;
+  };
+  std::vector<Hypothesis> hyps(3);
+  hyps[0].tokens = {6, 7, kEosToken};  // axis 0, best log-probability
+  hyps[0].log_prob = -0.3;
+  hyps[1].tokens = {7, kEosToken};     // axis 1
+  hyps[1].log_prob = -1.0;
+  hyps[2].tokens = {8, 8, 8, 8};       // axis 2, unfinished
+  hyps[2].log_prob = -2.0;
+  models::MatF z(1, 3);
+  z << 0.1f, 0.2f, 2.0f;  // nearest to axis 2 (not unit length: cosine)
+  auto r = rerank_hypotheses(hyps, z, embed, 0.0);
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(r[0].tokens, hyps[2].tokens);
+  EXPECT_EQ(r[1].tokens, hyps[1].tokens);
+  EXPECT_EQ(r[2].tokens, hyps[0].tokens);
+  EXPECT_NEAR(r[0].score, 2.0 / z.norm(), 1e-6);
+  EXPECT_EQ(r[0].log_prob, -2.0);  // log-probabilities are kept
+  // A large LM weight: mean per-token log-prob decides (-0.1, -0.5, -0.5 -> hyp 0 first).
+  r = rerank_hypotheses(hyps, z, embed, 100.0);
+  EXPECT_EQ(r[0].tokens, hyps[0].tokens);
+  EXPECT_NEAR(r[0].score, 0.1 / z.norm() + 100.0 * (-0.3 / 3), 1e-6);
+  EXPECT_TRUE(rerank_hypotheses({}, z, embed, 0.0).empty());
+  EXPECT_THROW(rerank_hypotheses(hyps, models::MatF::Zero(1, 3), embed, 0.0), Error);
+  EXPECT_THROW(rerank_hypotheses(hyps, models::MatF::Ones(2, 3), embed, 0.0), Error);
+  models::MatF nan = z;
+  nan(0, 1) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(rerank_hypotheses(hyps, nan, embed, 0.0), Error);
+  const TextEmbedFn short_embed = [](const std::vector<std::vector<int>>&) {
+    return models::MatF::Ones(1, 3);
+  };
+  EXPECT_THROW(rerank_hypotheses(hyps, z, short_embed, 0.0), Error);
 }
 
 }  // namespace
