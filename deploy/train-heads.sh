@@ -7,7 +7,8 @@
 #   1. clasp-sim generate: train split, 20000 episodes, seed 1001 (the first 20000 episodes of
 #      deploy/train-default.sh's training set); unseen split, 300 episodes, seed 2002 (its test set)
 #   2. clasp-eval-aux train with deploy/configs/aux-default.json on the frozen shipped encoder
-#      (LM, mapper, the prior on behaviour embeddings, then the policy on the clean and 10000
+#      (the LM on the grammar corpus, the mapper on behaviour and text embeddings, the prior on
+#      behaviour embeddings, then the policy on the clean and 10000
 #      noise-injected demonstrations from text and behaviour embeddings, then the done head on the
 #      same pairs; the session-4 config, whose step counts this one keeps, measured 12 min 18 s
 #      wall at load 4-6 and 13 min 32 s at load ~5 on dist12; docs/captioning.md "Shipped model")
