@@ -34,6 +34,7 @@ target_link_libraries(clasp_models PUBLIC clasp_common Eigen3::Eigen OpenMP::Ope
 add_library(clasp_models_train STATIC
   eval/field_probe.cpp
   eval/retrieval.cpp
+  eval/sigma_stats.cpp
   train/batch_order.cpp
   train/curves.cpp
   train/episode_data.cpp

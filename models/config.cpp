@@ -91,6 +91,7 @@ ClaspNetConfig ClaspConfig::net_config(int vocab, int feature_dim) const {
   c.init_temperature = temperature;
   c.learn_temperature = learn_temperature;
   c.kl_weight = kl_weight;
+  c.samples = samples;
   return c;
 }
 
@@ -142,11 +143,14 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
   }
   if (j.contains("loss")) {
     const json& l = j["loss"];
-    check_keys(l, "loss", {"temperature", "learn_temperature", "kl_weight"});
+    check_keys(l, "loss", {"temperature", "learn_temperature", "kl_weight", "samples"});
     read(l, "temperature", c.temperature);
     read(l, "learn_temperature", c.learn_temperature);
     read(l, "kl_weight", c.kl_weight);
+    read(l, "samples", c.samples);
     CLASP_CHECK(c.temperature > 0 && c.kl_weight >= 0, "config: bad loss values");
+    CLASP_CHECK(c.samples >= 1 && c.samples <= 64, "config: loss.samples must be in [1, 64], got ",
+                c.samples);
   }
   if (j.contains("train")) {
     const json& t = j["train"];
@@ -215,7 +219,7 @@ json ClaspConfig::to_json() const {
             {"sigma_init_raw", sigma_init_raw}}},
           {"loss",
            {{"temperature", temperature}, {"learn_temperature", learn_temperature},
-            {"kl_weight", kl_weight}}},
+            {"kl_weight", kl_weight}, {"samples", samples}}},
           {"train",
            {{"epochs", train.epochs}, {"batch_size", train.batch_size}, {"lr", train.lr},
             {"min_lr_ratio", train.min_lr_ratio}, {"warmup_steps", train.warmup_steps},

@@ -12,7 +12,8 @@
 //                   "block_tokens":false,  // one input row per block: start, end, identity
 //                   "step_features":"all"},  // or "effector": step rows without block columns
 //     "head": {"hidden":128, "sigma":"softplus"|"exp", "normalize_mean":true, "sigma_init_raw":-3},
-//     "loss": {"temperature":0.07, "learn_temperature":true, "kl_weight":0.0},
+//     "loss": {"temperature":0.07, "learn_temperature":true, "kl_weight":0.0,
+//              "samples":1},  // reparameterised samples per side averaged in the CLIP term
 //     "train": {"epochs":40, "batch_size":64, "lr":1e-3, "min_lr_ratio":0.05, "warmup_steps":100,
 //               "decay":"cosine", "weight_decay":0.01, "clip_norm":1.0, "threads":2,
 //               "seed":1, "checkpoint_every":5, "length_buckets":0, "hard_negative_group":0,
@@ -91,6 +92,7 @@ struct ClaspConfig {
   double temperature = 0.07;
   bool learn_temperature = true;
   double kl_weight = 0.0;
+  int samples = 1;
   TrainConfig train;
 
   bool distributional() const { return variant == "distributional"; }

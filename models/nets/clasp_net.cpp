@@ -1,6 +1,7 @@
 #include "models/nets/clasp_net.h"
 
 #include <cmath>
+#include <vector>
 
 #include "models/losses/clip_loss.h"
 #include "models/losses/gaussian.h"
@@ -15,6 +16,7 @@ ClaspNetT<S>::ClaspNetT(const ClaspNetConfig& c, Rng& rng)
               "text and behaviour embeddings must have the same width (", c.text.head.embed_dim,
               " vs ", c.behaviour.head.embed_dim, ")");
   CLASP_CHECK(c.init_temperature > 0, "temperature must be positive");
+  CLASP_CHECK(c.samples >= 1, "CLASP: samples per side must be >= 1, got ", c.samples);
   log_scale_.value(0, 0) = static_cast<S>(-std::log(c.init_temperature));
 }
 
@@ -39,19 +41,25 @@ ClaspLosses ClaspNetT<S>::compute(const ClaspBatch<S>& batch, uint64_t seed, boo
   typename BehaviourEncoderT<S>::Cache cb;
   text_.forward(batch.tokens, gt, ct, drop);
   behaviour_.forward(batch.steps, batch.layout, gb, cb, drop);
-  Mat<S> zt, zb, et, eb;
-  if (config_.distributional) {
-    et = standard_normal<S>(gt.mu.rows(), gt.mu.cols(), eps_rng);
-    eb = standard_normal<S>(gb.mu.rows(), gb.mu.cols(), eps_rng);
-    reparam_forward(gt.mu, gt.sigma, et, zt);
-    reparam_forward(gb.mu, gb.sigma, eb, zb);
-  } else {
-    zt = gt.mu;
-    zb = gb.mu;
-  }
-  ClipLossCache<S> cc;
+  // One (z_text, z_behaviour) pair per sample; sample 0 is drawn first (et then eb), so one
+  // sample reproduces the single-sample objective draw for draw.
+  const int samples = config_.distributional ? config_.samples : 1;
+  std::vector<Mat<S>> zt(samples), zb(samples), et(samples), eb(samples);
+  std::vector<ClipLossCache<S>> cc(samples);
   ClaspLosses l;
-  l.clip = clip_loss_forward(zt, zb, log_scale_.value(0, 0), cc);
+  for (int k = 0; k < samples; ++k) {
+    if (config_.distributional) {
+      et[k] = standard_normal<S>(gt.mu.rows(), gt.mu.cols(), eps_rng);
+      eb[k] = standard_normal<S>(gb.mu.rows(), gb.mu.cols(), eps_rng);
+      reparam_forward(gt.mu, gt.sigma, et[k], zt[k]);
+      reparam_forward(gb.mu, gb.sigma, eb[k], zb[k]);
+    } else {
+      zt[k] = gt.mu;
+      zb[k] = gb.mu;
+    }
+    l.clip += clip_loss_forward(zt[k], zb[k], log_scale_.value(0, 0), cc[k]);
+  }
+  l.clip /= samples;
   const S b1 = static_cast<S>(aux.align_weight);
   const S w = static_cast<S>(config_.kl_weight) * b1;
   Mat<S> dmt = Mat<S>::Zero(gt.mu.rows(), gt.mu.cols()), dst = dmt;
@@ -59,28 +67,38 @@ ClaspLosses ClaspNetT<S>::compute(const ClaspBatch<S>& batch, uint64_t seed, boo
   l.kl_text = kl_standard_normal<S>(gt.mu, gt.sigma, backward ? w : S(0), &dmt, &dst);
   l.kl_behaviour = kl_standard_normal<S>(gb.mu, gb.sigma, backward ? w : S(0), &dmb, &dsb);
   l.total = aux.align_weight * (l.clip + config_.kl_weight * (l.kl_text + l.kl_behaviour));
-  Mat<S> dxt = Mat<S>::Zero(zt.rows(), zt.cols()), dxb = Mat<S>::Zero(zb.rows(), zb.cols());
+  Mat<S> dxt = Mat<S>::Zero(gt.mu.rows(), gt.mu.cols());
+  Mat<S> dxb = Mat<S>::Zero(gb.mu.rows(), gb.mu.cols());
   if (aux.terms) {
-    l.extra = aux.terms(zt, zb, dxt, dxb);
-    CLASP_CHECK(dxt.rows() == zt.rows() && dxt.cols() == zt.cols() && dxb.rows() == zb.rows() &&
-                    dxb.cols() == zb.cols(),
+    l.extra = aux.terms(zt[0], zb[0], dxt, dxb);
+    CLASP_CHECK(dxt.rows() == gt.mu.rows() && dxt.cols() == gt.mu.cols() &&
+                    dxb.rows() == gb.mu.rows() && dxb.cols() == gb.mu.cols(),
                 "CLASP batch: extra-loss gradients have the wrong shape");
     l.total += l.extra;
   }
   l.temperature = std::exp(-static_cast<double>(log_scale_.value(0, 0)));
+  l.sigma_text = static_cast<double>(gt.sigma.mean());
+  l.sigma_behaviour = static_cast<double>(gb.sigma.mean());
   if (!backward) return l;
-  Mat<S> dzt, dzb;
-  S dls = 0;
-  clip_loss_backward(cc, dzt, dzb, dls);
-  dzt = dzt * b1 + dxt;
-  dzb = dzb * b1 + dxb;
-  if (config_.learn_temperature) log_scale_.grad(0, 0) += b1 * dls;
-  if (config_.distributional) {
-    reparam_backward(et, dzt, dmt, dst);
-    reparam_backward(eb, dzb, dmb, dsb);
-  } else {
-    dmt += dzt;
-    dmb += dzb;
+  const S per_sample = b1 / static_cast<S>(samples);
+  for (int k = 0; k < samples; ++k) {
+    Mat<S> dzt, dzb;
+    S dls = 0;
+    clip_loss_backward(cc[k], dzt, dzb, dls);
+    dzt *= per_sample;
+    dzb *= per_sample;
+    if (k == 0) {
+      dzt += dxt;
+      dzb += dxb;
+    }
+    if (config_.learn_temperature) log_scale_.grad(0, 0) += per_sample * dls;
+    if (config_.distributional) {
+      reparam_backward(et[k], dzt, dmt, dst);
+      reparam_backward(eb[k], dzb, dmb, dsb);
+    } else {
+      dmt += dzt;
+      dmb += dzb;
+    }
   }
   text_.backward(ct, dmt, dst);
   behaviour_.backward(cb, dmb, dsb);

@@ -3,6 +3,9 @@
 //   distributional: z = mu + eps * sigma on each side (one reparameterised sample, the paper)
 //   deterministic:  z = mu (the paper's "CLASP" baseline)
 //   loss = CLIP(z_text, z_behaviour; exp(log_scale)) + kl_weight * (KL_text + KL_behaviour)
+// With `samples` S > 1 the CLIP term is the mean over S independent samples per side (the same
+// objective in expectation, a lower-variance gradient: the sigmas' gradient is a product of the
+// noise and the logits' gradient, and one draw mostly carries the noise).
 // Row i of the text batch and row i of the behaviour batch are a positive pair.
 #pragma once
 
@@ -24,6 +27,7 @@ struct ClaspNetConfig {
   bool learn_temperature = true;
   double max_scale = 100.0;        // CLIP clamps 1/tau at 100
   double kl_weight = 0.0;          // VIB-style KL to N(0, I) per side (0: the paper, no KL)
+  int samples = 1;                 // reparameterised samples per side averaged in the CLIP term
 };
 
 /// One training batch: B token sequences and B padded step sequences.
@@ -38,11 +42,13 @@ struct ClaspLosses {
   double total = 0, clip = 0, kl_text = 0, kl_behaviour = 0;
   double extra = 0;        // the weighted extra terms (AuxLoss), 0 without
   double temperature = 0;  // 1 / exp(log_scale)
+  double sigma_text = 0, sigma_behaviour = 0;  // mean sigma over the batch and dimensions
 };
 
 /// Extra loss terms on the batch's embeddings, for joint training with the auxiliary heads (the
 /// paper's total loss b1 L_align + b2 L_caption + b3 L_pi). `terms` gets the samples z_text,
-/// z_behaviour (B, D) the alignment loss sees (the means for the deterministic variant), returns
+/// z_behaviour (B, D) the alignment loss sees (the first of them with `samples` > 1; the means
+/// for the deterministic variant), returns
 /// the (already weighted) extra loss and writes its gradients dz_text, dz_behaviour (B, D); they
 /// flow back into both encoders with the alignment gradients. align_weight is b1 (it scales the
 /// CLIP and KL terms; 0 trains the encoders on the extra terms alone).
@@ -77,6 +83,7 @@ class ClaspNetT {
   BehaviourEncoderT<S>& behaviour() { return behaviour_; }
   const BehaviourEncoderT<S>& behaviour() const { return behaviour_; }
   Parameter<S>& log_scale() { return log_scale_; }
+  const Parameter<S>& log_scale() const { return log_scale_; }
   const ClaspNetConfig& config() const { return config_; }
 
  private:

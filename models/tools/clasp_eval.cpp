@@ -6,13 +6,18 @@
 // clasp-eval probe --model MODEL --reference DIR [--references N] --data DIR [--k K] [--json]
 // k-NN probe of the label fields each tower's embedding carries, by unseen subgroup
 // (models/eval/field_probe.h); the references are the first N episodes of DIR (a train split).
+// clasp-eval sigma --model MODEL --data DIR [--samples S] [--seed S] [--json]
+// The distributional heads' sigmas per tower and what one sample moves the CLIP logits by
+// (models/eval/sigma_stats.h).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "models/eval/field_probe.h"
 #include "models/eval/retrieval.h"
+#include "models/eval/sigma_stats.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"clasp-eval: evaluate a CLASP model"};
@@ -40,6 +45,14 @@ int main(int argc, char** argv) {
   probe->add_option("--data", data_dir, "episodes to classify (e.g. the unseen split)")->required();
   probe->add_option("--k", k, "neighbours")->check(CLI::Range(1, 1000));
   probe->add_flag("--json", json, "print one JSON object on stdout");
+  auto* sig = app.add_subcommand("sigma", "sigma statistics and the logit noise of one sample");
+  int samples = 20;
+  sig->add_option("--model", model_path, "model file")->required();
+  sig->add_option("--data", data_dir, "dataset directory (e.g. the unseen split)")->required();
+  sig->add_option("--samples", samples, "samples per item for the logit noise")
+      ->check(CLI::Range(1, 10000));
+  sig->add_option("--seed", seed, "sample seed");
+  sig->add_flag("--json", json, "print one JSON object on stdout");
   CLI11_PARSE(app, argc, argv);
   try {
     using namespace clasp::models;
@@ -58,6 +71,24 @@ int main(int argc, char** argv) {
       for (const auto& r : p.rows)
         std::printf("  %-22s %-18s %4d items  family %5.1f  block %5.1f  target %5.1f\n",
                     r.probe.c_str(), r.subgroup.c_str(), r.items, r.family, r.block, r.target);
+      return 0;
+    }
+    if (*sig) {
+      const double tau = std::exp(-static_cast<double>(model.net().log_scale().value(0, 0)));
+      const SigmaStats st = sigma_stats(embed_split(model, data), tau, samples, seed);
+      if (json) {
+        std::printf("%s\n", st.to_json().dump().c_str());
+        return 0;
+      }
+      std::printf("%s, %s, %d episodes, temperature %.4f\n", model_path.c_str(),
+                  model.config().variant.c_str(), st.items, st.temperature);
+      for (const auto& [name, t] : {std::pair{"text", &st.text}, {"behaviour", &st.behaviour}})
+        std::printf("  %-9s sigma %.4f (item cv %.3f)  ||sigma|| %.3f [%.3f, %.3f]  "
+                    "||sigma|| of rank-1 hits %.3f (%d) / misses %.3f (%d)\n",
+                    name, t->sigma_mean, t->sigma_item_cv, t->noise_norm_mean, t->noise_norm_min,
+                    t->noise_norm_max, t->noise_norm_hit, t->hits, t->noise_norm_miss, t->misses);
+      std::printf("  one sample per side moves a logit by %.2f (std); median margin %.2f\n",
+                  st.logit_noise_std, st.margin_median);
       return 0;
     }
     RetrievalOptions o;

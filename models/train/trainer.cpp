@@ -135,6 +135,8 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
       es.clip += l.clip;
       es.kl += l.kl_text + l.kl_behaviour;
       es.temperature = l.temperature;
+      es.sigma_text += l.sigma_text;
+      es.sigma_behaviour += l.sigma_behaviour;
       es.lr = lr;
       ++done;
       if (bar) {
@@ -151,6 +153,8 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
     es.kl /= n;
     es.grad_norm /= n;
     es.fill /= n;
+    es.sigma_text /= n;
+    es.sigma_behaviour /= n;
     es.step = opt.steps();
     es.seconds = elapsed() - t0;
     if (val && val->size() >= 2) es.val_loss = evaluate_loss(model, *val, static_cast<int>(bs), 7);
@@ -161,7 +165,9 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
                                 {"kl", es.kl},               {"temperature", es.temperature},
                                 {"grad_norm", es.grad_norm}, {"lr", es.lr},
                                 {"val_loss", es.val_loss},   {"seconds", es.seconds},
-                                {"fill", es.fill}};
+                                {"fill", es.fill},
+                                {"sigma_text", es.sigma_text},
+                                {"sigma_behaviour", es.sigma_behaviour}};
     if (log.is_open()) log << rec.dump() << "\n" << std::flush;
     const bool last = es.epoch == tc.epochs ||
                       (run.stop_after_epochs > 0 && epoch + 1 - start_epoch == run.stop_after_epochs);

@@ -23,6 +23,7 @@ struct EpochStats {
   double val_loss = -1;  // on the validation set (deterministic forward), -1 if none
   double seconds = 0;
   double fill = 0;  // mean share of a batch's padded behaviour rows that are real steps
+  double sigma_text = 0, sigma_behaviour = 0;  // mean sigma per tower over the epoch's batches
 };
 
 struct TrainRun {

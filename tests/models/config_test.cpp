@@ -81,7 +81,18 @@ TEST(ClaspConfig, StrideAndBlockTokensParseWidenAndRoundTrip) {
                Error);
 }
 
+TEST(ClaspConfig, SamplesParseReachTheNetAndRoundTrip) {
+  const ClaspConfig def = ClaspConfig::from_json(nlohmann::json::object());
+  EXPECT_EQ(def.samples, 1);
+  const ClaspConfig c = ClaspConfig::from_json({{"loss", {{"samples", 4}}}});
+  EXPECT_EQ(c.samples, 4);
+  EXPECT_EQ(c.net_config(10, 7).samples, 4);
+  EXPECT_EQ(ClaspConfig::from_json(c.to_json()).samples, 4);
+}
+
 TEST(ClaspConfig, RefusesUnknownKeysAndBadValues) {
+  EXPECT_THROW(ClaspConfig::from_json({{"loss", {{"samples", 0}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"loss", {{"samples", 65}}}}), Error);
   using nlohmann::json;
   EXPECT_THROW(ClaspConfig::from_json({{"bogus", 1}}), Error);
   EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"delta", true}}}}), Error);

@@ -3,6 +3,9 @@
 // learnable temperature), for both variants.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "models/nets/clasp_net.h"
 #include "tests/support/gradcheck.h"
 
@@ -88,9 +91,11 @@ TEST(Nets, BehaviourEncoderGradCheckIncludingInput) {
   EXPECT_TRUE(res.ok) << res.worst;
 }
 
-void check_objective(bool distributional, double dropout) {
+void check_objective(bool distributional, double dropout, int samples = 1) {
   Rng rng(3);
-  ClaspNetT<double> net(tiny_config(distributional, dropout), rng);
+  ClaspNetConfig c = tiny_config(distributional, dropout);
+  c.samples = samples;
+  ClaspNetT<double> net(c, rng);
   const auto batch = tiny_batch();
   ParamList<double> params;
   net.collect(params);
@@ -107,6 +112,45 @@ void check_objective(bool distributional, double dropout) {
 TEST(Nets, DistributionalObjectiveGradCheck) { check_objective(true, 0.0); }
 TEST(Nets, DeterministicObjectiveGradCheck) { check_objective(false, 0.0); }
 TEST(Nets, ObjectiveGradCheckWithDropout) { check_objective(true, 0.3); }
+TEST(Nets, ObjectiveGradCheckWithSeveralSamples) { check_objective(true, 0.0, 3); }
+
+// Averaging the CLIP term over S samples keeps its expectation and divides its variance over
+// noise draws by ~S: over 40 seeds, 8 samples must cut the spread of the loss by well over 2x
+// (expected ~sqrt(8) = 2.8x in standard deviation) and move its mean by less than the 1-sample
+// run's standard error allows.
+TEST(Nets, SeveralSamplesLowerTheLossVarianceNotItsMean) {
+  auto spread = [](int samples, double& mean) {
+    Rng rng(3);
+    ClaspNetConfig c = tiny_config(true, 0.0);
+    c.kl_weight = 0;
+    c.samples = samples;
+    ClaspNetT<double> net(c, rng);
+    const auto batch = tiny_batch();
+    std::vector<double> v;
+    for (uint64_t seed = 1; seed <= 40; ++seed) v.push_back(net.compute(batch, seed, true, false).clip);
+    mean = 0;
+    for (double x : v) mean += x / v.size();
+    double var = 0;
+    for (double x : v) var += (x - mean) * (x - mean) / (v.size() - 1);
+    return std::sqrt(var);
+  };
+  double m1 = 0, m8 = 0;
+  const double s1 = spread(1, m1), s8 = spread(8, m8);
+  EXPECT_GT(s1, 0.0);
+  EXPECT_LT(s8, s1 / 2);
+  EXPECT_LT(std::abs(m8 - m1), 3 * s1 / std::sqrt(40.0));
+}
+
+TEST(Nets, DeterministicVariantIgnoresSamples) {
+  // z = mean: extra samples would only repeat the same loss.
+  Rng r1(3), r2(3);
+  ClaspNetConfig c = tiny_config(false, 0.0);
+  ClaspNetT<double> a(c, r1);
+  c.samples = 4;
+  ClaspNetT<double> b(c, r2);
+  const auto batch = tiny_batch();
+  EXPECT_EQ(a.compute(batch, 5, true, false).total, b.compute(batch, 5, true, false).total);
+}
 
 TEST(Nets, SameSeedSameLoss) {
   Rng rng(3);
@@ -125,6 +169,10 @@ TEST(Nets, RejectsMismatchedBatch) {
   auto wide = tiny_batch();
   wide.steps = test::random_matrix(wide.layout.rows(), 6, 1);
   EXPECT_THROW(net.compute(wide, 1, false, false), Error);
+  ClaspNetConfig zero = tiny_config(true, 0.0);
+  zero.samples = 0;
+  Rng r(1);
+  EXPECT_THROW(ClaspNetT<double>(zero, r), Error);
 }
 
 }  // namespace
