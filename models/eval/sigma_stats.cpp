@@ -63,10 +63,14 @@ SigmaStats sigma_stats(const SplitEmbeddings& e, double temperature, int samples
   CLASP_CHECK(temperature > 0, "sigma statistics: temperature must be positive, got ",
               temperature);
   CLASP_CHECK(samples >= 1, "sigma statistics: samples must be >= 1, got ", samples);
+  const size_t width = e.text[0].mean.size();
+  for (const auto* side : {&e.text, &e.behaviour})
+    for (const GaussianEmbedding& g : *side)
+      CLASP_CHECK(g.mean.size() == width && g.sigma.size() == width,
+                  "sigma statistics: inconsistent embedding widths (", g.mean.size(), " / ",
+                  g.sigma.size(), " vs ", width, ")");
   const MatF mt = means(e.text), mb = means(e.behaviour);
   const MatF st = sigmas(e.text), sb = sigmas(e.behaviour);
-  CLASP_CHECK(st.cols() == mt.cols() && sb.cols() == mb.cols() && mt.cols() == mb.cols(),
-              "sigma statistics: inconsistent embedding widths");
   const MatF ip = mt * mb.transpose();  // (text, behaviour)
   SigmaStats s;
   s.items = static_cast<int>(n);

@@ -22,7 +22,7 @@ clasp_test(models_core_test LIBS clasp_models SOURCES core/checkpoint_test.cpp
   optim/adamw_test.cpp text/tokenizer_test.cpp config_test.cpp)
 if(TARGET clasp_models_train)
   clasp_test(models_retrieval_test LIBS clasp_models_train SOURCES eval/retrieval_test.cpp
-    eval/field_probe_test.cpp)
+    eval/field_probe_test.cpp eval/sigma_stats_test.cpp)
   clasp_test(models_train_data_test LIBS clasp_models_train SOURCES train/batch_order_test.cpp
     train/word_dropout_test.cpp)
   # Trains small models for a few dozen epochs: ~25 s of CPU.
