@@ -6,9 +6,10 @@
 #      only on (seed, i), so the first 80000 are the previous 80k set); unseen split, 300 episodes,
 #      seed 2002
 #   2. clasp-train both variants (deploy/configs/clasp-{distributional,deterministic}.json), seed 1,
-#      one after the other (~8-12 min each on one core at load 4-6). One recipe for both
-#      (docs/models.md, "Session 4"): all 160000 episodes, batch 128, 6 epochs, behaviour rows
-#      strided by 4 plus one input row per block (behaviour.stride, behaviour.block_tokens)
+#      one after the other (~10-19 min each on one core at load 1-5). One recipe for both
+#      (docs/models.md, "Session 4" and "Session 5"): all 160000 episodes, batch 128, 12 epochs,
+#      behaviour rows strided by 4 plus one input row per block (behaviour.stride,
+#      behaviour.block_tokens)
 #   3. export the distributional model (no optimiser state) to deploy/data/clasp-default.model
 #   4. clasp-eval retrieval on unseen: gallery 15 (200 random galleries, seed 1) and the whole split,
 #      scores ip and csd; the markdown table goes to out/models/results-table.md

@@ -200,6 +200,8 @@ ClaspConfig ClaspConfig::load(const std::string& path) {
 }
 
 json ClaspConfig::to_json() const {
+  // loss.samples is written only when it is not the default 1, so a model trained without the
+  // option keeps the bytes of one trained before the option existed.
   json t = tf_json(text);
   t["max_tokens"] = max_tokens;
   t["unk_dropout"] = text_unk_dropout;
@@ -210,25 +212,27 @@ json ClaspConfig::to_json() const {
   b["stride"] = behaviour_stride;
   b["block_tokens"] = behaviour_block_tokens;
   b["step_features"] = behaviour_step_features;
-  return {{"variant", variant},
-          {"embed_dim", embed_dim},
-          {"text", t},
-          {"behaviour", b},
-          {"head",
-           {{"hidden", head_hidden}, {"sigma", sigma}, {"normalize_mean", normalize_mean},
-            {"sigma_init_raw", sigma_init_raw}}},
-          {"loss",
-           {{"temperature", temperature}, {"learn_temperature", learn_temperature},
-            {"kl_weight", kl_weight}, {"samples", samples}}},
-          {"train",
-           {{"epochs", train.epochs}, {"batch_size", train.batch_size}, {"lr", train.lr},
-            {"min_lr_ratio", train.min_lr_ratio}, {"warmup_steps", train.warmup_steps},
-            {"decay", train.decay}, {"weight_decay", train.weight_decay},
-            {"clip_norm", train.clip_norm}, {"threads", train.threads}, {"seed", train.seed},
-            {"checkpoint_every", train.checkpoint_every},
-            {"length_buckets", train.length_buckets},
-            {"hard_negative_group", train.hard_negative_group},
-            {"episodes", train.episodes}}}};
+  json j = {{"variant", variant},
+            {"embed_dim", embed_dim},
+            {"text", t},
+            {"behaviour", b},
+            {"head",
+             {{"hidden", head_hidden}, {"sigma", sigma}, {"normalize_mean", normalize_mean},
+              {"sigma_init_raw", sigma_init_raw}}},
+            {"loss",
+             {{"temperature", temperature}, {"learn_temperature", learn_temperature},
+              {"kl_weight", kl_weight}}},
+            {"train",
+             {{"epochs", train.epochs}, {"batch_size", train.batch_size}, {"lr", train.lr},
+              {"min_lr_ratio", train.min_lr_ratio}, {"warmup_steps", train.warmup_steps},
+              {"decay", train.decay}, {"weight_decay", train.weight_decay},
+              {"clip_norm", train.clip_norm}, {"threads", train.threads}, {"seed", train.seed},
+              {"checkpoint_every", train.checkpoint_every},
+              {"length_buckets", train.length_buckets},
+              {"hard_negative_group", train.hard_negative_group},
+              {"episodes", train.episodes}}}};
+  if (samples != 1) j["loss"]["samples"] = samples;
+  return j;
 }
 
 }  // namespace clasp::models

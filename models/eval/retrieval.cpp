@@ -1,6 +1,7 @@
 #include "models/eval/retrieval.h"
 
 #include <algorithm>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
 
@@ -112,7 +113,14 @@ struct DirectionCounts {
   Counter all;
   Counter subgroup[kNumSubgroups];
   Counter family[sim::kNumTaskFamilies];
+  std::map<std::string, int> r5_misses;  // label key -> strict misses at R@5
 };
+
+std::vector<std::pair<std::string, int>> sorted_misses(const std::map<std::string, int>& m) {
+  std::vector<std::pair<std::string, int>> v(m.begin(), m.end());
+  std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  return v;
+}
 
 // Ranks the gallery members for each query member and counts hits.
 void count(const MatF& scores, const std::vector<int>& gallery,
@@ -133,6 +141,7 @@ void count(const MatF& scores, const std::vector<int>& gallery,
       if (j == qi) strict_rank = std::min(strict_rank, r);
       if (info[j].key == info[qi].key) semantic_rank = std::min(semantic_rank, r);
     }
+    if (strict_rank >= 5) ++d.r5_misses[info[qi].key];
     const sim::SemanticLabel &want = labels[qi], &got = labels[gallery[order[0]]];
     for (Counter* c : {&d.all, &d.subgroup[info[qi].subgroup], &d.family[info[qi].family]}) {
       c->family += got.family == want.family;
@@ -210,6 +219,8 @@ RetrievalReport evaluate_retrieval(const SplitEmbeddings& e, const RetrievalOpti
   r.text_to_behaviour_semantic = ct.all.get(true);
   r.behaviour_to_text_strict = cb.all.get(false);
   r.behaviour_to_text_semantic = cb.all.get(true);
+  r.text_to_behaviour_r5_misses = sorted_misses(ct.r5_misses);
+  r.behaviour_to_text_r5_misses = sorted_misses(cb.r5_misses);
   r.text_to_behaviour_fields = ct.all.fields();
   r.behaviour_to_text_fields = cb.all.fields();
   for (int g = 0; g < kNumSubgroups; ++g)
@@ -240,6 +251,11 @@ nlohmann::json RetrievalReport::to_json() const {
                                           {"semantic_R@1", g.behaviour_to_text_semantic}}}};
     return j;
   };
+  auto misses = [](const std::vector<std::pair<std::string, int>>& m) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& [key, n] : m) j.push_back({{"label", key}, {"queries", n}});
+    return j;
+  };
   return {{"gallery", gallery},
           {"galleries", galleries},
           {"items", items},
@@ -247,11 +263,13 @@ nlohmann::json RetrievalReport::to_json() const {
           {"text_to_behaviour",
            {{"strict", rk(text_to_behaviour_strict)},
             {"semantic", rk(text_to_behaviour_semantic)},
-            {"top1_fields", fa(text_to_behaviour_fields)}}},
+            {"top1_fields", fa(text_to_behaviour_fields)},
+            {"r5_misses", misses(text_to_behaviour_r5_misses)}}},
           {"behaviour_to_text",
            {{"strict", rk(behaviour_to_text_strict)},
             {"semantic", rk(behaviour_to_text_semantic)},
-            {"top1_fields", fa(behaviour_to_text_fields)}}},
+            {"top1_fields", fa(behaviour_to_text_fields)},
+            {"r5_misses", misses(behaviour_to_text_r5_misses)}}},
           {"by_subgroup", groups(by_subgroup)},
           {"by_family", groups(by_family)}};
 }

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -60,6 +61,9 @@ struct RetrievalReport {
   // groups are listed.
   std::vector<GroupRecall> by_subgroup;
   std::vector<GroupRecall> by_family;  // sim::family_name order, non-empty families only
+  // Strict misses at R@5 by the query's semantic label (key, queries missed over all galleries),
+  // most first: an R@5 below 100 names the tasks it fails on.
+  std::vector<std::pair<std::string, int>> text_to_behaviour_r5_misses, behaviour_to_text_r5_misses;
 
   nlohmann::json to_json() const;
 };

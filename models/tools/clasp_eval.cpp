@@ -129,6 +129,13 @@ int main(int argc, char** argv) {
                     g.text_to_behaviour_semantic, g.behaviour_to_text_strict,
                     g.behaviour_to_text_semantic);
     };
+    auto misses = [](const char* name, const std::vector<std::pair<std::string, int>>& m) {
+      std::printf("  strict misses at R@5, %s, by label (queries over all galleries):", name);
+      for (const auto& [key, n] : m) std::printf(" %s x%d;", key.c_str(), n);
+      std::printf("%s\n", m.empty() ? " none" : "");
+    };
+    misses("text->behaviour", r.text_to_behaviour_r5_misses);
+    misses("behaviour->text", r.behaviour_to_text_r5_misses);
     groups("unseen subgroup", r.by_subgroup);
     groups("task family", r.by_family);
     return 0;

@@ -84,6 +84,8 @@ TEST(ClaspConfig, StrideAndBlockTokensParseWidenAndRoundTrip) {
 TEST(ClaspConfig, SamplesParseReachTheNetAndRoundTrip) {
   const ClaspConfig def = ClaspConfig::from_json(nlohmann::json::object());
   EXPECT_EQ(def.samples, 1);
+  // Left out at its default, so models trained without the option keep their bytes.
+  EXPECT_FALSE(def.to_json()["loss"].contains("samples"));
   const ClaspConfig c = ClaspConfig::from_json({{"loss", {{"samples", 4}}}});
   EXPECT_EQ(c.samples, 4);
   EXPECT_EQ(c.net_config(10, 7).samples, 4);

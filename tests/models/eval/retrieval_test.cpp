@@ -43,6 +43,33 @@ TEST(Retrieval, PerfectAndSemanticOnlyMatches) {
   EXPECT_NEAR(r.behaviour_to_text_strict.r1, 100.0 / 3, 1e-9);
 }
 
+TEST(Retrieval, NamesTheLabelsMissedAtRankFive) {
+  // Items 0-5: text i = behaviour i = e_i, right. Item 6: its text points equally at behaviours
+  // 0-5 and away from its own, and its behaviour (e_6) scores 0 with every text, so it loses
+  // the tie-break to all six: both of its queries rank their partner 7th.
+  SplitEmbeddings e;
+  for (int i = 0; i < 6; ++i) {
+    std::vector<float> v(7, 0.0f);
+    v[i] = 1.0f;
+    add_item(e, v, v, SemanticLabel::make(TaskFamily::kBlockToBlock, 0, i + 1));
+  }
+  std::vector<float> spread(7, 0.4f), own(7, 0.0f);
+  spread[6] = 0.0f;
+  own[6] = 1.0f;
+  const SemanticLabel odd = SemanticLabel::make(TaskFamily::kSeparateBlocks, 3);
+  add_item(e, spread, own, odd);
+  RetrievalOptions o;
+  o.gallery = 0;
+  const auto r = evaluate_retrieval(e, o);
+  EXPECT_NEAR(r.text_to_behaviour_strict.r5, 600.0 / 7, 1e-9);
+  ASSERT_EQ(r.text_to_behaviour_r5_misses.size(), 1u);
+  EXPECT_EQ(r.text_to_behaviour_r5_misses[0].first, odd.key());
+  EXPECT_EQ(r.text_to_behaviour_r5_misses[0].second, 1);
+  ASSERT_EQ(r.behaviour_to_text_r5_misses.size(), 1u);
+  EXPECT_EQ(r.behaviour_to_text_r5_misses[0].first, odd.key());
+  EXPECT_EQ(r.to_json()["behaviour_to_text"]["r5_misses"][0]["queries"], 1);
+}
+
 TEST(Retrieval, CsdPenalisesUncertainCandidates) {
   // Two candidates equally close in mean; CSD prefers the confident one, ip cannot tell.
   SplitEmbeddings e;
