@@ -151,9 +151,6 @@ void GenerationSheet::write(const std::string& title, const std::string& path) c
   sim::render::write_image(sim::render::contact_sheet(frames, 4, title), path);
 }
 
-namespace {
-
-// Captions + start/end frames of the first n unseen episodes.
 void caption_sheet(const CaptionEval& ev, const sim::Dataset& unseen, int n, const std::string& title,
                    const std::string& path) {
   sim::render::Renderer r;
@@ -171,6 +168,8 @@ void caption_sheet(const CaptionEval& ev, const sim::Dataset& unseen, int n, con
   }
   if (!frames.empty()) sim::render::write_image(sim::render::contact_sheet(frames, 4, title), path);
 }
+
+namespace {
 
 // Aggregates: mean and sample sd of a per-seed figure.
 json stats_of(const std::vector<double>& v) {

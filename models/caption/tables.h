@@ -23,9 +23,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "models/caption/aux_eval.h"
 #include "sim/state.h"
 
 namespace clasp::caption {
+
+/// A contact sheet of captioned behaviours: the start frame (with the true instruction) and the
+/// end frame (with the caption, right or wrong) of the first `n` episodes of `data`, whose
+/// captions `ev` holds in dataset order. n <= 0 or no episodes: nothing written.
+void caption_sheet(const CaptionEval& ev, const sim::Dataset& data, int n, const std::string& title,
+                   const std::string& path);
 
 /// A contact sheet of generated behaviours: the start and end frame of the first `n` episodes,
 /// with the command and the outcome. Pass recorder() as GenerationOptions::on_episode, then write().

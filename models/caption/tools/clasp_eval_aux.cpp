@@ -9,6 +9,7 @@
 //                           [--retrieve]   (nearest grammar phrasing in the aligned space)
 //                           [--rerank W]   (the n-best re-ranked in the aligned space)
 //                           [--project T]  (decode from z_b projected onto the text embeddings)
+//                           [--sheet PNG [--sheet-examples N]]  (contact sheet: truth | caption)
 //   clasp-eval-aux probe    --model M --train DIR --data DIR [--k K] [--json]
 //   clasp-eval-aux oracle   --train DIR --data DIR [--config FILE] [--beam N] [--json]
 //   clasp-eval-aux imitate  --model M [--aux AUX] --data DIR [--json]
@@ -129,6 +130,11 @@ int main(int argc, char** argv) {
   caption->add_option("--rerank", rerank,
                       "re-rank the beam's n-best by cos(z_b, text embedding) + W x mean token log-prob")
       ->check(CLI::Range(0.0, 100.0));
+  std::string caption_sheet_path;
+  int caption_sheet_examples = 8;
+  caption->add_option("--sheet", caption_sheet_path,
+                      "contact sheet PNG of the first episodes (start with the truth | end with the caption)");
+  caption->add_option("--sheet-examples", caption_sheet_examples)->check(CLI::Range(1, 64));
   double project = 0;
   caption->add_option("--project", project,
                       "decode from z_b projected onto the grammar's text embeddings at temperature T")
@@ -302,6 +308,11 @@ int main(int argc, char** argv) {
                                    o.project_temperature = project;
                                    return o;
                                  }());
+      if (!caption_sheet_path.empty()) {
+        caption::caption_sheet(ev, data, caption_sheet_examples,
+                               "captions: " + model_path + " on " + data_dir, caption_sheet_path);
+        spdlog::info("wrote {}", caption_sheet_path);
+      }
       if (as_json) {
         std::cout << ev.to_json().dump() << "\n";
       } else {
