@@ -311,7 +311,7 @@ int main(int argc, char** argv) {
       if (!caption_sheet_path.empty()) {
         caption::caption_sheet(ev, data, caption_sheet_examples,
                                "captions: " + model_path + " on " + data_dir, caption_sheet_path);
-        spdlog::info("wrote {}", caption_sheet_path);
+        if (!as_json) spdlog::info("wrote {}", caption_sheet_path);  // stdout stays JSON
       }
       if (as_json) {
         std::cout << ev.to_json().dump() << "\n";
