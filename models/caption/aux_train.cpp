@@ -61,6 +61,17 @@ void jitter(models::MatF& z, Eigen::Index row, double sd, Rng& rng) {
   if (m > 0) z.row(row) *= n / m;
 }
 
+// Row `row` of `z`: the embedding a policy-side head (policy, done head) is conditioned on for
+// one training pair. z_l, or with policy_z "text+behaviour" z_b half the time (the embeddings a
+// behaviour prior samples; noise-injected episodes carry no z_b), then train.policy_z_noise.
+void draw_condition(const AuxEpisode& e, const AuxTrainConfig& t, bool sample, Rng& rng,
+                    models::MatF& z, Eigen::Index row) {
+  const bool use_b = t.policy_z == "text+behaviour" && e.z_b_mu.size() > 0 && rng.bernoulli(0.5);
+  z.row(row) = use_b ? draw(e.z_b_mu, e.z_b_sigma, sample, rng)
+                     : draw(e.z_l_mu, e.z_l_sigma, sample && t.policy_sample_z, rng);
+  jitter(z, row, t.policy_z_noise, rng);
+}
+
 // Cosine-decayed learning rate with a short warm-up.
 double lr_at(const AuxTrainConfig& t, int step, int total) {
   models::LrSchedule s;
@@ -318,7 +329,6 @@ void train_policy_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& 
   AuxTrainConfig sched = t;
   sched.lr = lr;
   const Eigen::Index rows = t.policy_batch;
-  const bool both = t.policy_z == "text+behaviour";
   const Eigen::Index D = episodes[0].z_l_mu.cols();
   StageBar bar(progress, "policy", t.policy_steps);
   for (int s = 0; s < t.policy_steps; ++s) {
@@ -326,11 +336,7 @@ void train_policy_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& 
     for (Eigen::Index r = 0; r < rows; ++r) {
       const auto [ep, step] = steps.draw(rng);
       const auto& e = *ep;
-      // Noise-injected episodes carry no behaviour embedding (z_b_mu empty): always z_l.
-      const bool use_b = both && e.z_b_mu.size() > 0 && rng.bernoulli(0.5);
-      z.row(r) = use_b ? draw(e.z_b_mu, e.z_b_sigma, sample, rng)
-                       : draw(e.z_l_mu, e.z_l_sigma, sample && t.policy_sample_z, rng);
-      jitter(z, r, t.policy_z_noise, rng);
+      draw_condition(e, t, sample, rng, z, r);
       st_rows.row(r) = e.states.row(step);
       act.row(r) = e.actions.row(step);
     }
@@ -364,19 +370,13 @@ void train_done_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& ep
   AuxTrainConfig sched = t;
   sched.lr = lr;
   const Eigen::Index rows = t.done_batch, D = steps.episodes()[0]->z_l_mu.cols();
-  const bool both = t.policy_z == "text+behaviour";
   StageBar bar(progress, "done", t.done_steps);
   for (int s = 0; s < t.done_steps; ++s) {
     models::MatF z(rows, D), s0(rows, sim::kStateDim), st(rows, sim::kStateDim), y(rows, 1);
     for (Eigen::Index r = 0; r < rows; ++r) {
       const auto [ep, step] = steps.draw(rng);
       const auto& e = *ep;
-      // As the policy's: with policy_z "text+behaviour" the head also learns from z_b, the
-      // embeddings a behaviour prior samples.
-      const bool use_b = both && e.z_b_mu.size() > 0 && rng.bernoulli(0.5);
-      z.row(r) = use_b ? draw(e.z_b_mu, e.z_b_sigma, sample, rng)
-                       : draw(e.z_l_mu, e.z_l_sigma, sample && t.policy_sample_z, rng);
-      jitter(z, r, t.policy_z_noise, rng);
+      draw_condition(e, t, sample, rng, z, r);  // as the policy's
       s0.row(r) = e.s0;
       st.row(r) = e.states.row(step);
       y(r, 0) = e.done(step, 0);
