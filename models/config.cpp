@@ -81,6 +81,7 @@ ClaspNetConfig ClaspConfig::net_config(int vocab, int feature_dim) const {
   h.sigma = sigma == "exp" ? SigmaKind::kExp : SigmaKind::kSoftplus;
   h.normalize_mean = normalize_mean;
   h.sigma_init_raw = sigma_init_raw;
+  h.sigma_detach = sigma_detach;
   c.text.vocab = vocab;
   c.text.transformer = text;
   c.text.head = h;
@@ -132,11 +133,13 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
   CLASP_CHECK(c.max_tokens >= 3 && c.max_steps >= 1, "config: max_tokens/max_steps too small");
   if (j.contains("head")) {
     const json& h = j["head"];
-    check_keys(h, "head", {"hidden", "sigma", "normalize_mean", "sigma_init_raw"});
+    check_keys(h, "head", {"hidden", "sigma", "normalize_mean", "sigma_init_raw",
+                          "sigma_detach"});
     read(h, "hidden", c.head_hidden);
     read(h, "sigma", c.sigma);
     read(h, "normalize_mean", c.normalize_mean);
     read(h, "sigma_init_raw", c.sigma_init_raw);
+    read(h, "sigma_detach", c.sigma_detach);
     CLASP_CHECK(c.sigma == "softplus" || c.sigma == "exp", "config: head.sigma must be softplus "
                 "or exp");
     CLASP_CHECK(c.head_hidden > 0, "config: head.hidden must be positive");
@@ -200,8 +203,8 @@ ClaspConfig ClaspConfig::load(const std::string& path) {
 }
 
 json ClaspConfig::to_json() const {
-  // loss.samples is written only when it is not the default 1, so a model trained without the
-  // option keeps the bytes of one trained before the option existed.
+  // loss.samples and head.sigma_detach are written only when not at their defaults, so a model
+  // trained without the options keeps the bytes of one trained before the options existed.
   json t = tf_json(text);
   t["max_tokens"] = max_tokens;
   t["unk_dropout"] = text_unk_dropout;
@@ -232,6 +235,7 @@ json ClaspConfig::to_json() const {
               {"hard_negative_group", train.hard_negative_group},
               {"episodes", train.episodes}}}};
   if (samples != 1) j["loss"]["samples"] = samples;
+  if (sigma_detach) j["head"]["sigma_detach"] = true;
   return j;
 }
 

@@ -11,7 +11,8 @@
 //                   "stride":1,          // keep every stride-th step (actions averaged over it)
 //                   "block_tokens":false,  // one input row per block: start, end, identity
 //                   "step_features":"all"},  // or "effector": step rows without block columns
-//     "head": {"hidden":128, "sigma":"softplus"|"exp", "normalize_mean":true, "sigma_init_raw":-3},
+//     "head": {"hidden":128, "sigma":"softplus"|"exp", "normalize_mean":true, "sigma_init_raw":-3,
+//              "sigma_detach":false},  // sigma's gradient stops at the head's last layer
 //     "loss": {"temperature":0.07, "learn_temperature":true, "kl_weight":0.0,
 //              "samples":1},  // reparameterised samples per side averaged in the CLIP term
 //     "train": {"epochs":40, "batch_size":64, "lr":1e-3, "min_lr_ratio":0.05, "warmup_steps":100,
@@ -89,6 +90,8 @@ struct ClaspConfig {
   std::string sigma = "softplus";
   bool normalize_mean = true;
   double sigma_init_raw = -3.0;
+  // Stop the sigma half's gradient at the head's last layer (GaussianHeadConfig::sigma_detach).
+  bool sigma_detach = false;
   double temperature = 0.07;
   bool learn_temperature = true;
   double kl_weight = 0.0;

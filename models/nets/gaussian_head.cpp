@@ -37,7 +37,13 @@ void GaussianHeadT<S>::backward(const Cache& c, const Mat<S>& dmu, const Mat<S>&
   sigma_forward(config_.sigma, c.raw_sigma, sigma);
   sigma_backward(config_.sigma, c.raw_sigma, sigma, dsigma, t);
   dh.rightCols(d) = t;
-  mlp_.backward(c.mlp, dh, dx);
+  if (config_.sigma_detach) {
+    Mat<S> below = dh;
+    below.rightCols(d).setZero();
+    mlp_.backward(c.mlp, dh, below, dx);
+  } else {
+    mlp_.backward(c.mlp, dh, dx);
+  }
 }
 
 template class GaussianHeadT<float>;

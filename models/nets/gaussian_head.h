@@ -3,6 +3,9 @@
 //   h = MLP(x) (N, 2D); mu = h[:, :D], L2-normalised when normalize_mean; sigma = f(h[:, D:])
 // The sigma half of the last bias starts at `sigma_init_raw` so training starts with small,
 // uniform uncertainty (softplus(-3) ~ 0.05) instead of sigma ~ 0.7 that would drown the means.
+// With `sigma_detach` the sigma half's gradient trains only the last layer's sigma columns and
+// stops there (a stop-gradient on h): the loss on sigma cannot reshape the features the mean is
+// read from, while sigma stays a learned function of each item's features.
 #pragma once
 
 #include <string>
@@ -20,6 +23,7 @@ struct GaussianHeadConfig {
   SigmaKind sigma = SigmaKind::kSoftplus;
   bool normalize_mean = true;
   double sigma_init_raw = -3.0;
+  bool sigma_detach = false;
 };
 
 template <typename S>

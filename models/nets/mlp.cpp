@@ -28,14 +28,29 @@ void MlpT<S>::forward(const Mat<S>& x, Mat<S>& y, Cache& c) const {
 
 template <typename S>
 void MlpT<S>::backward(const Cache& c, const Mat<S>& dy, Mat<S>& dx) {
-  Mat<S> g = dy, t;
-  for (size_t i = layers_.size(); i-- > 0;) {
+  Mat<S> t;
+  layers_.back().backward(c.fc.back(), dy, t);
+  backward_hidden(c, std::move(t), dx);
+}
+
+template <typename S>
+void MlpT<S>::backward(const Cache& c, const Mat<S>& dy, const Mat<S>& dy_below, Mat<S>& dx) {
+  CLASP_CHECK(dy_below.rows() == dy.rows() && dy_below.cols() == dy.cols(),
+              "MLP backward: dy_below must have dy's shape");
+  Mat<S> t;
+  layers_.back().backward(c.fc.back(), dy, t);  // dW, db from the whole dy
+  t.noalias() = dy_below * layers_.back().weight().value.transpose();
+  backward_hidden(c, std::move(t), dx);
+}
+
+template <typename S>
+void MlpT<S>::backward_hidden(const Cache& c, Mat<S> t, Mat<S>& dx) {
+  Mat<S> g;
+  for (size_t i = layers_.size() - 1; i-- > 0;) {
+    activation_backward(act_, c.pre[i], t, g);
     layers_[i].backward(c.fc[i], g, t);
-    if (i > 0)
-      activation_backward(act_, c.pre[i - 1], t, g);
-    else
-      dx = std::move(t);
   }
+  dx = std::move(t);
 }
 
 template <typename S>

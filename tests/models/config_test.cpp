@@ -92,6 +92,19 @@ TEST(ClaspConfig, SamplesParseReachTheNetAndRoundTrip) {
   EXPECT_EQ(ClaspConfig::from_json(c.to_json()).samples, 4);
 }
 
+TEST(ClaspConfig, SigmaDetachParsesReachesBothHeadsAndRoundTrips) {
+  const ClaspConfig def;
+  EXPECT_FALSE(def.sigma_detach);
+  // Written only when set, so older models keep their bytes.
+  EXPECT_FALSE(def.to_json()["head"].contains("sigma_detach"));
+  const ClaspConfig c = ClaspConfig::from_json({{"head", {{"sigma_detach", true}}}});
+  EXPECT_TRUE(c.sigma_detach);
+  EXPECT_TRUE(c.net_config(10, 7).text.head.sigma_detach);
+  EXPECT_TRUE(c.net_config(10, 7).behaviour.head.sigma_detach);
+  EXPECT_TRUE(ClaspConfig::from_json(c.to_json()).sigma_detach);
+  EXPECT_THROW(ClaspConfig::from_json({{"head", {{"sigma_detach", "yes"}}}}), Error);
+}
+
 TEST(ClaspConfig, RefusesUnknownKeysAndBadValues) {
   EXPECT_THROW(ClaspConfig::from_json({{"loss", {{"samples", 0}}}}), Error);
   EXPECT_THROW(ClaspConfig::from_json({{"loss", {{"samples", 65}}}}), Error);
