@@ -397,7 +397,69 @@ void describe_start(const AuxHeads& heads, const models::MatF& z, const sim::Boa
   if (heads.config.done.enabled) trace.done_p0 = heads.done.probability(z, s0, s0);
   trace.z.assign(z.data(), z.data() + z.size());
 }
+
+// What happened along a rollout (GenerationTrace): the first step a stop would have left a useful
+// behaviour, the first step a block was off the board, the done head's largest p(done), and the
+// imagined reach of the followed z.
+void describe_path(const AuxHeads& heads, const std::vector<sim::BoardState>& states,
+                   int reach_steps, GenerationTrace& trace) {
+  const sim::BoardState& start = states.front();
+  models::MatF z(1, static_cast<Eigen::Index>(trace.z.size())), s0(1, sim::kStateDim),
+      st(1, sim::kStateDim);
+  for (size_t d = 0; d < trace.z.size(); ++d) z(0, static_cast<Eigen::Index>(d)) = trace.z[d];
+  sim::state_vector(start, std::span<float>(s0.data(), static_cast<size_t>(sim::kStateDim)));
+  trace.reach = policy::imagined_reach(heads.policy, z, start, reach_steps);
+  for (size_t t = 0; t < states.size(); ++t) {
+    if (trace.useful_step < 0 && policy::useful_trajectory(start, states[t]))
+      trace.useful_step = static_cast<int>(t);
+    for (int b = 0; b < sim::kNumBlocks && trace.off_step < 0; ++b)
+      if (sim::on_board(start.blocks[static_cast<size_t>(b)].position) &&
+          !sim::on_board(states[t].blocks[static_cast<size_t>(b)].position))
+        trace.off_step = static_cast<int>(t);
+    if (heads.config.done.enabled) {
+      sim::state_vector(states[t], std::span<float>(st.data(), static_cast<size_t>(sim::kStateDim)));
+      trace.done_max = std::max(trace.done_max, heads.done.probability(z, s0, st));
+    }
+  }
+}
 }  // namespace
+
+namespace {
+// cos(z_b of the trajectory, z): the behaviour encoder on its state vectors and actions (metres).
+double command_cosine(const models::ClaspModel& model, const policy::Trajectory& tr,
+                      const models::MatF& z) {
+  const int T = static_cast<int>(tr.actions.size());
+  CLASP_CHECK(static_cast<int>(tr.states.size()) == T + 1 && z.rows() == 1 &&
+                  z.cols() == model.embed_dim(),
+              "alignment: ", tr.states.size(), " states for ", T, " actions, z ", z.rows(), "x",
+              z.cols());
+  CLASP_CHECK(model.feature_dim() == sim::kStateDim,
+              "alignment: the model reads features of width ", model.feature_dim(),
+              ", not the true state vectors (", sim::kStateDim, ")");
+  std::vector<float> features(static_cast<size_t>(T + 1) * sim::kStateDim), actions;
+  for (int t = 0; t <= T; ++t)
+    sim::state_vector(tr.states[static_cast<size_t>(t)],
+                      std::span<float>(features.data() + static_cast<size_t>(t) * sim::kStateDim,
+                                       static_cast<size_t>(sim::kStateDim)));
+  for (const auto& a : tr.actions) {
+    actions.push_back(static_cast<float>(a.x));
+    actions.push_back(static_cast<float>(a.y));
+  }
+  const auto g = model.encode_behaviour(features, actions, T);
+  double dot = 0, nb = 0, nz = 0;
+  for (int d = 0; d < z.cols(); ++d) {
+    dot += g.mean[static_cast<size_t>(d)] * z(0, d);
+    nb += g.mean[static_cast<size_t>(d)] * g.mean[static_cast<size_t>(d)];
+    nz += z(0, d) * z(0, d);
+  }
+  return nb > 0 && nz > 0 ? dot / std::sqrt(nb * nz) : 0.0;
+}
+}  // namespace
+
+bool aligned_with_command(const models::ClaspModel& model, const policy::Trajectory& so_far,
+                          const models::MatF& z, double threshold) {
+  return !so_far.actions.empty() && command_cosine(model, so_far, z) >= threshold;
+}
 
 models::MatF draw_prior_command(const AuxHeads& heads, const sim::BoardState& start, Rng& rng,
                                 double temperature, bool normalise, const PriorDrawConfig& rule,
@@ -453,6 +515,11 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
                 "--stop none, or train them with a \"done\" section)");
     if (head && (o.stop == StopMode::kAuto || o.stop == StopMode::kDone))
       stop = policy::StopRule::from_head(heads->done);
+    if (o.mode == GenerationMode::kPrior) {  // the prior's own stop settings, when set
+      const auto& r = heads->config.prior_rollout;
+      if (r.stop_threshold > 0) stop.threshold = r.stop_threshold;
+      if (r.stop_patience > 0) stop.patience = r.stop_patience;
+    }
     if (o.stop_threshold > 0) stop.threshold = o.stop_threshold;
     if (o.stop_patience > 0) stop.patience = o.stop_patience;
     if (o.stop_hold >= 0) stop.hold = o.stop_hold == 1;
@@ -473,6 +540,17 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
   if (o.prior_reach_distance > 0) draw.reach_distance = o.prior_reach_distance;
   CLASP_CHECK(!draw.reject_done || !heads || heads->config.done.enabled,
               "generation eval: prior.reject_done needs heads with a done head");
+  CLASP_CHECK(o.prior_horizon >= -1, "generation eval: --prior-horizon must be >= 0");
+  const double align = !needs_model ? 0
+                       : o.stop_align >= 0 ? o.stop_align
+                                           : heads->config.done.align;
+  CLASP_CHECK(align >= 0 && align < 1, "generation eval: the alignment threshold must be in [0, 1)");
+  // Control steps per behaviour: prior-driven ones may have a shorter budget of their own.
+  int horizon = o.horizon;
+  if (o.mode == GenerationMode::kPrior) {
+    const int own = o.prior_horizon >= 0 ? o.prior_horizon : heads->config.prior_rollout.horizon;
+    if (own > 0) horizon = std::min(horizon, own);
+  }
   GenerationEval ev;
   sim::World world(gc.world);
   Rng noise = Rng::stream(o.seed, 0xA11CEull);
@@ -503,7 +581,12 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
         if (o.traces) describe_start(*heads, z, start, trace);
         if (o.stop == StopMode::kOracle)
           stop.oracle = [&task](const sim::BoardState& s) { return task.succeeded(s); };
-        tr = policy::rollout_policy(world, heads->policy, z, o.horizon, stop);
+        if (align > 0)
+          stop.confirm = [&](const policy::Trajectory& so_far) {
+            return aligned_with_command(*model, so_far, z, align);
+          };
+        tr = policy::rollout_policy(world, heads->policy, z, horizon, stop);
+        if (o.traces && !tr.actions.empty()) trace.align_end = command_cosine(*model, tr, z);
         ev.stopped += tr.stopped_at >= 0;
         trace.stopped_at = tr.stopped_at;
       }
@@ -512,6 +595,8 @@ GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHea
       trace.mean_action =
           tr.actions.empty() ? 0 : executed / static_cast<double>(tr.actions.size());
       for (const auto& s : tr.states) success = success || task.succeeded(s);
+      if (o.traces && o.mode != GenerationMode::kRandom)
+        describe_path(*heads, tr.states, draw.reach_steps > 0 ? draw.reach_steps : 15, trace);
       states = std::move(tr.states);
     }
     ev.steps += static_cast<long>(states.size()) - 1;

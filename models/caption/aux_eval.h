@@ -18,6 +18,7 @@
 #include "models/caption/aux_heads.h"
 #include "models/caption/captioner.h"
 #include "models/clasp_model.h"
+#include "models/policy/rollout.h"
 #include "sim/episode.h"
 #include "sim/episode_io.h"
 
@@ -158,6 +159,11 @@ struct GenerationTrace {
   double action0 = 0;             // |pi(z, s_0)| (normalised action units, before clipping)
   double mean_action = 0;         // mean |executed action| / kOracleMaxStep
   int samples = 1;                // prior draws made (resampling)
+  double reach = -1;              // policy::imagined_reach of z over the draw rule's steps (15 if 0)
+  double done_max = -1;           // the largest p(done | z, s_0, s_t) over the visited states
+  double align_end = -2;          // cos(z_b of the whole behaviour, z) (text and prior modes)
+  int useful_step = -1;           // first step whose state would be useful if the behaviour ended there
+  int off_step = -1;              // first step with a block pushed off the board
   int steps = 0, stopped_at = -1;
   bool useful = false, success = false, moved = false, pushed_off = false;
 };
@@ -173,6 +179,7 @@ struct GenerationOptions {
   int stop_patience = 0;                         // > 0: override the done head's patience
   int stop_hold = -1;                            // 0 / 1: override the done head's hold
   double stop_still_action = 0;                  // > 0: kStill's action-norm threshold
+  double stop_align = -1;                        // >= 0: override done.align (0: off)
   double prior_temperature = 0;                  // > 0: override the heads' prior.temperature
   int prior_normalise = -1;                      // 0 / 1: override the heads' prior.normalise
   int prior_resample = 0;                        // > 0: override the heads' prior.resample
@@ -180,6 +187,7 @@ struct GenerationOptions {
   double prior_min_action = -1;                  // >= 0: override prior.min_action
   int prior_reach_steps = -1;                    // >= 0: override prior.reach_steps
   double prior_reach_distance = 0;               // > 0: override prior.reach_distance
+  int prior_horizon = -1;                        // >= 0: override prior.horizon (0: `horizon`)
   /// Called after each episode with its command, the states visited (start first) and the
   /// outcome (for contact sheets); may be empty.
   std::function<void(int index, const std::string& instruction,
@@ -194,6 +202,14 @@ struct GenerationOptions {
 models::MatF draw_prior_command(const AuxHeads& heads, const sim::BoardState& start, Rng& rng,
                                 double temperature, bool normalise, const PriorDrawConfig& rule,
                                 int* draws = nullptr, double* raw_norm = nullptr);
+
+/// The CLASP encoder's second opinion on a stop (done.align, beyond the paper): true when the
+/// behaviour so far, embedded by the model's behaviour encoder, has a cosine of at least
+/// `threshold` with the command z (1, D) it follows; an empty behaviour never passes. The encoder
+/// was trained to align whole demonstrations, which end at the goal, with their commands, and it
+/// reads held-out label combinations far better than the done head does (Table I).
+bool aligned_with_command(const models::ClaspModel& model, const policy::Trajectory& so_far,
+                          const models::MatF& z, double threshold);
 
 /// Runs `options.episodes` generated behaviours (heads/model unused for random/demonstrator).
 GenerationEval evaluate_generation(const models::ClaspModel* model, const AuxHeads* heads,

@@ -58,7 +58,8 @@ AuxConfig AuxConfig::from_json(const json& j) {
     const auto& s = j["prior"];
     only_keys(s, "prior", {"couplings", "hidden", "hidden_layers", "temperature", "normalise",
                            "standardise", "resample", "reject_done", "min_action",
-                           "reach_steps", "reach_distance"});
+                           "reach_steps", "reach_distance", "horizon", "stop_threshold",
+                           "stop_patience"});
     get(s, "prior", "couplings", c.prior.couplings);
     get(s, "prior", "hidden", c.prior.hidden);
     get(s, "prior", "hidden_layers", c.prior.hidden_layers);
@@ -70,6 +71,9 @@ AuxConfig AuxConfig::from_json(const json& j) {
     get(s, "prior", "min_action", c.prior_draw.min_action);
     get(s, "prior", "reach_steps", c.prior_draw.reach_steps);
     get(s, "prior", "reach_distance", c.prior_draw.reach_distance);
+    get(s, "prior", "horizon", c.prior_rollout.horizon);
+    get(s, "prior", "stop_threshold", c.prior_rollout.stop_threshold);
+    get(s, "prior", "stop_patience", c.prior_rollout.stop_patience);
   }
   if (j.contains("policy")) {
     const auto& s = j["policy"];
@@ -79,13 +83,17 @@ AuxConfig AuxConfig::from_json(const json& j) {
   }
   if (j.contains("done")) {  // the section's presence turns the done head on
     const auto& s = j["done"];
-    only_keys(s, "done", {"hidden", "layers", "threshold", "patience", "hold"});
+    only_keys(s, "done",
+              {"hidden", "layers", "threshold", "patience", "hold", "features", "align", "rank"});
     c.done.enabled = true;
     get(s, "done", "hidden", c.done.hidden);
     get(s, "done", "layers", c.done.layers);
     get(s, "done", "threshold", c.done.threshold);
     get(s, "done", "patience", c.done.patience);
     get(s, "done", "hold", c.done.hold);
+    get(s, "done", "features", c.done.features);
+    get(s, "done", "align", c.done.align);
+    get(s, "done", "rank", c.done.rank);
   }
   if (j.contains("train")) {
     const auto& s = j["train"];
@@ -153,6 +161,12 @@ AuxConfig AuxConfig::from_json(const json& j) {
                   t.done_batch >= 1 && t.done_lr >= 0,
               "aux config: train steps, betas, policy_lr, dart_*, done_lr must be >= 0, "
               "batch_size, policy_pairs, policy_batch, done_batch >= 1, lr > 0");
+  CLASP_CHECK(c.done.features == "state" || c.done.features == "relations",
+              "aux config: done.features must be \"state\" or \"relations\", got \"",
+              c.done.features, "\"");
+  CLASP_CHECK(c.done.rank >= 0, "aux config: done.rank must be >= 0, got ", c.done.rank);
+  CLASP_CHECK(c.done.align >= 0 && c.done.align < 1,
+              "aux config: done.align must be in [0, 1) (0: off), got ", c.done.align);
   CLASP_CHECK(c.done.threshold > 0 && c.done.threshold < 1 && c.done.patience >= 1 &&
                   c.done.hidden >= 1 && c.done.layers >= 2,
               "aux config: done.threshold must be in (0, 1), done.patience and done.hidden >= 1, "
@@ -163,6 +177,14 @@ AuxConfig AuxConfig::from_json(const json& j) {
                   c.prior_draw.reach_steps >= 0 && c.prior_draw.reach_distance > 0,
               "aux config: prior.resample must be >= 1, prior.min_action and reach_steps >= 0, "
               "prior.reach_distance > 0");
+  const auto& r = c.prior_rollout;
+  CLASP_CHECK(r.horizon >= 0 && r.stop_patience >= 0 &&
+                  (r.stop_threshold == 0 || (r.stop_threshold > 0 && r.stop_threshold < 1)),
+              "aux config: prior.horizon and prior.stop_patience must be >= 0, "
+              "prior.stop_threshold 0 (the done head's) or in (0, 1)");
+  CLASP_CHECK((r.stop_threshold == 0 && r.stop_patience == 0) || c.done.enabled,
+              "aux config: prior.stop_threshold / stop_patience need a done head (a \"done\" "
+              "section)");
   CLASP_CHECK(!c.prior_draw.reject_done || c.done.enabled,
               "aux config: prior.reject_done needs a done head (a \"done\" section)");
   return c;
@@ -202,9 +224,18 @@ json AuxConfig::to_json() const {
     j["prior"]["reach_steps"] = prior_draw.reach_steps;
     j["prior"]["reach_distance"] = prior_draw.reach_distance;
   }
+  if (prior_rollout.any()) {  // likewise
+    j["prior"]["horizon"] = prior_rollout.horizon;
+    j["prior"]["stop_threshold"] = prior_rollout.stop_threshold;
+    j["prior"]["stop_patience"] = prior_rollout.stop_patience;
+  }
   if (done.enabled)
     j["done"] = {{"hidden", done.hidden}, {"layers", done.layers}, {"threshold", done.threshold},
                  {"patience", done.patience}, {"hold", done.hold}};
+  if (done.enabled && done.features != "state")  // written only when used, as above
+    j["done"]["features"] = done.features;
+  if (done.enabled && done.align != 0) j["done"]["align"] = done.align;
+  if (done.enabled && done.rank != 0) j["done"]["rank"] = done.rank;
   return j;
 }
 

@@ -7,7 +7,7 @@
 //     "prior":  {"couplings":4, "hidden":128, "hidden_layers":2, "temperature":1,
 //                "normalise":false, "standardise":false, (generation's draws, when used:)
 //                "resample":1, "reject_done":false, "min_action":0, "reach_steps":0,
-//                "reach_distance":0.05},
+//                "reach_distance":0.05, "horizon":0, "stop_threshold":0, "stop_patience":0},
 //     "policy": {"hidden":128, "layers":6},
 //     "done":   {"hidden":128, "layers":4, "threshold":0.5, "patience":2, "hold":true}, (optional: the done head)
 //     "train":  {"lm_steps":800, "lm_corpus":"train", "caption_steps":1500, "prior_steps":1500, "policy_steps":3000,
@@ -112,11 +112,24 @@ struct PriorDrawConfig {
   bool any() const { return resample != 1 || reject_done || min_action > 0 || reach_steps > 0; }
 };
 
+/// How a prior-driven behaviour ends (beyond the paper; evaluate_generation, prior mode): at most
+/// `horizon` control steps (0: the evaluation's horizon), and the done head's stop rule with
+/// `stop_threshold` / `stop_patience` in place of the "done" section's (0: those). A prior sample
+/// is a behaviour embedding, i.e. a behaviour of a training demonstration's length, and it names
+/// no goal the done head was trained to recognise; text-conditioned generation keeps "done".
+struct PriorRolloutConfig {
+  int horizon = 0;
+  double stop_threshold = 0;
+  int stop_patience = 0;
+  bool any() const { return horizon != 0 || stop_threshold != 0 || stop_patience != 0; }
+};
+
 struct AuxConfig {
   CausalLmConfig lm;       // vocab is set from the tokenizer
   MapperConfig mapper;     // z_dim, dim set from the encoder and the LM
   prior::RealNvpConfig prior;  // dim, cond_dim set from the encoder and sim::kStateDim
   PriorDrawConfig prior_draw;  // read from and written to the "prior" section
+  PriorRolloutConfig prior_rollout;  // likewise
   policy::PolicyConfig policy;  // z_dim, state_dim likewise
   policy::DoneHeadConfig done;  // enabled by a "done" section; z_dim, state_dim likewise
   AuxTrainConfig train;

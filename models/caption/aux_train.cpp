@@ -474,6 +474,7 @@ void retrain_heads(AuxHeads& heads, const AuxConfig& config, const std::string& 
     merged.train.prior_z = config.train.prior_z;
     merged.train.prior_sample_z = config.train.prior_sample_z;
     merged.prior_draw = config.prior_draw;
+    merged.prior_rollout = config.prior_rollout;
   } else {
     CLASP_CHECK(config.done.enabled && config.train.done_steps > 0,
                 "retraining the done head needs a \"done\" section and train.done_steps > 0");

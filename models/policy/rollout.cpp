@@ -69,10 +69,11 @@ Trajectory rollout_policy(sim::World& world, const Policy& policy, const models:
   for (int t = 0; t < steps; ++t) {
     const models::MatF st = state_row(tr.states.back());
     policy.forward(z, st, a, cache);
-    const bool fires = stop.oracle         ? stop.oracle(tr.states.back())
-                       : stop.head         ? stop.head->probability(z, s0, st) >= stop.threshold
-                       : stop.still_action > 0 ? a.norm() < stop.still_action
-                                               : false;
+    const bool fires = (stop.oracle         ? stop.oracle(tr.states.back())
+                        : stop.head         ? stop.head->probability(z, s0, st) >= stop.threshold
+                        : stop.still_action > 0 ? a.norm() < stop.still_action
+                                                : false) &&
+                       (!stop.confirm || stop.confirm(tr));
     firing = fires ? firing + 1 : 0;
     if (firing >= stop.patience) {
       tr.stopped_at = t;

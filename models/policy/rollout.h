@@ -42,6 +42,10 @@ struct StopRule {
   // > 0 and neither head nor oracle set: a step fires when the policy's own normalised action is
   // shorter than this (the demonstrations idle after success; measured weaker than the head).
   double still_action = 0;
+  // When set, a step the head (or oracle) fires on only counts if this also holds for the
+  // behaviour so far (its states, start first, and actions): a second opinion that is called on
+  // firing steps only (caption::alignment_check: the CLASP encoder's reading of the behaviour).
+  std::function<bool(const Trajectory& so_far)> confirm;
   // The behaviour's start state s_0 the head reads, when a rollout resumes a behaviour midway
   // (default: the world's state when the rollout begins).
   const sim::BoardState* start = nullptr;

@@ -16,16 +16,18 @@
 //   clasp-eval-aux generate [--model M [--aux AUX]] --mode random|text|prior|demonstrator
 //                           [--episodes N] [--split unseen|train] [--seed S] [--horizon H] [--json]
 //                           [--stop auto|none|done|oracle] [--stop-threshold P] [--stop-patience K]
-//                           [--stop-hold 0|1] [--stop still --stop-action A]
+//                           [--stop-hold 0|1] [--stop still --stop-action A] [--stop-align C]
 //                           [--temperature T] [--normalise 0|1] [--sheet PNG [--sheet-examples N]]
 //                           [--resample N] [--reject-done 0|1] [--min-action A]
 //                           [--reach-steps K [--reach-distance M]]   (prior draws)
+//                           [--prior-horizon H]   (prior-driven behaviours' own step budget)
 //                           [--trace JSONL]   (per-episode diagnosis)
 #include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
 #include <optional>
 #include <nlohmann/json.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "models/caption/aux_eval.h"
@@ -52,7 +54,10 @@ void write_traces(const std::string& path, const models::ClaspModel* model,
                         {"success", t.success}, {"moved", t.moved}, {"pushed_off", t.pushed_off},
                         {"steps", t.steps}, {"stopped_at", t.stopped_at}, {"samples", t.samples},
                         {"done_p0", t.done_p0}, {"action0", t.action0},
-                        {"mean_action", t.mean_action}, {"raw_norm", t.raw_norm}};
+                        {"mean_action", t.mean_action}, {"raw_norm", t.raw_norm},
+                        {"reach", t.reach}, {"done_max", t.done_max},
+                        {"useful_step", t.useful_step}, {"off_step", t.off_step},
+                        {"align_end", t.align_end}};
     if (index && !t.z.empty()) {
       models::MatF z(1, static_cast<Eigen::Index>(t.z.size()));
       for (size_t d = 0; d < t.z.size(); ++d) z(0, static_cast<Eigen::Index>(d)) = t.z[d];
@@ -74,6 +79,8 @@ void write_traces(const std::string& path, const models::ClaspModel* model,
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Logs go to stderr, so that --json output on stdout stays parseable whatever is logged.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("clasp-eval-aux"));
   CLI::App app{"CLASP auxiliary heads: captioner, behaviour generator, behaviour prior"};
   app.require_subcommand(1);
   std::string model_path, data_dir, out_path, aux_path, config_path, mode = "text",
@@ -218,6 +225,16 @@ int main(int argc, char** argv) {
   gen->add_option("--reach-distance", reach_distance,
                   "prior mode: that distance, m (default: the heads')")
       ->check(CLI::Range(1e-4, 1.0));
+  double stop_align = -1;
+  gen->add_option("--stop-align", stop_align,
+                  "a stop also needs cos(z_b of the behaviour so far, z) >= this; 0 = off "
+                  "(default: the heads' done.align)")
+      ->check(CLI::Range(0.0, 0.999));
+  int prior_horizon = -1;
+  gen->add_option("--prior-horizon", prior_horizon,
+                  "prior mode: control steps per behaviour, 0 = --horizon (default: the heads' "
+                  "prior.horizon)")
+      ->check(CLI::Range(0, 100000));
   std::string sheet_path;
   int sheet_examples = 8;
   gen->add_option("--sheet", sheet_path, "contact sheet PNG of the first episodes (start | end)");
@@ -382,6 +399,8 @@ int main(int argc, char** argv) {
       o.prior_min_action = min_action;
       o.prior_reach_steps = reach_steps;
       o.prior_reach_distance = reach_distance;
+      o.prior_horizon = prior_horizon;
+      o.stop_align = stop_align;
       std::optional<models::ClaspModel> model;
       std::optional<caption::AuxHeads> heads;
       if (!model_path.empty()) model = models::ClaspModel::load(model_path);

@@ -12,6 +12,7 @@
 #include "models/caption/joint_train.h"
 #include "models/policy/noisy_demos.h"
 #include "models/policy/rollout.h"
+#include "models/train/episode_data.h"
 #include "sim/generate.h"
 #include "sim/instructions.h"
 #include "sim/split.h"
@@ -586,6 +587,138 @@ TEST(AuxHeads, PriorDrawsRedrawUnderTheirChecks) {
   EXPECT_EQ(evaluate_generation(&f.model, &h, o).prior_draws, 12);
 }
 
+// Prior-driven behaviours' own budget and stop (PriorRolloutConfig): prior.horizon caps the
+// prior's rollouts and not the text-conditioned ones, prior.stop_threshold / stop_patience replace
+// the done section's for the prior only; the keys round-trip, are written only when set, and bad
+// values are refused.
+TEST(AuxHeads, PriorRolloutHasItsOwnBudgetAndStop) {
+  const AuxConfig old = AuxConfig::from_json({{"prior", {{"hidden", 16}}}});
+  EXPECT_FALSE(old.prior_rollout.any());
+  EXPECT_EQ(old.to_json()["prior"].count("horizon"), 0u);  // written as before
+  const AuxConfig on = AuxConfig::from_json(
+      {{"prior", {{"horizon", 25}, {"stop_threshold", 0.3}, {"stop_patience", 4}}},
+       {"done", nlohmann::json::object()}});
+  const AuxConfig back = AuxConfig::from_json(on.to_json());
+  EXPECT_EQ(back.prior_rollout.horizon, 25);
+  EXPECT_DOUBLE_EQ(back.prior_rollout.stop_threshold, 0.3);
+  EXPECT_EQ(back.prior_rollout.stop_patience, 4);
+  EXPECT_THROW(AuxConfig::from_json({{"prior", {{"horizon", -1}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"prior", {{"stop_threshold", 1.0}}},
+                                     {"done", nlohmann::json::object()}}),
+               Error);
+  EXPECT_THROW(AuxConfig::from_json({{"prior", {{"stop_patience", -2}}},
+                                     {"done", nlohmann::json::object()}}),
+               Error);
+  EXPECT_THROW(AuxConfig::from_json({{"prior", {{"stop_threshold", 0.3}}}}), Error);  // no head
+
+  const Fixture f = make_fixture();
+  AuxConfig c = tiny_config();
+  c.prior_rollout.horizon = 4;
+  AuxHeads h = AuxHeads::create(c, f.model.tokenizer().size(), f.model.embed_dim());
+  GenerationOptions o;
+  o.episodes = 5;
+  o.horizon = 12;
+  o.mode = GenerationMode::kPrior;
+  EXPECT_EQ(evaluate_generation(&f.model, &h, o).steps, 5 * 4);  // no done head: the budget
+  o.prior_horizon = 0;  // the evaluation's horizon instead
+  EXPECT_EQ(evaluate_generation(&f.model, &h, o).steps, 5 * 12);
+  o.prior_horizon = 20;  // never beyond it
+  EXPECT_EQ(evaluate_generation(&f.model, &h, o).steps, 5 * 12);
+  o.prior_horizon = -1;
+  o.mode = GenerationMode::kText;
+  EXPECT_EQ(evaluate_generation(&f.model, &h, o).steps, 5 * 12);
+
+  c.prior_rollout.horizon = 0;
+  c.done.enabled = true;
+  c.done.threshold = 1 - 1e-9;  // the done section's rule never fires
+  c.done.patience = 1;
+  c.prior_rollout.stop_threshold = 1e-9;  // the prior's always does, at once
+  h = AuxHeads::create(c, f.model.tokenizer().size(), f.model.embed_dim());
+  const auto text = evaluate_generation(&f.model, &h, o);
+  EXPECT_EQ(text.stopped, 0);
+  EXPECT_EQ(text.steps, 5 * 12);
+  o.mode = GenerationMode::kPrior;
+  const auto prior = evaluate_generation(&f.model, &h, o);
+  EXPECT_EQ(prior.stopped, 5);
+  EXPECT_EQ(prior.steps, 0);
+  o.stop_threshold = 1 - 1e-9;  // the command line overrides both
+  EXPECT_EQ(evaluate_generation(&f.model, &h, o).stopped, 0);
+}
+
+// The done head on relation features (done.features "relations") and as two towers (done.rank)
+// is built, saved and loaded with them; configs without the key keep the state-only head and are written as before.
+TEST(AuxHeads, DoneHeadRelationFeaturesRoundTrip) {
+  EXPECT_EQ(AuxConfig::from_json({{"done", nlohmann::json::object()}}).done.features, "state");
+  EXPECT_EQ(AuxConfig::from_json({{"done", nlohmann::json::object()}}).to_json()["done"].count(
+                "features"),
+            0u);
+  EXPECT_THROW(AuxConfig::from_json({{"done", {{"features", "pixels"}}}}), Error);
+  const Fixture f = make_fixture();
+  AuxConfig c = tiny_config();
+  c.done.enabled = true;
+  c.done.features = "relations";
+  c.done.rank = 4;  // and two towers
+  const AuxHeads h = AuxHeads::create(c, f.model.tokenizer().size(), f.model.embed_dim());
+  const std::string path = ::testing::TempDir() + "/relations.aux";
+  h.save(path);
+  const AuxHeads back = AuxHeads::load(path);
+  std::remove(path.c_str());
+  EXPECT_EQ(back.config.done.features, "relations");
+  EXPECT_EQ(back.config.done.rank, 4);
+  const auto eps = prepare_aux_episodes(f.model, f.data);
+  const models::MatF z = eps[0].z_l_mu, s0 = eps[0].s0, st = eps[0].states.bottomRows(1);
+  EXPECT_EQ(back.done.probability(z, s0, st), h.done.probability(z, s0, st));
+  AuxConfig plain = c;
+  plain.done.features = "state";
+  const AuxHeads p = AuxHeads::create(plain, f.model.tokenizer().size(), f.model.embed_dim());
+  EXPECT_NE(p.done.probability(z, s0, st), h.done.probability(z, s0, st));
+}
+
+// The encoder's second opinion on a stop (done.align): a demonstration is aligned with its own
+// behaviour embedding and not with the opposite direction, an empty behaviour never is; a stop
+// rule whose confirmation never holds never stops; the key round-trips and bad values are refused.
+TEST(AuxHeads, StopAlignmentAsksTheBehaviourEncoder) {
+  const Fixture f = make_fixture();
+  const auto zb = models::encode_dataset_behaviours(f.model, f.data);
+  const sim::Episode& e = f.data.episodes[0];
+  policy::Trajectory tr;
+  tr.states = e.states;
+  tr.actions = e.actions;
+  models::MatF z(1, f.model.embed_dim());
+  for (int d = 0; d < z.cols(); ++d) z(0, d) = zb[0].mean[static_cast<size_t>(d)];
+  EXPECT_TRUE(aligned_with_command(f.model, tr, z, 0.999));
+  EXPECT_FALSE(aligned_with_command(f.model, tr, -z, 0.01));
+  policy::Trajectory empty;
+  empty.states = {e.states.front()};
+  EXPECT_FALSE(aligned_with_command(f.model, empty, z, 0.01));
+  tr.actions.pop_back();  // states and actions disagree
+  EXPECT_THROW(aligned_with_command(f.model, tr, z, 0.5), Error);
+
+  AuxConfig c = tiny_config();
+  c.done.enabled = true;
+  c.done.threshold = 1e-9;  // the head alone would stop every behaviour at once
+  c.done.patience = 1;
+  const AuxHeads h = AuxHeads::create(c, f.model.tokenizer().size(), f.model.embed_dim());
+  GenerationOptions o;
+  o.episodes = 3;
+  o.horizon = 6;
+  EXPECT_EQ(evaluate_generation(&f.model, &h, o).stopped, 3);
+  o.stop_align = 0.999;  // the encoder almost never agrees this much
+  const auto ev = evaluate_generation(&f.model, &h, o);
+  EXPECT_LT(ev.stopped, 3);
+  EXPECT_GT(ev.steps, 0);
+  o.stop_align = 1.5;
+  EXPECT_THROW(evaluate_generation(&f.model, &h, o), Error);
+
+  EXPECT_EQ(AuxConfig::from_json({{"done", nlohmann::json::object()}}).done.align, 0.0);
+  const AuxConfig on = AuxConfig::from_json({{"done", {{"align", 0.6}, {"rank", 8}}}});
+  const AuxConfig back = AuxConfig::from_json(on.to_json());
+  EXPECT_DOUBLE_EQ(back.done.align, 0.6);
+  EXPECT_EQ(back.done.rank, 8);
+  EXPECT_THROW(AuxConfig::from_json({{"done", {{"align", 1.0}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"done", {{"rank", -1}}}}), Error);
+}
+
 // Per-episode traces agree with the totals, record the z followed (text mode: the command's mean
 // text embedding), and the phrasing index finds a phrasing's own embedding nearest to itself.
 TEST(AuxHeads, GenerationTracesMatchTheTotals) {
@@ -612,7 +745,15 @@ TEST(AuxHeads, GenerationTracesMatchTheTotals) {
       if (mode != GenerationMode::kRandom) {
         EXPECT_GE(t.done_p0, 0.0);
         EXPECT_LE(t.done_p0, 1.0);
+        EXPECT_GE(t.done_max, t.done_p0 - 1e-6);  // the largest p(done) on the path, s_0 included
+        EXPECT_GE(t.reach, 0.0);
       }
+      // The path's events: a useful end was useful from some step on; an end with a block off the
+      // board had it go off at some step; a behaviour without either has neither recorded.
+      if (t.useful) EXPECT_GE(t.useful_step, 0);
+      if (t.pushed_off) EXPECT_GE(t.off_step, 0);
+      EXPECT_LE(t.useful_step, t.steps);
+      EXPECT_LE(t.off_step, t.steps);
     }
     EXPECT_EQ(useful, ev.useful);
     EXPECT_EQ(still, ev.still);

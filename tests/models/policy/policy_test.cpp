@@ -77,6 +77,32 @@ TEST(DoneHead, GradCheckLoss) {
   expect_gradients(params, z, dz, [&] { return done_loss<double>(head, z, s0, s, done, nullptr); });
 }
 
+// The two-tower head (rank > 0): BCE gradient in both towers' parameters and z, with and without
+// relation features.
+TEST(DoneHead, GradCheckTwoTowers) {
+  for (const char* features : {"state", "relations"}) {
+    DoneHeadConfig c = tiny_done();
+    c.state_dim = sim::kStateDim;
+    c.features = features;
+    c.rank = 3;
+    Rng rng(51);
+    DoneHeadT<double> head("done", c, rng);
+    models::ParamList<double> params;
+    head.collect(params);
+    EXPECT_EQ(params.size(), 16u);  // 4 linear layers per tower
+    models::MatD z = test::random_matrix(5, 4, 52), s0 = test::random_matrix(5, sim::kStateDim, 53),
+                 s = test::random_matrix(5, sim::kStateDim, 54), done(5, 1), dz;
+    done << 0, 1, 1, 0, 1;
+    models::zero_grads(params);
+    EXPECT_GT(done_loss<double>(head, z, s0, s, done, &dz), 0.0);
+    expect_gradients(params, z, dz, [&] { return done_loss<double>(head, z, s0, s, done, nullptr); });
+  }
+  DoneHeadConfig bad = tiny_done();
+  bad.rank = -1;
+  Rng rng(55);
+  EXPECT_THROW(DoneHeadT<double>("done", bad, rng), Error);
+}
+
 // The start state is an input: the same s_t under another s_0 gets another p(done).
 TEST(DoneHead, ReadsTheStartStateAndRejectsBadInput) {
   Rng rng(31);
@@ -108,6 +134,58 @@ TEST(DoneHead, ReadsTheStartStateAndRejectsBadInput) {
   t.threshold = 0.5;
   t.patience = 0;
   EXPECT_THROW(DoneHead("done", t, rng), Error);
+}
+
+// Relation features (done.features "relations"): each block's displacement since s_0, then the
+// distance of every pair of blocks at s_t, 0 where a block involved is off the board.
+TEST(DoneHead, RelationFeaturesAreDisplacementsAndDistances) {
+  constexpr int P = sim::kPerBlockDim;
+  models::MatD s0 = models::MatD::Zero(2, sim::kStateDim), s = s0;
+  for (int b = 0; b < sim::kNumBlocks; ++b)
+    for (int r = 0; r < 2; ++r) {
+      s0(r, b * P) = 0.1 * b - 0.3;
+      s0(r, b * P + 1) = -0.05 * b;
+      s0(r, b * P + 4) = s(r, b * P + 4) = 1;
+      s(r, b * P) = s0(r, b * P) + 0.01 * r;
+      s(r, b * P + 1) = s0(r, b * P + 1);
+    }
+  s(1, 0) = 0.5;  // block 0 moved right in row 1
+  s(1, 1) = 0.4;  // and up
+  for (int k = 0; k < P; ++k) s(1, 2 * P + k) = 0;  // block 2 off the board in row 1
+  const models::MatD f = relation_features<double>(s0, s);
+  ASSERT_EQ(f.cols(), kRelationDim);
+  ASSERT_EQ(kRelationDim, 2 * sim::kNumBlocks + 28);
+  EXPECT_DOUBLE_EQ(f(0, 0), 0.0);                   // row 0: nothing moved
+  EXPECT_DOUBLE_EQ(f(1, 0), 0.5 - s0(1, 0));        // block 0's dx
+  EXPECT_DOUBLE_EQ(f(1, 1), 0.4 - s0(1, 1));        // and dy
+  EXPECT_NEAR(f(1, 2), 0.01, 1e-12);                // block 1 moved by 0.01 in row 1
+  EXPECT_DOUBLE_EQ(f(1, 4), 0.0);                   // block 2 is off the board
+  EXPECT_NEAR(f(0, 2 * sim::kNumBlocks), std::hypot(0.1, 0.05), 1e-12);  // pair (0, 1)
+  EXPECT_NEAR(f(1, 2 * sim::kNumBlocks), std::hypot(0.5 - s(1, P), 0.4 - s(1, P + 1)), 1e-12);
+  EXPECT_DOUBLE_EQ(f(1, 2 * sim::kNumBlocks + 1), 0.0);  // pair (0, 2): block 2 is gone
+  EXPECT_GT(f(0, 2 * sim::kNumBlocks + 1), 0.0);         // but present in row 0
+  EXPECT_THROW(relation_features<double>(s0, models::MatD::Zero(1, sim::kStateDim)), Error);
+  EXPECT_THROW(relation_features<double>(models::MatD::Zero(2, 6), models::MatD::Zero(2, 6)), Error);
+
+  // A head on them: its BCE gradient (parameters and z), and the features change p(done).
+  DoneHeadConfig c = tiny_done();
+  c.state_dim = sim::kStateDim;
+  c.features = "relations";
+  Rng rng(41);
+  DoneHeadT<double> head("done", c, rng);
+  models::ParamList<double> params;
+  head.collect(params);
+  EXPECT_EQ(params[0]->value.rows(), 4 + 2 * sim::kStateDim + kRelationDim);  // (in, out) weights
+  models::MatD z = test::random_matrix(2, 4, 42), done(2, 1), dz;
+  done << 0, 1;
+  models::zero_grads(params);
+  done_loss<double>(head, z, s0, s, done, &dz);
+  expect_gradients(params, z, dz, [&] { return done_loss<double>(head, z, s0, s, done, nullptr); });
+  c.features = "pixels";
+  EXPECT_THROW(DoneHeadT<double>("done", c, rng), Error);
+  c.features = "relations";
+  c.state_dim = 6;  // not a state vector
+  EXPECT_THROW(DoneHeadT<double>("done", c, rng), Error);
 }
 
 TEST(Policy, RejectsBadInput) {
