@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <spdlog/spdlog.h>
+
 #include "common/checksum.h"
 
 #ifdef _OPENMP
@@ -92,6 +94,11 @@ ClaspModelAdapter::ClaspModelAdapter(const std::string& path, const std::string&
   CLASP_CHECK(cfg.lm.max_len > cfg.mapper.prefix_len, "captioner '", captioner_path, "': LM max_len ",
               cfg.lm.max_len, " leaves no room after a prefix of ", cfg.mapper.prefix_len);
   version_ += "+" + file_version(captioner_path);
+  if (cfg.caption.enabled)
+    spdlog::info("captioner '{}': n-best re-ranked in the aligned space (LM weight {})", captioner_path,
+                 cfg.caption.lm_weight);
+  else
+    spdlog::info("captioner '{}': n-best by log-probability (heads without a \"caption\" section)", captioner_path);
 #else
   throw Error(ErrorCode::kUnsupported, "this build has no captioner (models/caption is not built); drop "
                                        "captioner '" + captioner_path + "'");
@@ -99,6 +106,14 @@ ClaspModelAdapter::ClaspModelAdapter(const std::string& path, const std::string&
 }
 
 ClaspModelAdapter::~ClaspModelAdapter() = default;
+
+bool ClaspModelAdapter::reranks() const {
+#ifdef CLASP_HAVE_CAPTION
+  return heads_ != nullptr && heads_->aux.config.caption.enabled;
+#else
+  return false;
+#endif
+}
 
 api::Embedding ClaspModelAdapter::encode_text(std::string_view text) {
   const OneOmpThread one;
@@ -131,9 +146,24 @@ std::vector<api::Caption> ClaspModelAdapter::caption(const api::Embedding& z, ui
   o.max_length = static_cast<int>(std::min<uint32_t>(max_length, aux.config.lm.max_len - aux.config.mapper.prefix_len));
   o.length_penalty = 1;
   const OneOmpThread one;
-  auto hyps = caption::caption_beam(aux.lm, aux.mapper, zm, o);
-  std::stable_sort(hyps.begin(), hyps.end(),
-                   [](const caption::Hypothesis& a, const caption::Hypothesis& b) { return a.log_prob > b.log_prob; });
+  // The heads' "caption" section decides the order (caption::caption_nbest, as the evaluation):
+  // re-ranked in the aligned space by the model's own text encoder, or, in heads without it
+  // (every file before session 6), the beam's n-best by summed log-probability.
+  const caption::TextEmbedFn embed = [this](const std::vector<std::vector<int>>& captions) {
+    std::vector<std::string> texts;
+    for (const auto& c : captions) texts.push_back(model_.tokenizer().decode(c));
+    const auto zl = model_.encode_texts(texts);
+    models::MatF m(static_cast<Eigen::Index>(zl.size()), model_.embed_dim());
+    for (size_t i = 0; i < zl.size(); ++i)
+      for (int k = 0; k < model_.embed_dim(); ++k)
+        m(static_cast<Eigen::Index>(i), k) = zl[i].mean[static_cast<size_t>(k)];
+    return m;
+  };
+  auto hyps = caption::caption_nbest(aux.lm, aux.mapper, zm, o, aux.config.caption, embed);
+  if (!aux.config.caption.enabled)
+    std::stable_sort(hyps.begin(), hyps.end(), [](const caption::Hypothesis& a, const caption::Hypothesis& b) {
+      return a.log_prob > b.log_prob;
+    });
   std::vector<api::Caption> out;
   for (const auto& h : hyps) {
     std::vector<int> words;

@@ -27,9 +27,14 @@ class ClaspModelAdapter : public Model {
                                   uint32_t steps) override;
   std::vector<float> encode_frames(const std::vector<std::vector<uint8_t>>& frames) override;
   bool can_caption() const override { return heads_ != nullptr; }
-  /// Beam search (width `beam`, length penalty 1 as in docs/captioning.md) from z's mean (D); the
-  /// n_best hypotheses come back ordered by summed log-probability, highest first. max_length is
-  /// capped at what the LM's positions allow after the mapper's prefix (lm.max_len - prefix_len).
+  bool reranks() const;
+  /// Beam search (width `beam`, length penalty 1 as in docs/captioning.md) from z's mean (D). With
+  /// the heads' "caption" section on (caption.rerank), the whole beam is re-ranked in the aligned
+  /// space (cos(z, text embedding of the caption) + W x mean token log-prob) and the best n_best
+  /// come back in that order; without it (older heads) the n_best by summed log-probability,
+  /// highest first. log_prob is the summed log-probability either way. max_length is capped at
+  /// what the LM's positions allow after the mapper's prefix (lm.max_len - prefix_len).
+  /// reranks() says which order this captioner serves.
   std::vector<api::Caption> caption(const api::Embedding& z, uint32_t beam, uint32_t n_best,
                                     uint32_t max_length) override;
 

@@ -86,7 +86,10 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
   BeamOptions o;
   o.beam_width = options.beam;
   o.max_length = options.max_length;
-  o.n_best = options.rerank_lm_weight ? options.beam : 1;
+  o.n_best = 1;  // only the best is judged
+  o.length_penalty = options.length_penalty;
+  CaptionRerank rerank;
+  if (options.rerank_lm_weight) rerank = {true, *options.rerank_lm_weight};
   const auto embed = text_embedder(model);
   const models::MatF memory = options.project_temperature > 0
                                   ? PhrasingIndex::build(model).means
@@ -94,16 +97,21 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
   for (size_t i = 0; i < data.episodes.size(); ++i) {
     models::MatF z(1, static_cast<Eigen::Index>(zb[i].mean.size()));
     for (size_t d = 0; d < zb[i].mean.size(); ++d) z(0, static_cast<Eigen::Index>(d)) = zb[i].mean[d];
-    const models::MatF behaviour = z;  // what re-ranking judges against
-    if (options.project_temperature > 0) {
+    if (options.project_temperature > 0) {  // decode from the projection, judge against z_b
+      const models::MatF behaviour = z;
       Eigen::VectorXf w = memory * z.row(0).transpose() / options.project_temperature;
       w = (w.array() - w.maxCoeff()).exp();
       z = (w.transpose() * memory) / w.sum();
       z /= z.norm();
+      BeamOptions whole = o;
+      whole.n_best = rerank.enabled ? o.beam_width : 1;
+      auto hyps = caption_beam(heads.lm, heads.mapper, z, whole);
+      if (rerank.enabled) hyps = rerank_hypotheses(std::move(hyps), behaviour, embed, rerank.lm_weight);
+      ev.add(judged(model.tokenizer(), hyps, data.episodes[i].instruction));
+      continue;
     }
-    auto hyps = caption_beam(heads.lm, heads.mapper, z, o);
-    if (options.rerank_lm_weight)
-      hyps = rerank_hypotheses(std::move(hyps), behaviour, embed, *options.rerank_lm_weight);
+    // The daemon's path (server/clasp_model_adapter.cpp): the same call, the same n-best order.
+    const auto hyps = caption_nbest(heads.lm, heads.mapper, z, o, rerank, embed);
     ev.add(judged(model.tokenizer(), hyps, data.episodes[i].instruction));
   }
   return ev;

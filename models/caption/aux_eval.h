@@ -43,8 +43,10 @@ struct CaptionEval {
 /// How evaluate_captions decodes (the paper: beam search from the behaviour embedding's mean).
 struct CaptionOptions {
   int beam = 5, max_length = 24;
-  /// Set: the beam's whole n-best is re-ranked in the aligned space (rerank_hypotheses with
-  /// text_embedder(model) and this LM weight) and its best is judged.
+  double length_penalty = 1;  // alpha of the beam's score log_prob / length^alpha
+  /// Set: the beam's whole n-best is re-ranked in the aligned space (caption_nbest with
+  /// text_embedder(model) and this LM weight) and its best is judged. Unset: the beam's best.
+  /// (`clasp-eval-aux caption` sets it from the heads' "caption" section unless told otherwise.)
   std::optional<double> rerank_lm_weight;
   /// > 0: decode from z' = the softmax(cos / T)-weighted mean of the text embeddings of every
   /// grammar_sentences() phrasing (normalised) instead of z_b itself, T this temperature: the

@@ -1,5 +1,7 @@
 #include "models/caption/aux_heads.h"
 
+#include <cmath>
+
 #include "models/core/checkpoint.h"
 #include "sim/state.h"
 
@@ -35,7 +37,7 @@ AuxConfig AuxConfig::from_json(const json& j) {
   AuxConfig c;
   c.lm.max_len = 40;
   if (j.is_null()) return c;  // no config: every default
-  only_keys(j, "aux", {"lm", "mapper", "prior", "policy", "done", "train"});
+  only_keys(j, "aux", {"lm", "mapper", "prior", "policy", "done", "caption", "train"});
   if (j.contains("lm")) {
     const auto& s = j["lm"];
     only_keys(s, "lm", {"dim", "layers", "heads", "ffn", "max_len", "dropout"});
@@ -95,10 +97,19 @@ AuxConfig AuxConfig::from_json(const json& j) {
     get(s, "done", "align", c.done.align);
     get(s, "done", "rank", c.done.rank);
   }
+  if (j.contains("caption")) {
+    const auto& s = j["caption"];
+    only_keys(s, "caption", {"rerank", "rerank_lm_weight"});
+    get(s, "caption", "rerank", c.caption.enabled);
+    get(s, "caption", "rerank_lm_weight", c.caption.lm_weight);
+    CLASP_CHECK(std::isfinite(c.caption.lm_weight) && c.caption.lm_weight >= 0,
+                "aux config: caption.rerank_lm_weight must be finite and >= 0, got ",
+                c.caption.lm_weight);
+  }
   if (j.contains("train")) {
     const auto& s = j["train"];
     only_keys(s, "train", {"lm_steps", "lm_corpus", "caption_steps", "caption_text_share",
-                           "caption_text_corpus", "caption_noise", "prior_steps", "policy_steps",
+                           "caption_text_corpus", "caption_noise", "caption_text_shift", "prior_steps", "policy_steps",
                            "batch_size", "lr", "seed", "beta_align", "beta_caption",
                            "beta_policy", "policy_pairs", "policy_batch", "policy_lr",
                            "policy_sample_z", "policy_z", "policy_z_noise", "prior_z",
@@ -112,6 +123,7 @@ AuxConfig AuxConfig::from_json(const json& j) {
     get(s, "train", "caption_text_share", t.caption_text_share);
     get(s, "train", "caption_text_corpus", t.caption_text_corpus);
     get(s, "train", "caption_noise", t.caption_noise);
+    get(s, "train", "caption_text_shift", t.caption_text_shift);
     get(s, "train", "prior_steps", t.prior_steps);
     get(s, "train", "policy_steps", t.policy_steps);
     get(s, "train", "batch_size", t.batch_size);
@@ -205,6 +217,7 @@ json AuxConfig::to_json() const {
                  {"caption_text_share", train.caption_text_share},
                  {"caption_text_corpus", train.caption_text_corpus},
                  {"caption_noise", train.caption_noise},
+                 {"caption_text_shift", train.caption_text_shift},
                  {"prior_steps", train.prior_steps}, {"policy_steps", train.policy_steps},
                  {"batch_size", train.batch_size}, {"lr", train.lr}, {"seed", train.seed},
                  {"beta_align", train.beta_align}, {"beta_caption", train.beta_caption},
@@ -229,6 +242,8 @@ json AuxConfig::to_json() const {
     j["prior"]["stop_threshold"] = prior_rollout.stop_threshold;
     j["prior"]["stop_patience"] = prior_rollout.stop_patience;
   }
+  if (caption.enabled)  // written only when on, so heads without it are written as before
+    j["caption"] = {{"rerank", true}, {"rerank_lm_weight", caption.lm_weight}};
   if (done.enabled)
     j["done"] = {{"hidden", done.hidden}, {"layers", done.layers}, {"threshold", done.threshold},
                  {"patience", done.patience}, {"hold", done.hold}};

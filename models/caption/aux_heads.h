@@ -10,6 +10,8 @@
 //                "reach_distance":0.05, "horizon":0, "stop_threshold":0, "stop_patience":0},
 //     "policy": {"hidden":128, "layers":6},
 //     "done":   {"hidden":128, "layers":4, "threshold":0.5, "patience":2, "hold":true}, (optional: the done head)
+//     "caption": {"rerank":true, "rerank_lm_weight":0}, (optional: how the captioner orders its n-best;
+//                absent = the beam's order, as every file before session 6)
 //     "train":  {"lm_steps":800, "lm_corpus":"train", "caption_steps":1500, "prior_steps":1500, "policy_steps":3000,
 //                "batch_size":32, "lr":1e-3, "seed":1, "beta_align":1.0, "beta_caption":1.0,
 //                "beta_policy":1.0, "policy_pairs":4, "policy_batch":128, "policy_lr":0,
@@ -22,6 +24,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "models/caption/captioner.h"
 #include "models/caption/mapper.h"
 #include "models/clasp_model.h"
 #include "models/policy/done_head.h"
@@ -44,6 +47,10 @@ struct AuxTrainConfig {
   double caption_text_share = 0.0;
   std::string caption_text_corpus = "train";
   double caption_noise = 0.0;
+  // Session 6, beyond the paper: the text rows are moved across the modality gap before the
+  // mapper sees them, z_l + mean(z_b - z_l) over the training episodes (scaled back to z_l's
+  // length), so the text side teaches the mapper the region behaviour embeddings occupy.
+  bool caption_text_shift = false;
   int prior_steps = 1500;
   int policy_steps = 3000;
   int batch_size = 32;
@@ -132,6 +139,7 @@ struct AuxConfig {
   PriorRolloutConfig prior_rollout;  // likewise
   policy::PolicyConfig policy;  // z_dim, state_dim likewise
   policy::DoneHeadConfig done;  // enabled by a "done" section; z_dim, state_dim likewise
+  CaptionRerank caption;       // the "caption" section: what caption_nbest serves (daemon, eval)
   AuxTrainConfig train;
 
   /// Defaults sized for 2 cores (null JSON: all defaults); unknown keys or bad values -> clasp::Error naming the key.

@@ -1,8 +1,11 @@
 #include "models/caption/aux_train.h"
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <optional>
+
+#include <spdlog/spdlog.h>
 
 #include "common/progress.h"
 #include "models/optim/adamw.h"
@@ -261,6 +264,28 @@ void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>&
       CLASP_CHECK(e.z_l_mu.cols() == episodes[0].z_b_mu.cols() && !e.caption.empty(),
                   "aux training: caption_text_share > 0 needs a text embedding and a caption per "
                   "sentence");
+  // The modality gap as the training episodes measure it (caption_text_shift): mean(z_b - z_l).
+  const Eigen::Index width = episodes[0].z_b_mu.cols();
+  Eigen::RowVectorXf gap = Eigen::RowVectorXf::Zero(width);
+  if (with_text) {  // logged for every text-row run, applied with caption_text_shift
+    for (const auto& e : episodes) {
+      CLASP_CHECK(e.z_l_mu.cols() == width,
+                  "aux training: caption_text_share > 0 needs the episodes' text embeddings");
+      gap += e.z_b_mu.row(0) - e.z_l_mu.row(0);
+    }
+    gap /= static_cast<float>(episodes.size());
+    double cos = 0, resid = 0;
+    for (const auto& e : episodes) {
+      const auto b = e.z_b_mu.row(0), l = e.z_l_mu.row(0);
+      cos += b.dot(l) / std::max(b.norm() * l.norm(), 1e-12f);
+      resid += (b - l - gap).squaredNorm();
+    }
+    spdlog::info("caption: modality gap on {} training episodes: mean cos(z_b, z_l) {:.3f}, "
+                 "|mean(z_b - z_l)| {:.3f}, residual sd per dimension {:.4f}{}",
+                 episodes.size(), cos / episodes.size(), gap.norm(),
+                 std::sqrt(resid / (episodes.size() * width)),
+                 t.caption_text_shift ? " (text rows shifted by the mean)" : "");
+  }
   Rng rng = Rng::stream(t.seed, 12);
   Rng extra = Rng::stream(t.seed, 16);  // text rows and noise: the paper's stream stays as it was
   Tail tail;
@@ -280,6 +305,11 @@ void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>&
       if (with_text && extra.bernoulli(t.caption_text_share)) {
         const auto& x = text_side[extra.below(text_side.size())];
         z.row(i) = draw(x.z_l_mu, x.z_l_sigma, sample, extra);
+        if (t.caption_text_shift) {
+          const float n = z.row(i).norm();
+          z.row(i) += gap;
+          z.row(i) *= n / std::max(z.row(i).norm(), 1e-12f);
+        }
         caps.back() = x.caption;
       }
       if (t.caption_noise > 0)

@@ -161,6 +161,22 @@ std::vector<Hypothesis> rerank_hypotheses(std::vector<Hypothesis> hyps, const mo
   return hyps;
 }
 
+std::vector<Hypothesis> caption_nbest(const CausalLm& lm, const Mapper& mapper,
+                                      const models::MatF& z, const BeamOptions& options,
+                                      const CaptionRerank& rerank, const TextEmbedFn& embed) {
+  if (!rerank.enabled) return caption_beam(lm, mapper, z, options);
+  CLASP_CHECK(embed != nullptr, "caption: re-ranking needs a text embedder");
+  CLASP_CHECK(options.n_best >= 0 && options.n_best <= options.beam_width,
+              "caption: n_best must be in [0, beam width], got ", options.n_best, " for beam ",
+              options.beam_width);
+  BeamOptions whole = options;
+  whole.n_best = options.beam_width;  // the shared space judges every hypothesis the beam holds
+  auto hyps = rerank_hypotheses(caption_beam(lm, mapper, z, whole), z, embed, rerank.lm_weight);
+  const size_t keep = static_cast<size_t>(options.n_best > 0 ? options.n_best : options.beam_width);
+  if (hyps.size() > keep) hyps.resize(keep);
+  return hyps;
+}
+
 CaptionJudgement judge_caption(const models::Tokenizer& tokenizer, const std::vector<int>& tokens,
                                const std::string& true_instruction) {
   const auto truth = sim::parse_instruction(true_instruction);

@@ -45,6 +45,21 @@ using TextEmbedFn = std::function<models::MatF(const std::vector<std::vector<int
 std::vector<Hypothesis> rerank_hypotheses(std::vector<Hypothesis> hyps, const models::MatF& z,
                                           const TextEmbedFn& embed, double lm_weight);
 
+/// How a captioner orders its n-best (AuxConfig::caption, the heads' "caption" section). Off (the
+/// default, and every heads file written before session 6): the beam's own order. On: the beam's
+/// whole n-best re-ranked by rerank_hypotheses with this LM weight.
+struct CaptionRerank {
+  bool enabled = false;
+  double lm_weight = 0.0;
+};
+/// The captions a captioner serves for z (1, Dz): beam search with `options`, then, when `rerank`
+/// is on, every one of the beam_width finished hypotheses re-ranked in the aligned space (`embed`
+/// embeds their captions) and the best options.n_best kept. One code path for the daemon and the
+/// evaluation, so Table II's re-ranked cell is what the daemon serves.
+std::vector<Hypothesis> caption_nbest(const CausalLm& lm, const Mapper& mapper,
+                                      const models::MatF& z, const BeamOptions& options,
+                                      const CaptionRerank& rerank, const TextEmbedFn& embed);
+
 /// Outcome of judging one generated caption against a true instruction.
 struct CaptionJudgement {
   std::string text;     // decoded caption

@@ -2,8 +2,13 @@
 // RealNVP 4 couplings x 128, policy 6 x 128), embeddings of width 64, vocabulary 52.
 //   ./build-caption/tests/bench/caption_bench --benchmark_min_time=0.5
 // Compare beam widths as ratios measured in the same run (the machine is shared).
+// BM_CaptionServed: the shipped file's captioner as the daemon runs it (beam order vs re-ranked).
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+#include <string>
+
+#include "models/caption/aux_eval.h"
 #include "models/caption/aux_heads.h"
 #include "models/caption/captioner.h"
 #include "sim/state.h"
@@ -34,6 +39,31 @@ void BM_CaptionBeam(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());  // captions
 }
 BENCHMARK(BM_CaptionBeam)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond);
+
+// What the daemon serves on the shipped file (deploy/data/clasp-default.model, its own text
+// encoder): beam 5, n-best 3, in the beam's order (arg 0) or re-ranked in the aligned space (arg 1:
+// caption_nbest embeds all 5 captions with the text encoder). Skipped without the file.
+void BM_CaptionServed(benchmark::State& state) {
+  static const std::string path = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("no deploy/data/clasp-default.model");
+    return;
+  }
+  static const models::ClaspModel model = models::ClaspModel::load(path);
+  static const caption::AuxHeads shipped = caption::AuxHeads::load(path);
+  const caption::TextEmbedFn embed = caption::text_embedder(model);
+  caption::BeamOptions o;
+  o.beam_width = 5;
+  o.n_best = 3;
+  o.max_length = 24;
+  const caption::CaptionRerank rerank{state.range(0) == 1, 0.0};
+  models::MatF z = embedding(5);
+  z /= z.norm();  // a unit-length embedding, as the encoder's means
+  for (auto _ : state)
+    benchmark::DoNotOptimize(caption::caption_nbest(shipped.lm, shipped.mapper, z, o, rerank, embed));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_CaptionServed)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_CaptionGreedy(benchmark::State& state) {
   auto& h = heads();

@@ -21,6 +21,13 @@
 #include "server/standin.h"
 #include "tests/e2e/daemon_process.h"
 #include "tests/server/dds_domain.h"
+#ifdef CLASP_E2E_CAPTION
+#include <fstream>
+#include <iterator>
+
+#include "server/clasp_model_adapter.h"
+#include "tests/server/caption_order.h"
+#endif
 
 namespace clasp {
 namespace {
@@ -190,6 +197,57 @@ TEST_F(E2E, RoundTripsEqualInProcessAndBadInputIsAnsweredWhileServing) {
   EXPECT_EQ(st[0].status.index_size, 40u);
   EXPECT_EQ(daemon->terminate(), 0);  // graceful SIGTERM exit
 }
+
+#ifdef CLASP_E2E_CAPTION
+// The product's caption path: a daemon serving heads whose "caption" section re-ranks in the
+// aligned space (as deploy/configs/aux-default.json writes them) answers caption requests over DDS,
+// by id and by trajectory, exactly as the same adapter in-process, best first by re-rank score.
+TEST_F(E2E, ReRankedCaptionsOverDdsEqualInProcess) {
+  const std::string spec = model_spec();
+  if (spec.rfind("standin:", 0) == 0) GTEST_SKIP() << "no trained model with heads (stand-in)";
+  const std::string file = temp_path("rerank.model");
+  testing::write_caption_order_copy(spec, file, true, 0.0);
+  const int domain = testing::unique_domain(40);
+  std::vector<std::string> args = {"--domain", std::to_string(domain), "--model", file, "--captioner", file,
+                                   "--server-id", "caption", "--log-level", "info"};
+  DaemonProcess daemon(server_binary(), args, temp_path("caption.log"));
+  ASSERT_FALSE(daemon.wait_ready().empty()) << "see " << temp_path("caption.log");
+  auto c = make_client(domain);
+  ASSERT_TRUE(c.wait_for_servers(1, 15));
+
+  server::ClaspModelAdapter model(file, file);
+  ASSERT_TRUE(model.reranks());
+  server::IndexStore store("Flat", model.embed_dim(), "");
+  server::ServiceOptions so;
+  so.default_score = "cosine";  // as deploy/clasp.json
+  server::Service local(model, store, so);
+  Rng rng(31);
+  for (int i = 0; i < 4; ++i) {
+    const auto r = item(rng, i);
+    const auto wire_ingest = c.ingest(r);
+    ASSERT_TRUE(wire_ingest.info.ok()) << wire_ingest.info.message;
+    ASSERT_EQ(local.ingest(r).id, wire_ingest.id);
+    api::CaptionRequest q;
+    q.behaviour_id = wire_ingest.id;
+    q.beam = 5;
+    q.n_best = 3;
+    q.max_length = 24;
+    const auto wire = c.caption(q);
+    ASSERT_TRUE(wire.info.ok()) << wire.info.message;
+    ASSERT_EQ(wire.captions.size(), 3u);
+    EXPECT_EQ(wire.captions, local.caption(q).captions);
+    q.behaviour_id = 0;
+    q.behaviour = r.behaviour;  // by trajectory: the same embedding, the same captions
+    EXPECT_EQ(c.caption(q).captions, wire.captions);
+  }
+  EXPECT_EQ(daemon.terminate(), 0);
+  std::filesystem::remove(file);
+  // The log says which order the captioner serves.
+  std::ifstream log(temp_path("caption.log"));
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("re-ranked in the aligned space"), std::string::npos);
+}
+#endif
 
 TEST_F(E2E, RestartLosesNothingAcknowledgedEvenAfterKill9DuringIngest) {
   const int domain = testing::unique_domain(20);

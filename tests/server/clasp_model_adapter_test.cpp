@@ -13,8 +13,10 @@
 #include <gtest/gtest.h>
 
 #include "common/rng.h"
+#include "models/caption/aux_heads.h"
 #include "server/service.h"
 #include "server/standin.h"
+#include "tests/server/caption_order.h"
 
 namespace clasp::server {
 namespace {
@@ -80,7 +82,9 @@ TEST_F(ShippedHeads, CaptionsAnIngestedBehaviourByIdAndByTrajectory) {
       const auto& cap = by_id.captions[j];
       EXPECT_TRUE(std::isfinite(cap.log_prob)) << cap.text;
       EXPECT_LT(cap.log_prob, 0.0f) << cap.text;
-      if (j > 0) EXPECT_GE(by_id.captions[j - 1].log_prob, cap.log_prob);
+      // Heads without a "caption" section: best summed log-probability first (re-ranked heads are
+      // covered by ReRankingHeadsServeTheAlignedSpaceOrder).
+      if (j > 0 && !model.reranks()) EXPECT_GE(by_id.captions[j - 1].log_prob, cap.log_prob);
       expect_well_formed(clasp.tokenizer(), cap.text);
     }
     // The n-best are distinct hypotheses.
@@ -110,6 +114,58 @@ TEST_F(ShippedHeads, CaptionsAnIngestedBehaviourByIdAndByTrajectory) {
   api::Embedding bad{std::vector<float>(model.embed_dim(), NAN), std::vector<float>(model.embed_dim(), 1)};
   EXPECT_THROW(model.caption(bad, 5, 3, 24), Error);
   EXPECT_THROW(model.caption({{1, 2}, {1, 1}}, 5, 3, 24), Error);
+}
+
+// The "caption" section of the heads decides the order (re-ranking on is the default of
+// deploy/configs/aux-default.json from session 6). On: the n-best come back ordered by the cosine
+// between z and the model's text embedding of each caption (LM weight 0), best first, cut from the
+// re-ranked whole beam, so the nearest caption of the beam is served even when the beam's own
+// n-best would not put it first. Off (heads before session 6): the beam's n-best by log-probability.
+TEST_F(ShippedHeads, ReRankingHeadsServeTheAlignedSpaceOrder) {
+  const auto dir = std::filesystem::temp_directory_path() / ("clasp-adapter-rr-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string rr = (dir / "rerank.model").string(), old = (dir / "beam-order.model").string();
+  testing::write_caption_order_copy(kModel, rr, true, 0.0);
+  testing::write_caption_order_copy(kModel, old, false);
+  ClaspModelAdapter plain(old, old), model(rr, rr);
+  EXPECT_TRUE(model.reranks());
+  EXPECT_FALSE(plain.reranks());
+  EXPECT_EQ(ClaspModelAdapter(kModel, kHeads).reranks(), caption::AuxHeads::load(kHeads).config.caption.enabled);
+  const auto clasp = models::ClaspModel::load(kModel);
+  auto cos_to = [&](const api::Embedding& z, const std::string& text) {
+    const auto e = clasp.encode_text(text).mean;
+    double dot = 0, nz = 0, ne = 0;
+    for (size_t i = 0; i < e.size(); ++i) {
+      dot += double(z.mean[i]) * e[i];
+      nz += double(z.mean[i]) * z.mean[i];
+      ne += double(e[i]) * e[i];
+    }
+    return dot / std::sqrt(nz * ne);
+  };
+  Rng rng(21);
+  int differs = 0;
+  for (int i = 0; i < 8; ++i) {
+    const auto t = random_trajectory(rng, 8 + i, model.feature_dim());
+    const auto z = model.encode_behaviour(t.features, t.actions, t.steps);
+    const auto served = model.caption(z, 5, 3, 24);
+    const auto whole = model.caption(z, 5, 5, 24);
+    ASSERT_EQ(served.size(), 3u);
+    ASSERT_EQ(whole.size(), 5u);
+    for (size_t j = 0; j < served.size(); ++j) {
+      EXPECT_EQ(served[j], whole[j]);  // the n-best are cut from the re-ranked whole beam
+      EXPECT_LT(served[j].log_prob, 0.0f);
+      expect_well_formed(clasp.tokenizer(), served[j].text);
+    }
+    for (size_t j = 1; j < whole.size(); ++j)
+      EXPECT_GE(cos_to(z, whole[j - 1].text) + 1e-5, cos_to(z, whole[j].text)) << whole[j].text;
+    // The beam's own n-best (the older order) hold no caption nearer to z than the one served.
+    const auto beam_order = plain.caption(z, 5, 3, 24);
+    for (size_t j = 1; j < beam_order.size(); ++j) EXPECT_GE(beam_order[j - 1].log_prob, beam_order[j].log_prob);
+    for (const auto& c : beam_order) EXPECT_GE(cos_to(z, served[0].text) + 1e-5, cos_to(z, c.text)) << c.text;
+    differs += served[0].text != beam_order[0].text;
+  }
+  EXPECT_GT(differs, 0) << "re-ranking never changed the served caption";
+  std::filesystem::remove_all(dir);
 }
 
 TEST_F(ShippedHeads, WithoutACaptionerTheServiceAnswersUnsupported) {

@@ -7,7 +7,8 @@
 //   clasp-eval-aux bundle   --model M --aux AUX --out MODEL
 //   clasp-eval-aux caption  --model M [--aux AUX] --data DIR [--beam N] [--max-length L] [--json]
 //                           [--retrieve]   (nearest grammar phrasing in the aligned space)
-//                           [--rerank W]   (the n-best re-ranked in the aligned space)
+//                           [--rerank W | --decoded]   (the n-best re-ranked in the aligned
+//                           space | the beam's own best; default: the heads' "caption" section)
 //                           [--project T]  (decode from z_b projected onto the text embeddings)
 //                           [--sheet PNG [--sheet-examples N]]  (contact sheet: truth | caption)
 //   clasp-eval-aux probe    --model M --train DIR --data DIR [--k K] [--json]
@@ -135,8 +136,15 @@ int main(int argc, char** argv) {
   caption->add_flag("--json", as_json);
   double rerank = -1;
   caption->add_option("--rerank", rerank,
-                      "re-rank the beam's n-best by cos(z_b, text embedding) + W x mean token log-prob")
+                      "re-rank the beam's n-best by cos(z_b, text embedding) + W x mean token log-prob "
+                      "(default: as the heads' \"caption\" section, the daemon's order)")
       ->check(CLI::Range(0.0, 100.0));
+  double length_penalty = 1;
+  caption->add_option("--length-penalty", length_penalty, "alpha of the beam's score log_prob / length^alpha")
+      ->check(CLI::Range(0.0, 4.0));
+  bool decoded = false;
+  caption->add_flag("--decoded", decoded, "the beam's own best, whatever the heads' \"caption\" section says")
+      ->excludes("--rerank");
   std::string caption_sheet_path;
   int caption_sheet_examples = 8;
   caption->add_option("--sheet", caption_sheet_path,
@@ -316,15 +324,21 @@ int main(int argc, char** argv) {
     } else if (*caption) {
       const auto model = models::ClaspModel::load(model_path);
       const auto data = sim::load_dataset(data_dir);
-      const auto ev = retrieve ? caption::retrieve_captions(model, data)
-                               : caption::evaluate_captions(model, load_heads(), data, [&] {
-                                   caption::CaptionOptions o;
-                                   o.beam = beam;
-                                   o.max_length = max_length;
-                                   if (rerank >= 0) o.rerank_lm_weight = rerank;
-                                   o.project_temperature = project;
-                                   return o;
-                                 }());
+      caption::CaptionEval ev;
+      if (retrieve) {
+        ev = caption::retrieve_captions(model, data);
+      } else {
+        const auto heads = load_heads();
+        // The daemon's order unless told otherwise: re-ranked when the heads say so.
+        if (rerank < 0 && !decoded && heads.config.caption.enabled) rerank = heads.config.caption.lm_weight;
+        caption::CaptionOptions o;
+        o.beam = beam;
+        o.max_length = max_length;
+        o.length_penalty = length_penalty;
+        if (rerank >= 0) o.rerank_lm_weight = rerank;
+        o.project_temperature = project;
+        ev = caption::evaluate_captions(model, heads, data, o);
+      }
       if (!caption_sheet_path.empty()) {
         caption::caption_sheet(ev, data, caption_sheet_examples,
                                "captions: " + model_path + " on " + data_dir, caption_sheet_path);
@@ -340,6 +354,7 @@ int main(int argc, char** argv) {
                     retrieve ? "retrieval"
                              : ("beam " + std::to_string(beam) +
                                 (rerank >= 0 ? ", re-ranked, LM weight " + std::to_string(rerank) : "") +
+                                (length_penalty != 1 ? ", alpha " + std::to_string(length_penalty) : "") +
                                 (project > 0 ? ", projected, T " + std::to_string(project) : ""))
                                    .c_str());
       }

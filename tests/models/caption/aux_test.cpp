@@ -184,7 +184,30 @@ TEST(AuxHeads, ConfigCaptionTextOptions) {
   EXPECT_EQ(c.train.caption_text_share, 0.5);
   EXPECT_EQ(c.train.caption_text_corpus, "grammar");
   EXPECT_EQ(c.train.caption_noise, 0.05);
+  EXPECT_FALSE(c.train.caption_text_shift);  // session 6's key: off unless asked for
   EXPECT_EQ(AuxConfig::from_json(c.to_json()).to_json(), c.to_json());
+  EXPECT_TRUE(AuxConfig::from_json({{"train", {{"caption_text_shift", true}}}}).train.caption_text_shift);
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"caption_text_shift", 2.5}}}}), Error);
+}
+
+// The "caption" section (session 6): how the captioner orders its n-best. Absent (every older
+// file) = the beam's order, and such heads write no section; on round-trips; bad keys -> Error.
+TEST(AuxHeads, ConfigCaptionRerankSection) {
+  const AuxConfig old_style = AuxConfig::from_json(nlohmann::json::object());
+  EXPECT_FALSE(old_style.caption.enabled);
+  EXPECT_FALSE(old_style.to_json().contains("caption"));
+  const AuxConfig c =
+      AuxConfig::from_json({{"caption", {{"rerank", true}, {"rerank_lm_weight", 0.25}}}});
+  EXPECT_TRUE(c.caption.enabled);
+  EXPECT_EQ(c.caption.lm_weight, 0.25);
+  const AuxConfig back = AuxConfig::from_json(c.to_json());
+  EXPECT_TRUE(back.caption.enabled);
+  EXPECT_EQ(back.caption.lm_weight, 0.25);
+  EXPECT_FALSE(AuxConfig::from_json({{"caption", {{"rerank", false}}}}).to_json().contains("caption"));
+  EXPECT_THROW(AuxConfig::from_json({{"caption", {{"rerank", true}, {"beam", 5}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"caption", {{"rerank", "yes"}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"caption", {{"rerank_lm_weight", -1.0}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"caption", 1}}), Error);
 }
 
 // The mapper on text embeddings too (caption_text_share): with the episodes' own instructions and
@@ -226,6 +249,24 @@ TEST(AuxHeads, CaptionHeadTrainsOnTextEmbeddings) {
     AuxTrainStats st;
     train_caption_head(h, true, geps, &st, false, grammar ? texts : std::vector<AuxEpisode>{});
     EXPECT_LT(st.caption_loss, st.caption_loss_first) << grammar;
+  }
+  // Text rows moved across the modality gap (caption_text_shift) train too, and differently.
+  {
+    c.train.caption_text_corpus = "grammar";
+    AuxHeads plain = AuxHeads::create(c, g.model.tokenizer().size(), 8);
+    c.train.caption_text_shift = true;
+    AuxHeads shifted = AuxHeads::create(c, g.model.tokenizer().size(), 8);
+    c.train.caption_text_shift = false;
+    AuxTrainStats st;
+    train_caption_head(plain, true, geps, nullptr, false, texts);
+    train_caption_head(shifted, true, geps, &st, false, texts);
+    EXPECT_LT(st.caption_loss, st.caption_loss_first);
+    models::ParamList<float> lp, ls;
+    plain.mapper.collect(lp);
+    shifted.mapper.collect(ls);
+    bool moved = false;
+    for (size_t i = 0; i < lp.size(); ++i) moved = moved || lp[i]->value != ls[i]->value;
+    EXPECT_TRUE(moved);
   }
   // Share 0: text pairs are ignored (the paper's batches, bit for bit).
   AuxConfig paper = tiny_config();

@@ -141,5 +141,68 @@ TEST(Captioner, RerankOrdersHypothesesByTheTextEmbedding) {
   EXPECT_THROW(rerank_hypotheses(hyps, z, short_embed, 0.0), Error);
 }
 
+// caption_nbest, the one call behind the daemon's and the evaluation's captions: off, it is the
+// beam's n-best; on, the WHOLE beam is re-ranked before the n-best are cut (a hypothesis below the
+// beam's n_best can win); bad options -> Error.
+TEST(Captioner, CaptionNbestReranksTheWholeBeamWhenOn) {
+  Rng rng(5);
+  CausalLmConfig lc;
+  lc.vocab = 12;
+  lc.dim = 8;
+  lc.heads = 2;
+  lc.ffn_dim = 8;
+  lc.max_len = 14;
+  CausalLm lm("lm", lc, rng);
+  MapperConfig mc;
+  mc.z_dim = 4;
+  mc.dim = 8;
+  mc.prefix_len = 3;
+  mc.heads = 2;
+  mc.ffn_dim = 8;
+  Mapper m("map", mc, rng);
+  models::MatF z(1, 4);
+  z << 0.3f, -0.2f, 0.9f, 0.1f;
+  BeamOptions o;
+  o.beam_width = 6;
+  o.n_best = 2;
+  o.max_length = 6;
+  // A deterministic toy embedder: caption -> (sum of token ids mod 4)-th axis plus a little of z.
+  int calls = 0;
+  const TextEmbedFn embed = [&](const std::vector<std::vector<int>>& captions) {
+    ++calls;
+    models::MatF e = models::MatF::Constant(static_cast<Eigen::Index>(captions.size()), 4, 0.01f);
+    for (size_t i = 0; i < captions.size(); ++i) {
+      int sum = 0;
+      for (int t : captions[i]) sum += t;
+      e(static_cast<Eigen::Index>(i), sum % 4) += 1;
+    }
+    return e;
+  };
+  const auto beam = caption_beam(lm, m, z, o);
+  const auto off = caption_nbest(lm, m, z, o, CaptionRerank{}, embed);
+  ASSERT_EQ(off.size(), beam.size());
+  for (size_t i = 0; i < off.size(); ++i) EXPECT_EQ(off[i].tokens, beam[i].tokens);
+  EXPECT_EQ(calls, 0);  // off: no text encoder at all
+
+  BeamOptions whole = o;
+  whole.n_best = o.beam_width;
+  const auto all = caption_beam(lm, m, z, whole);
+  ASSERT_EQ(all.size(), 6u);
+  const auto want = rerank_hypotheses(all, z, embed, 0.5);
+  const auto on = caption_nbest(lm, m, z, o, CaptionRerank{true, 0.5}, embed);
+  ASSERT_EQ(on.size(), 2u);
+  for (size_t i = 0; i < on.size(); ++i) {
+    EXPECT_EQ(on[i].tokens, want[i].tokens);
+    EXPECT_EQ(on[i].score, want[i].score);
+  }
+  EXPECT_GE(on[0].score, on[1].score);
+  o.n_best = 0;  // 0: the whole beam
+  EXPECT_EQ(caption_nbest(lm, m, z, o, CaptionRerank{true, 0.5}, embed).size(), 6u);
+  o.n_best = 7;
+  EXPECT_THROW(caption_nbest(lm, m, z, o, CaptionRerank{true, 0.5}, embed), Error);
+  o.n_best = 2;
+  EXPECT_THROW(caption_nbest(lm, m, z, o, CaptionRerank{true, 0.5}, TextEmbedFn{}), Error);
+}
+
 }  // namespace
 }  // namespace clasp::caption
