@@ -14,7 +14,8 @@
 #      wall at load 4-6 and 13 min 32 s at load ~5 on dist12; docs/captioning.md "Shipped model")
 #   3. clasp-eval-aux bundle: encoder + heads -> deploy/data/clasp-default.model (in place; the
 #      encoder's tensors are unchanged, a re-run replaces the heads)
-#   4. clasp-eval-aux caption on unseen: the shipped captioner's accuracy
+#   4. clasp-eval-aux caption on unseen: the shipped captioner's accuracy, in the order the daemon
+#      serves (the config's "caption" section: the n-best re-ranked in the aligned space)
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${1:-$ROOT/build-caption}"
