@@ -85,13 +85,12 @@ TEST(Cli, IngestSimulatorDatasetThenQueryAndEval) {
       j = nlohmann::json::parse(run(cli + "caption " + std::to_string(id) + " --beam 5 --n-best 3 --json", &rc));
       EXPECT_EQ(rc, 0) << j.dump();
       ASSERT_EQ(j["captions"].size(), 3u) << j.dump();
-      double prev = 0;
+      // Best first in the heads' order: re-ranked in the aligned space (the shipped heads since
+      // session 6) or by log-probability; server_clasp_model_adapter_test checks both orders.
       for (const auto& cap : j["captions"]) {
         const double lp = cap["log_prob"].get<double>();
         const std::string text = cap["text"].get<std::string>();
         EXPECT_TRUE(std::isfinite(lp) && lp < 0) << j.dump();
-        EXPECT_LE(lp, prev) << j.dump();
-        prev = lp;
         ASSERT_FALSE(text.empty());
         EXPECT_EQ(text.find_first_not_of("abcdefghijklmnopqrstuvwxyz "), std::string::npos) << text;
         EXPECT_EQ(text.find("  "), std::string::npos) << text;
