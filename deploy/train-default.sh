@@ -5,8 +5,9 @@
 #   1. clasp-sim generate: train split, 160000 episodes, seed 1001 (~5-10 min; episode i depends
 #      only on (seed, i), so the first 80000 are the previous 80k set); unseen split, 300 episodes,
 #      seed 2002
-#   2. clasp-train both variants (deploy/configs/clasp-{distributional,deterministic}.json), seed 1,
-#      one after the other (~10-19 min each on one core at load 1-5). One recipe for both
+#   2. clasp-train both variants (deploy/configs/clasp-{distributional,deterministic}.json), each at
+#      its config's train.seed (distributional 3, deterministic 1: of training seeds 1-3 the run with
+#      the lowest final training loss; docs/models.md, "Session 6"), one after the other (~10-19 min each on one core at load 1-5). One recipe for both
 #      (docs/models.md, "Session 4" and "Session 5"): all 160000 episodes, batch 128, 12 epochs,
 #      behaviour rows strided by 4 plus one input row per block (behaviour.stride,
 #      behaviour.block_tokens)
@@ -39,7 +40,7 @@ for v in distributional deterministic; do
   have="$(tail -n 1 "$OUT/clasp-$v.model.log.jsonl" 2>/dev/null | jq -r .epoch 2>/dev/null || true)"
   [[ -f "$OUT/clasp-$v.model" && "$have" == "$want" ]] && continue
   "$TRAIN" --config "$ROOT/deploy/configs/clasp-$v.json" --data "$OUT/train" --val "$OUT/unseen" \
-    --out "$OUT/clasp-$v.model" --seed 1 --threads 1
+    --out "$OUT/clasp-$v.model" --seed "$(jq -r .train.seed "$ROOT/deploy/configs/clasp-$v.json")" --threads 1
 done
 mkdir -p "$ROOT/deploy/data"
 "$BUILD/models/clasp-model-export" --model "$OUT/clasp-distributional.model" \
