@@ -16,6 +16,27 @@ models::Tokenizer instruction_tokenizer() {
   return models::Tokenizer::build(texts);
 }
 
+// A tiny LM and mapper (z of width 4, prefix of 3) for the decoding tests.
+CausalLmConfig tiny_lm_config(int vocab, int max_len) {
+  CausalLmConfig c;
+  c.vocab = vocab;
+  c.dim = 8;
+  c.heads = 2;
+  c.ffn_dim = 8;
+  c.max_len = max_len;
+  return c;
+}
+
+MapperConfig tiny_mapper_config() {
+  MapperConfig c;
+  c.z_dim = 4;
+  c.dim = 8;
+  c.prefix_len = 3;
+  c.heads = 2;
+  c.ffn_dim = 8;
+  return c;
+}
+
 TEST(Captioner, JudgesCaptionsWithTheInstructionGrammar) {
   const auto tok = instruction_tokenizer();
   const auto& labels = sim::all_labels();
@@ -74,20 +95,8 @@ TEST(Captioner, JudgesEachFieldOfTheLabel) {
 
 TEST(Captioner, RejectsBadEmbeddings) {
   Rng rng(1);
-  CausalLmConfig lc;
-  lc.vocab = 10;
-  lc.dim = 8;
-  lc.heads = 2;
-  lc.ffn_dim = 8;
-  lc.max_len = 12;
-  CausalLm lm("lm", lc, rng);
-  MapperConfig mc;
-  mc.z_dim = 4;
-  mc.dim = 8;
-  mc.prefix_len = 3;
-  mc.heads = 2;
-  mc.ffn_dim = 8;
-  Mapper m("map", mc, rng);
+  CausalLm lm("lm", tiny_lm_config(10, 12), rng);
+  Mapper m("map", tiny_mapper_config(), rng);
   EXPECT_THROW(caption_greedy(lm, m, models::MatF::Zero(2, 4), 5), Error);
   EXPECT_THROW(caption_greedy(lm, m, models::MatF::Zero(1, 3), 5), Error);
   // max_length beyond the position table: a clear error, not a crash.
@@ -146,20 +155,8 @@ TEST(Captioner, RerankOrdersHypothesesByTheTextEmbedding) {
 // beam's n_best can win); bad options -> Error.
 TEST(Captioner, CaptionNbestReranksTheWholeBeamWhenOn) {
   Rng rng(5);
-  CausalLmConfig lc;
-  lc.vocab = 12;
-  lc.dim = 8;
-  lc.heads = 2;
-  lc.ffn_dim = 8;
-  lc.max_len = 14;
-  CausalLm lm("lm", lc, rng);
-  MapperConfig mc;
-  mc.z_dim = 4;
-  mc.dim = 8;
-  mc.prefix_len = 3;
-  mc.heads = 2;
-  mc.ffn_dim = 8;
-  Mapper m("map", mc, rng);
+  CausalLm lm("lm", tiny_lm_config(12, 14), rng);
+  Mapper m("map", tiny_mapper_config(), rng);
   models::MatF z(1, 4);
   z << 0.3f, -0.2f, 0.9f, 0.1f;
   BeamOptions o;
