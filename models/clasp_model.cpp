@@ -164,6 +164,23 @@ MatF ClaspModel::step_rows(std::span<const float> features, std::span<const floa
       x(b, c0 + 12 + b) = 1.0f;
       x(b, c0 + 12 + sim::kNumBlocks) = 1.0f;
     }
+    if (config_.behaviour_block_relations) {
+      static_assert(ClaspConfig::kBlockRelationWidth == 4 * sim::kNumBlocks,
+                    "per other block: start and end offsets (x, y)");
+      const int r0 = c0 + ClaspConfig::kBlockTokenWidth;
+      for (int b = 0; b < sim::kNumBlocks; ++b)
+        for (int j = 0; j < sim::kNumBlocks; ++j) {
+          if (j == b) continue;
+          const int ob = b * sim::kPerBlockDim, oj = j * sim::kPerBlockDim;
+          for (int phase = 0; phase < 2; ++phase) {
+            const int t = phase == 0 ? 0 : last;
+            // Visibility is 0 or 1: an offset to or from a block off the board carries nothing.
+            const float both = feature(t, ob + 4) * feature(t, oj + 4);
+            for (int k = 0; k < 2; ++k)
+              x(b, r0 + 4 * j + 2 * phase + k) = both * (feature(t, ob + k) - feature(t, oj + k));
+          }
+        }
+    }
   }
   return x;
 }

@@ -70,7 +70,8 @@ int ClaspConfig::behaviour_step_width(int feature_dim) const {
 }
 
 int ClaspConfig::behaviour_row_width(int feature_dim) const {
-  return behaviour_step_width(feature_dim) + (behaviour_block_tokens ? kBlockTokenWidth : 0);
+  return behaviour_step_width(feature_dim) + (behaviour_block_tokens ? kBlockTokenWidth : 0) +
+         (behaviour_block_relations ? kBlockRelationWidth : 0);
 }
 
 ClaspNetConfig ClaspConfig::net_config(int vocab, int feature_dim) const {
@@ -116,7 +117,8 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
     c.behaviour = read_tf(j["behaviour"], "behaviour", c.behaviour, &c.max_steps, "max_steps",
                           {{"deltas", &c.behaviour_deltas},
                            {"effector_relative", &c.behaviour_effector_relative},
-                           {"block_tokens", &c.behaviour_block_tokens}},
+                           {"block_tokens", &c.behaviour_block_tokens},
+                           {"block_relations", &c.behaviour_block_relations}},
                           {"stride", "step_features"});
     read(j["behaviour"], "stride", c.behaviour_stride);
     read(j["behaviour"], "step_features", c.behaviour_step_features);
@@ -128,6 +130,8 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
                   (c.behaviour_block_tokens && !c.behaviour_effector_relative),
               "config: behaviour.step_features 'effector' needs block_tokens (the blocks' only "
               "input) and excludes effector_relative");
+  CLASP_CHECK(!c.behaviour_block_relations || c.behaviour_block_tokens,
+              "config: behaviour.block_relations needs block_tokens (the rows they widen)");
   CLASP_CHECK(c.behaviour_stride >= 1 && c.behaviour_stride <= 64,
               "config: behaviour.stride must be in [1, 64], got ", c.behaviour_stride);
   CLASP_CHECK(c.max_tokens >= 3 && c.max_steps >= 1, "config: max_tokens/max_steps too small");
@@ -203,7 +207,7 @@ ClaspConfig ClaspConfig::load(const std::string& path) {
 }
 
 json ClaspConfig::to_json() const {
-  // loss.samples and head.sigma_detach are written only when not at their defaults, so a model
+  // loss.samples, head.sigma_detach and behaviour.block_relations are written only when not at their defaults, so a model
   // trained without the options keeps the bytes of one trained before the options existed.
   json t = tf_json(text);
   t["max_tokens"] = max_tokens;
@@ -236,6 +240,7 @@ json ClaspConfig::to_json() const {
               {"episodes", train.episodes}}}};
   if (samples != 1) j["loss"]["samples"] = samples;
   if (sigma_detach) j["head"]["sigma_detach"] = true;
+  if (behaviour_block_relations) j["behaviour"]["block_relations"] = true;
   return j;
 }
 

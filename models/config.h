@@ -83,6 +83,13 @@ struct ClaspConfig {
   // weights read every block, so "a block moved next to another" is learned once for all
   // pairs instead of per column pair, which held-out (pushed, anchor) combinations need.
   bool behaviour_block_tokens = false;
+  // Also give each block token its offset to every other block, at the start and at the end
+  // (block b's row: start_b - start_j and end_b - end_j for each block j, (x, y), 0 where either
+  // block is off the board). The target of every anchored family is such an offset of the pushed
+  // block (block2block: a short end offset; block-relative: an end offset in a direction;
+  // separate: a start offset that grows), so attending to the moved block's token reads it,
+  // instead of attention first having to pair two block tokens. Needs block_tokens.
+  bool behaviour_block_relations = false;
   // "all": a step row holds the whole state; "effector": only the effector's (x, y), so the
   // blocks enter through the block tokens alone (needs block_tokens).
   std::string behaviour_step_features = "all";
@@ -110,6 +117,8 @@ struct ClaspConfig {
   /// Block-token columns: start and end [x, y, cos, sin, visible], displacement (x, y), a
   /// one-hot of the block (sim::kNumBlocks) and a 1 marking the row as a block.
   static constexpr int kBlockTokenWidth = 5 + 5 + 2 + 8 + 1;
+  /// Block-relation columns (behaviour.block_relations): per other block, start and end (x, y).
+  static constexpr int kBlockRelationWidth = 4 * 8;
 
   /// Parses and validates (unknown keys and bad values -> clasp::Error naming the key).
   static ClaspConfig from_json(const nlohmann::json& j);

@@ -81,6 +81,24 @@ TEST(ClaspConfig, StrideAndBlockTokensParseWidenAndRoundTrip) {
                Error);
 }
 
+TEST(ClaspConfig, BlockRelationsWidenTheBlockRowsAndNeedBlockTokens) {
+  const ClaspConfig d = ClaspConfig::from_json(nlohmann::json::object());
+  EXPECT_FALSE(d.behaviour_block_relations);
+  // Left out at its default, so models trained without the option keep their bytes.
+  EXPECT_FALSE(d.to_json()["behaviour"].contains("block_relations"));
+  const ClaspConfig c = ClaspConfig::from_json(
+      {{"behaviour", {{"deltas", true}, {"block_tokens", true}, {"block_relations", true}}}});
+  EXPECT_TRUE(c.behaviour_block_relations);
+  EXPECT_EQ(c.behaviour_row_width(42),
+            86 + ClaspConfig::kBlockTokenWidth + ClaspConfig::kBlockRelationWidth);
+  EXPECT_EQ(c.net_config(10, 42).behaviour.in_dim, c.behaviour_row_width(42));
+  EXPECT_EQ(ClaspConfig::from_json(c.to_json()).to_json(), c.to_json());
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"block_relations", true}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"behaviour", {{"block_tokens", true},
+                                                      {"block_relations", 1}}}}),
+               Error);
+}
+
 TEST(ClaspConfig, SamplesParseReachTheNetAndRoundTrip) {
   const ClaspConfig def = ClaspConfig::from_json(nlohmann::json::object());
   EXPECT_EQ(def.samples, 1);

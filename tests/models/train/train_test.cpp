@@ -262,6 +262,41 @@ TEST(ClaspModelApi, BlockTokensDescribeEachBlocksStartEndAndIdentity) {
   EXPECT_THROW(ClaspModel::create(c, m.tokenizer(), sim::kStateDim + 1, 1), Error);
 }
 
+TEST(ClaspModelApi, BlockRelationsHoldEachBlocksOffsetToEveryOtherAtStartAndEnd) {
+  ClaspConfig c = small_config("distributional", 1);
+  c.behaviour_deltas = true;
+  c.behaviour_block_tokens = true;
+  ClaspModel plain = fresh(c);
+  c.behaviour_block_relations = true;
+  ClaspModel m = fresh(c);
+  sim::Episode e = small_train().episodes[5];
+  const int fd = e.feature_dim, T = e.num_steps(), nb = sim::kNumBlocks, pb = sim::kPerBlockDim;
+  // Take block 2 off the board at the end: its offsets then read 0, both ways.
+  float* last = e.features.data() + static_cast<size_t>(T) * fd;
+  for (int k = 0; k < pb; ++k) last[2 * pb + k] = 0.0f;
+  const float* first = e.features.data();
+  const MatF rows = m.step_rows(e.features, flat_actions(e), T);
+  const MatF base = plain.step_rows(e.features, flat_actions(e), T);
+  const int r0 = 2 * fd + 2 + ClaspConfig::kBlockTokenWidth;
+  ASSERT_EQ(rows.cols(), r0 + ClaspConfig::kBlockRelationWidth);
+  ASSERT_EQ(rows.rows(), base.rows());
+  // The columns before the relations are the plain block-token layout, unchanged.
+  EXPECT_EQ((rows.leftCols(base.cols()) - base).squaredNorm(), 0.0f);
+  for (int b = 0; b < nb; ++b)
+    for (int j = 0; j < nb; ++j)
+      for (int k = 0; k < 2; ++k) {
+        const float start = j == b ? 0.0f : first[b * pb + k] - first[j * pb + k];
+        const bool gone = b == 2 || j == 2;
+        const float end = j == b || gone ? 0.0f : last[b * pb + k] - last[j * pb + k];
+        EXPECT_EQ(rows(b, r0 + 4 * j + k), start) << "block " << b << " to " << j;
+        EXPECT_EQ(rows(b, r0 + 4 * j + 2 + k), end) << "block " << b << " to " << j;
+      }
+  EXPECT_NE(rows(0, r0 + 4 * 1 + 2), 0.0f);  // the fixture's blocks 0 and 1 do not coincide
+  for (int t = 0; t <= T; ++t)
+    ASSERT_EQ(rows.row(nb + t).tail(ClaspConfig::kBlockRelationWidth).squaredNorm(), 0.0f);
+  EXPECT_EQ(m.encode_behaviour(e.features, flat_actions(e), T).mean.size(), 16u);
+}
+
 TEST(ClaspModelApi, EffectorStepFeaturesLeaveTheBlocksToTheBlockTokens) {
   ClaspConfig c = small_config("distributional", 1);
   c.behaviour_deltas = true;
