@@ -2,7 +2,8 @@
 # The Seq2Seq baseline of Table II (B) at the shipped heads' budget (docs/captioning.md, "Captions
 # (session 6)"): a behaviour encoder trained by the caption loss alone straight into the frozen
 # decoder, no aligned space (no text encoder, no L_align), on the same data as deploy/train-heads.sh.
-#   bash deploy/train-seq2seq.sh [BUILD_DIR]      (default build dir: build-caption)
+#   bash deploy/train-seq2seq.sh [BUILD_DIR] [SEED]   (defaults: build-caption, training seed 1;
+#     seed 1 writes out/seq2seq/seq2seq.model, seed N out/seq2seq/seq2seq-sN.model)
 # Steps (seeds fixed, one thread, so the run is bit-reproducible):
 #   1. clasp-sim generate: train-heads.sh's train (20000 episodes, seed 1001) and unseen (300,
 #      seed 2002) splits, unless present
@@ -16,8 +17,11 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${1:-$ROOT/build-caption}"
+SEED="${2:-1}"
 HEADS="$ROOT/out/heads"
 OUT="$ROOT/out/seq2seq"
+NAME="seq2seq"
+[[ "$SEED" == 1 ]] || NAME="seq2seq-s$SEED"
 AUX="$BUILD/models/caption/clasp-eval-aux"
 SIM="$BUILD/sim/clasp-sim"
 source "$ROOT/deploy/build-tools.sh"
@@ -27,5 +31,5 @@ mkdir -p "$OUT" "$HEADS"
 [[ -f "$HEADS/train/episodes.bin" ]] || "$SIM" generate --split train --episodes 20000 --seed 1001 --out "$HEADS/train" --threads 2
 [[ -f "$HEADS/unseen/episodes.bin" ]] || "$SIM" generate --split unseen --episodes 300 --seed 2002 --out "$HEADS/unseen" --threads 2
 "$AUX" joint --config "$ROOT/deploy/configs/clasp-deterministic.json" \
-  --aux-config "$ROOT/deploy/configs/aux-seq2seq.json" --data "$HEADS/train" --out "$OUT/seq2seq.model" --seed 1
-"$AUX" caption --model "$OUT/seq2seq.model" --data "$HEADS/unseen" --beam 5 --decoded
+  --aux-config "$ROOT/deploy/configs/aux-seq2seq.json" --data "$HEADS/train" --out "$OUT/$NAME.model" --seed "$SEED"
+"$AUX" caption --model "$OUT/$NAME.model" --data "$HEADS/unseen" --beam 5 --decoded

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Tables II and III (B) over THREE training seeds of the heads: the captioner, generator and prior
+# are trained on the model's frozen encoder with deploy/configs/aux-default.json at --seed 1, 2, 3
+# (seed 1 is the config's own, i.e. what deploy/train-heads.sh bundles into the shipped file), and
+# each seed's heads are measured on the unseen split:
+#   - Table II: caption exact-label accuracy (beam 5) in the daemon's order (re-ranked), the
+#     beam's own best (--decoded) and retrieval without a decoder (--retrieve);
+#   - Table III at the paper-comparable horizon of 25 steps: useful rate of text-conditioned
+#     generation and of the prior (300 unseen layouts x evaluation seeds 1-3 per training seed).
+# Prints, per cell, every seed's figure and the mean +- sample sd over the training seeds.
+#   bash deploy/heads-seeds.sh [MODEL] [OUT_DIR] [BUILD_DIR]
+#     (defaults: deploy/data/clasp-default.model, out/heads-seeds, build-caption)
+# Needs out/heads/{train,unseen} (deploy/train-heads.sh writes them). Two seeds train side by side
+# (one thread each): ~35-40 min on the 2-core machine, then ~8 min of evaluation.
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+MODEL="${1:-$ROOT/deploy/data/clasp-default.model}"
+OUT="${2:-$ROOT/out/heads-seeds}"
+BUILD="${3:-$ROOT/build-caption}"
+AUX="$BUILD/models/caption/clasp-eval-aux"
+DATA="$ROOT/out/heads"
+CONFIG="$ROOT/deploy/configs/aux-default.json"
+SEEDS="1 2 3"
+source "$ROOT/deploy/build-tools.sh"
+build_tools "$BUILD" ON clasp-eval-aux
+export OMP_NUM_THREADS=1
+mkdir -p "$OUT"
+[[ -f "$DATA/train/episodes.bin" && -f "$DATA/unseen/episodes.bin" ]] ||
+  { echo "heads-seeds.sh: run deploy/train-heads.sh first (it generates $DATA)" >&2; exit 1; }
+
+train_seed() {  # seed: heads on the frozen encoder, bundled into OUT/s<seed>.model
+  "$AUX" train --model "$MODEL" --data "$DATA/train" --out "$OUT/s$1.aux" --config "$CONFIG" \
+    --seed "$1" 2> "$OUT/s$1.train.log"
+  "$AUX" bundle --model "$MODEL" --aux "$OUT/s$1.aux" --out "$OUT/s$1.model" 2>> "$OUT/s$1.train.log"
+}
+pending=()
+for s in $SEEDS; do
+  if [[ ! -f "$OUT/s$s.model" ]]; then
+    train_seed "$s" &
+    pending+=($!)
+    # at most two trainings at a time (2 cores)
+    if (( ${#pending[@]} == 2 )); then wait "${pending[0]}"; pending=("${pending[@]:1}"); fi
+  fi
+done
+for p in "${pending[@]}"; do wait "$p"; done
+
+for s in $SEEDS; do
+  m="$OUT/s$s.model"
+  "$AUX" caption --model "$m" --data "$DATA/unseen" --beam 5 --json 2>/dev/null > "$OUT/s$s.caption.json"
+  "$AUX" caption --model "$m" --data "$DATA/unseen" --beam 5 --decoded --json 2>/dev/null > "$OUT/s$s.decoded.json"
+  "$AUX" caption --model "$m" --data "$DATA/unseen" --retrieve --json 2>/dev/null > "$OUT/s$s.retrieve.json"
+  for e in 1 2 3; do
+    for mode in text prior; do
+      "$AUX" generate --model "$m" --episodes 300 --seed "$e" --mode "$mode" --horizon 25 --json \
+        2>/dev/null > "$OUT/s$s.h25-$mode.e$e.json"
+    done
+  done
+done
+
+# "seed figures | mean ± sd" of a jq path over the training seeds (each figure in percent; for
+# generation, first averaged over the three evaluation seeds)
+stat() {  # file-pattern-with-SEED jq-path
+  local vals=()
+  for s in $SEEDS; do
+    local f="${1//SEED/$s}"
+    vals+=("$(jq -s "[.[] | $2] | add / length * 100" $f)")
+  done
+  printf '%s\n' "${vals[@]}" | jq -s -r '(add / length) as $m
+    | ((map((. - $m) * (. - $m)) | add) / (length - 1) | sqrt) as $sd
+    | "\(map(. * 10 | round / 10) | join(" / ")) | \($m * 10 | round / 10) ± \($sd * 10 | round / 10)"'
+}
+echo "== heads training seeds $SEEDS on $(basename "$MODEL"): cell | per seed | mean ± sd"
+echo "Table II exact, daemon order (re-ranked) | $(stat "$OUT/sSEED.caption.json" .accuracy)"
+echo "Table II exact, beam's own best | $(stat "$OUT/sSEED.decoded.json" .accuracy)"
+echo "Table II well-formed, daemon order | $(stat "$OUT/sSEED.caption.json" .well_formed)"
+echo "Table II exact, retrieval (no decoder) | $(stat "$OUT/sSEED.retrieve.json" .accuracy)"
+echo "Table III useful, text-conditioned, 25 steps | $(stat "$OUT/sSEED.h25-text.e*.json" .useful_rate)"
+echo "Table III useful, prior, 25 steps | $(stat "$OUT/sSEED.h25-prior.e*.json" .useful_rate)"
+echo "Table III text success at the end, 25 steps | $(stat "$OUT/sSEED.h25-text.e*.json" .final_success_rate)"
