@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Tables II and III (B) over THREE training seeds of the heads: the captioner, generator and prior
 # are trained on the model's frozen encoder with deploy/configs/aux-default.json at --seed 1, 2, 3
-# (seed 1 is the config's own, i.e. what deploy/train-heads.sh bundles into the shipped file), and
-# each seed's heads are measured on the unseen split:
+# (seed 1 is the config's own, i.e. what deploy/train-heads.sh bundles into the shipped file: copy
+# that file to OUT_DIR/s1.model to skip retraining it; a seed whose OUT_DIR/s<seed>.model exists
+# is not retrained), and each seed's heads are measured on the unseen split:
 #   - Table II: caption exact-label accuracy (beam 5) in the daemon's order (re-ranked), the
 #     beam's own best (--decoded) and retrieval without a decoder (--retrieve);
 #   - Table III at the paper-comparable horizon of 25 steps: useful rate of text-conditioned

@@ -207,8 +207,9 @@ ClaspConfig ClaspConfig::load(const std::string& path) {
 }
 
 json ClaspConfig::to_json() const {
-  // loss.samples, head.sigma_detach and behaviour.block_relations are written only when not at their defaults, so a model
-  // trained without the options keeps the bytes of one trained before the options existed.
+  // loss.samples, head.sigma_detach and behaviour.block_relations are written only when not at
+  // their defaults, so a model trained without the options keeps the bytes of one trained before
+  // the options existed.
   json t = tf_json(text);
   t["max_tokens"] = max_tokens;
   t["unk_dropout"] = text_unk_dropout;
