@@ -23,6 +23,7 @@ DATA="$ROOT/out/heads"
 CONFIG="$ROOT/deploy/configs/aux-default.json"
 SEEDS="1 2 3"
 source "$ROOT/deploy/build-tools.sh"
+source "$ROOT/deploy/stats.sh"
 build_tools "$BUILD" ON clasp-eval-aux
 export OMP_NUM_THREADS=1
 mkdir -p "$OUT"
@@ -66,9 +67,8 @@ stat() {  # file-pattern-with-SEED jq-path
     local f="${1//SEED/$s}"
     vals+=("$(jq -s "[.[] | $2] | add / length * 100" $f)")
   done
-  printf '%s\n' "${vals[@]}" | jq -s -r '(add / length) as $m
-    | ((map((. - $m) * (. - $m)) | add) / (length - 1) | sqrt) as $sd
-    | "\(map(. * 10 | round / 10) | join(" / ")) | \($m * 10 | round / 10) ± \($sd * 10 | round / 10)"'
+  echo "$(printf '%s\n' "${vals[@]}" | jq -s -r 'map(. * 10 | round / 10) | join(" / ")')" \
+       "| $(printf '%s\n' "${vals[@]}" | mean_sd)"
 }
 echo "== heads training seeds $SEEDS on $(basename "$MODEL"): cell | per seed | mean ± sd"
 echo "Table II exact, daemon order (re-ranked) | $(stat "$OUT/sSEED.caption.json" .accuracy)"

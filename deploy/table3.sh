@@ -18,6 +18,7 @@ OUT="${2:-$ROOT/out/table3}"
 BUILD="${3:-$ROOT/build-caption}"
 AUX="$BUILD/models/caption/clasp-eval-aux"
 source "$ROOT/deploy/build-tools.sh"
+source "$ROOT/deploy/stats.sh"
 build_tools "$BUILD" ON clasp-eval-aux
 export OMP_NUM_THREADS=1
 mkdir -p "$OUT"
@@ -33,9 +34,7 @@ run() {  # cell seeds args...
 stat() {  # cell seeds jq-path
   local files=()
   for s in $2; do files+=("$OUT/$1.s$s.json"); done
-  jq -s -r "[.[] | $3 * 100] | (add / length) as \$m
-            | (if length > 1 then ((map((. - \$m) * (. - \$m)) | add) / (length - 1) | sqrt) else 0 end) as \$sd
-            | \"\(\$m * 10 | round / 10) ± \(\$sd * 10 | round / 10)\"" "${files[@]}"
+  jq "$3 * 100" "${files[@]}" | mean_sd
 }
 
 for H in 25 100; do
