@@ -1,6 +1,7 @@
 // The DDS layer in-process: a DdsServer and Clients in one process on a domain of this run's own.
 #include "server/dds_server.h"
 
+#include <array>
 #include <atomic>
 #include <thread>
 
@@ -103,22 +104,34 @@ TEST(DdsServer, ClientsReceiveOnlyTheRepliesOfTheirLane) {
     return co;
   };
   client::Client ca(opts(a)), ca2(opts(a2)), cb(opts(b));
-  ASSERT_TRUE(ca.wait_for_servers(1, 10) && ca2.wait_for_servers(1, 10) && cb.wait_for_servers(1, 10));
+  // A client-side match does not mean the daemon's writer has matched the client's reader: a reply
+  // sent before that is lost to a2. Warm each client up (its own call answered), let the warm-ups'
+  // cross-deliveries settle, then count from there.
+  for (auto* c : {&ca2, &cb, &ca}) ASSERT_NO_FATAL_FAILURE(warm_up(*c));
+  auto foreign = [&] { return std::array<uint64_t, 3>{ca.foreign_replies(), ca2.foreign_replies(), cb.foreign_replies()}; };
+  auto base = foreign();
+  for (int quiet = 0, i = 0; quiet < 10 && i < 200; ++i) {  // 200 ms without a change, at most 4 s
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const auto now = foreign();
+    quiet = now == base ? quiet + 1 : 0;
+    base = now;
+  }
+  auto delta = [&](int who) { return foreign()[who] - base[who]; };
   api::RetrieveRequest q;
   q.kind = api::QueryKind::kText;
   q.text = "push the blue cube left";
-  constexpr int kCalls = 10;
-  for (int i = 0; i < kCalls; ++i) ASSERT_TRUE(ca.retrieve(q).info.ok());
-  for (int i = 0; i < 100 && ca2.foreign_replies() < kCalls; ++i)  // delivery to a2 is asynchronous
+  constexpr uint64_t kCalls = 10;
+  for (uint64_t i = 0; i < kCalls; ++i) ASSERT_TRUE(ca.retrieve(q).info.ok());
+  for (int i = 0; i < 100 && delta(1) < kCalls; ++i)  // delivery to a2 is asynchronous
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  EXPECT_EQ(ca2.foreign_replies(), static_cast<uint64_t>(kCalls));
-  EXPECT_EQ(cb.foreign_replies(), 0u);
-  EXPECT_EQ(ca.foreign_replies(), 0u);
+  EXPECT_EQ(delta(1), kCalls);
+  EXPECT_EQ(delta(2), 0u);
+  EXPECT_EQ(delta(0), 0u);
   // b's own calls are answered on its lane and reach neither a nor a2.
-  for (int i = 0; i < kCalls; ++i) ASSERT_TRUE(cb.retrieve(q).info.ok());
+  for (uint64_t i = 0; i < kCalls; ++i) ASSERT_TRUE(cb.retrieve(q).info.ok());
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_EQ(ca.foreign_replies(), 0u);
-  EXPECT_EQ(ca2.foreign_replies(), static_cast<uint64_t>(kCalls));
+  EXPECT_EQ(delta(0), 0u);
+  EXPECT_EQ(delta(1), kCalls);
 }
 
 // A client with another lane count finds the daemon but none of its replies: a clear error.
