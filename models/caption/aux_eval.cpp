@@ -91,9 +91,13 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
   CaptionRerank rerank;
   if (options.rerank_lm_weight) rerank = {true, *options.rerank_lm_weight};
   const auto embed = text_embedder(model);
-  const models::MatF memory = options.project_temperature > 0
-                                  ? PhrasingIndex::build(model).means
-                                  : models::MatF();
+  CLASP_CHECK(options.retrieved >= 0 && (options.retrieved == 0 || rerank.enabled),
+              "caption eval: retrieved candidates need re-ranking and a count >= 0");
+  CLASP_CHECK(options.retrieved == 0 || options.project_temperature == 0,
+              "caption eval: retrieved candidates and projection do not combine");
+  const PhrasingIndex phrasings =
+      options.project_temperature > 0 || options.retrieved > 0 ? PhrasingIndex::build(model) : PhrasingIndex();
+  const models::MatF& memory = phrasings.means;
   for (size_t i = 0; i < data.episodes.size(); ++i) {
     models::MatF z(1, static_cast<Eigen::Index>(zb[i].mean.size()));
     for (size_t d = 0; d < zb[i].mean.size(); ++d) z(0, static_cast<Eigen::Index>(d)) = zb[i].mean[d];
@@ -107,6 +111,23 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
       whole.n_best = rerank.enabled ? o.beam_width : 1;
       auto hyps = caption_beam(heads.lm, heads.mapper, z, whole);
       if (rerank.enabled) hyps = rerank_hypotheses(std::move(hyps), behaviour, embed, rerank.lm_weight);
+      ev.add(judged(model.tokenizer(), hyps, data.episodes[i].instruction));
+      continue;
+    }
+    if (options.retrieved > 0) {
+      BeamOptions whole = o;
+      whole.n_best = o.beam_width;
+      auto hyps = caption_beam(heads.lm, heads.mapper, z, whole);
+      std::vector<std::vector<int>> extra;
+      for (const Eigen::Index k : phrasings.nearest_k(z, options.retrieved)) {
+        auto tokens = model.tokenizer().encode(phrasings.sentences[static_cast<size_t>(k)], false, false);
+        std::vector<int> with_end = tokens;
+        with_end.push_back(kEosToken);
+        const bool proposed = std::any_of(hyps.begin(), hyps.end(), [&](const Hypothesis& h) { return h.tokens == with_end; });
+        if (!proposed) extra.push_back(std::move(tokens));
+      }
+      for (auto& h : score_captions(heads.lm, heads.mapper, z, extra)) hyps.push_back(std::move(h));
+      hyps = rerank_hypotheses(std::move(hyps), z, embed, rerank.lm_weight);
       ev.add(judged(model.tokenizer(), hyps, data.episodes[i].instruction));
       continue;
     }
@@ -158,6 +179,19 @@ std::pair<Eigen::Index, double> PhrasingIndex::nearest(const models::MatF& z) co
   scores.maxCoeff(&best);
   const double n = z.norm();
   return {best, n > 0 ? scores(best) / n : 0.0};
+}
+
+std::vector<Eigen::Index> PhrasingIndex::nearest_k(const models::MatF& z, int k) const {
+  CLASP_CHECK(z.rows() == 1 && z.cols() == means.cols() && means.rows() > 0 && k >= 0,
+              "phrasing index: one embedding of width ", means.cols(), " and k >= 0 expected");
+  const Eigen::VectorXf scores = means * z.transpose();
+  std::vector<Eigen::Index> order(static_cast<size_t>(scores.size()));
+  std::iota(order.begin(), order.end(), Eigen::Index{0});
+  const auto keep = std::min<size_t>(static_cast<size_t>(k), order.size());
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(keep), order.end(),
+                    [&](Eigen::Index a, Eigen::Index b) { return scores(a) > scores(b); });
+  order.resize(keep);
+  return order;
 }
 
 CaptionEval retrieve_captions(const models::ClaspModel& model, const sim::Dataset& data) {

@@ -53,6 +53,10 @@ struct CaptionOptions {
   /// behaviour embedding projected onto the text side of the space (as DeCap), for a mapper
   /// trained on text embeddings.
   double project_temperature = 0;
+  /// > 0 (with re-ranking): the `retrieved` grammar phrasings nearest to z_b (PhrasingIndex) join
+  /// the beam's hypotheses, scored by the decoder's own log-probability (score_captions), before
+  /// the re-ranking judges them all: retrieval proposes beside the decoder (beyond the paper).
+  int retrieved = 0;
 };
 /// Captions every episode of `data`.
 CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& heads,
@@ -80,6 +84,8 @@ struct PhrasingIndex {
   static PhrasingIndex build(const models::ClaspModel& model);
   /// The phrasing of largest cosine with z (1, D) (z need not be unit length): index and cosine.
   std::pair<Eigen::Index, double> nearest(const models::MatF& z) const;
+  /// The k phrasings of largest cosine with z (1, D), best first (k is capped at the index size).
+  std::vector<Eigen::Index> nearest_k(const models::MatF& z, int k) const;
 };
 
 /// How much of each label field the behaviour embedding carries, independent of any head: each

@@ -130,6 +130,41 @@ Hypothesis caption_greedy(const CausalLm& lm, const Mapper& mapper, const models
   return greedy_decode(cached_prefix_step(lm, prefix), max_length, kEosToken);
 }
 
+std::vector<Hypothesis> score_captions(const CausalLm& lm, const Mapper& mapper, const models::MatF& z,
+                                       const std::vector<std::vector<int>>& captions) {
+  std::vector<Hypothesis> out(captions.size());
+  size_t longest = 0;
+  for (size_t i = 0; i < captions.size(); ++i) {
+    for (int t : captions[i])
+      CLASP_CHECK(t >= 0 && t < lm.config().vocab && t != kEosToken, "score captions: token ", t,
+                  " is not a word of the decoder's vocabulary");
+    out[i].tokens = captions[i];
+    out[i].tokens.push_back(kEosToken);
+    out[i].finished = true;
+    longest = std::max(longest, out[i].tokens.size());
+  }
+  if (captions.empty()) return out;
+  // One position per step for every caption still running: each prefix extends one the cached
+  // step saw last, so the whole set costs one decoder position per token.
+  const models::MatF prefix = prefix_of(mapper, z);  // the step holds a reference to it
+  const StepFn step = cached_prefix_step(lm, prefix);
+  models::MatF log_probs;
+  for (size_t t = 0; t < longest; ++t) {
+    std::vector<size_t> live;
+    std::vector<std::vector<int>> prefixes;
+    for (size_t i = 0; i < out.size(); ++i)
+      if (t < out[i].tokens.size()) {
+        live.push_back(i);
+        prefixes.emplace_back(out[i].tokens.begin(), out[i].tokens.begin() + static_cast<std::ptrdiff_t>(t));
+      }
+    step(prefixes, log_probs);
+    for (size_t r = 0; r < live.size(); ++r)
+      out[live[r]].log_prob += log_probs(static_cast<Eigen::Index>(r), out[live[r]].tokens[t]);
+  }
+  for (auto& h : out) h.score = h.log_prob;
+  return out;
+}
+
 std::vector<Hypothesis> rerank_hypotheses(std::vector<Hypothesis> hyps, const models::MatF& z,
                                           const TextEmbedFn& embed, double lm_weight) {
   if (hyps.empty()) return hyps;

@@ -33,6 +33,13 @@ std::vector<Hypothesis> caption_beam(const CausalLm& lm, const Mapper& mapper,
 Hypothesis caption_greedy(const CausalLm& lm, const Mapper& mapper, const models::MatF& z,
                           int max_length);
 
+/// The decoder's own log-probability of given captions (token ids, end token excluded) from one
+/// embedding z (1, Dz), by teacher forcing: each comes back as a finished Hypothesis (the end
+/// token appended and scored, score = log_prob), in the order given. Lets candidates the beam did
+/// not propose (e.g. retrieved phrasings) compete with it under rerank_hypotheses.
+std::vector<Hypothesis> score_captions(const CausalLm& lm, const Mapper& mapper, const models::MatF& z,
+                                       const std::vector<std::vector<int>>& captions);
+
 /// Text embeddings (N, D) of N captions given as token ids (EOS excluded): the CLASP text encoder's
 /// means, for rerank_hypotheses.
 using TextEmbedFn = std::function<models::MatF(const std::vector<std::vector<int>>& captions)>;

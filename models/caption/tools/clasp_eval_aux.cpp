@@ -154,6 +154,12 @@ int main(int argc, char** argv) {
   caption->add_option("--project", project,
                       "decode from z_b projected onto the grammar's text embeddings at temperature T")
       ->check(CLI::Range(1e-4, 10.0));
+  int retrieved = 0;
+  caption->add_option("--retrieved", retrieved,
+                      "with re-ranking: the M grammar phrasings nearest to z_b join the beam's hypotheses, "
+                      "scored by the decoder")
+      ->check(CLI::Range(0, 1000))
+      ->excludes("--decoded");
   bool retrieve = false;
   caption->add_flag("--retrieve", retrieve,
                     "no decoder: the grammar phrasing whose text embedding is nearest to z_b");
@@ -337,6 +343,7 @@ int main(int argc, char** argv) {
         o.length_penalty = length_penalty;
         if (rerank >= 0) o.rerank_lm_weight = rerank;
         o.project_temperature = project;
+        o.retrieved = retrieved;
         ev = caption::evaluate_captions(model, heads, data, o);
       }
       if (!caption_sheet_path.empty()) {
@@ -355,7 +362,8 @@ int main(int argc, char** argv) {
                              : ("beam " + std::to_string(beam) +
                                 (rerank >= 0 ? ", re-ranked, LM weight " + std::to_string(rerank) : "") +
                                 (length_penalty != 1 ? ", alpha " + std::to_string(length_penalty) : "") +
-                                (project > 0 ? ", projected, T " + std::to_string(project) : ""))
+                                (project > 0 ? ", projected, T " + std::to_string(project) : "") +
+                                (retrieved > 0 ? ", " + std::to_string(retrieved) + " retrieved" : ""))
                                    .c_str());
       }
     } else if (*oracle) {

@@ -88,6 +88,17 @@ TEST(AuxHeads, TrainSaveLoadEvaluate) {
   EXPECT_LE(ce.correct, ce.well_formed);
   ASSERT_EQ(ce.examples.size(), f.data.episodes.size());
   EXPECT_EQ(ce.examples[0].truth, f.data.episodes[0].instruction);
+  // Retrieved phrasings join the beam only under re-ranking (they need the aligned space's judge).
+  CaptionOptions with_retrieved;
+  with_retrieved.beam = 2;
+  with_retrieved.max_length = 12;
+  with_retrieved.retrieved = 4;
+  EXPECT_THROW(evaluate_captions(f.model, back, f.data, with_retrieved), Error);
+  with_retrieved.rerank_lm_weight = 0.5;
+  const auto cr = evaluate_captions(f.model, back, f.data, with_retrieved);
+  EXPECT_EQ(cr.episodes, ce.episodes);
+  with_retrieved.project_temperature = 0.1;
+  EXPECT_THROW(evaluate_captions(f.model, back, f.data, with_retrieved), Error);
 
   for (const char* mode : {"random", "text", "prior", "demonstrator"}) {
     GenerationOptions o;

@@ -201,5 +201,55 @@ TEST(Captioner, CaptionNbestReranksTheWholeBeamWhenOn) {
   EXPECT_THROW(caption_nbest(lm, m, z, o, CaptionRerank{true, 0.5}, TextEmbedFn{}), Error);
 }
 
+// Teacher forcing scores a caption as the decoder would have generated it: the sum over its
+// tokens and the end token of the step's log-probabilities (the uncached reference step), and a
+// finished beam hypothesis gets back the log-probability the beam gave it.
+TEST(Captioner, ScoreCaptionsIsTheDecodersLogProbabilityOfEachCaption) {
+  Rng rng(9);
+  CausalLm lm("lm", tiny_lm_config(12, 14), rng);
+  Mapper m("map", tiny_mapper_config(), rng);
+  models::MatF z(1, 4);
+  z << -0.4f, 0.1f, 0.7f, 0.5f;
+  const std::vector<std::vector<int>> captions = {{4, 5, 6}, {4, 5}, {7}, {}, {4, 5, 6}};
+  const auto scored = score_captions(lm, m, z, captions);
+  ASSERT_EQ(scored.size(), captions.size());
+  models::MatF prefix;
+  Mapper::Cache cache;
+  m.forward(z, prefix, cache);
+  const StepFn reference = prefix_step(lm, prefix);
+  models::MatF lp;
+  for (size_t i = 0; i < captions.size(); ++i) {
+    std::vector<int> full = captions[i];
+    full.push_back(kEosToken);
+    double want = 0;
+    for (size_t t = 0; t < full.size(); ++t) {
+      reference({std::vector<int>(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(t))}, lp);
+      want += lp(0, full[t]);
+    }
+    EXPECT_EQ(scored[i].tokens, full);
+    EXPECT_TRUE(scored[i].finished);
+    EXPECT_NEAR(scored[i].log_prob, want, 1e-4) << "caption " << i;
+    EXPECT_EQ(scored[i].score, scored[i].log_prob);
+  }
+  EXPECT_NEAR(scored[0].log_prob, scored[4].log_prob, 1e-6);  // a repeated caption scores the same
+
+  BeamOptions o;
+  o.beam_width = 6;
+  o.max_length = 6;
+  int finished = 0;
+  for (const auto& h : caption_beam(lm, m, z, o)) {
+    if (!h.finished) continue;
+    ++finished;
+    const std::vector<int> words(h.tokens.begin(), h.tokens.end() - 1);
+    EXPECT_NEAR(score_captions(lm, m, z, {words})[0].log_prob, h.log_prob, 1e-4);
+  }
+  EXPECT_GT(finished, 0);
+
+  EXPECT_TRUE(score_captions(lm, m, z, {}).empty());
+  EXPECT_THROW(score_captions(lm, m, z, {{4, 12}}), Error);         // beyond the vocabulary
+  EXPECT_THROW(score_captions(lm, m, z, {{4, kEosToken, 5}}), Error);  // the end token inside
+  EXPECT_THROW(score_captions(lm, m, z, {{-1}}), Error);
+}
+
 }  // namespace
 }  // namespace clasp::caption
