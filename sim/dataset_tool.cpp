@@ -136,6 +136,9 @@ void run_stats(const std::string& dir, std::ostream& log) {
   const Dataset d = load_dataset(dir);
   std::set<std::string> labels, instructions;
   size_t phrasings = 0, frames = 0, steps = 0, off_board = 0;
+  // Successes whose pushed block ends off the board: the task's predicate holds, yet the state
+  // vector reads the block as gone (visible 0), so the behaviour shows no end position.
+  size_t success_pushed_off = 0;
   double max_jump = 0;  // metres a block moved in one control step
   for (const auto& e : d.episodes) {
     for (size_t t = 1; t < e.states.size(); ++t)
@@ -144,6 +147,7 @@ void run_stats(const std::string& dir, std::ostream& log) {
         max_jump = std::max(max_jump, std::hypot(p.x - q.x, p.y - q.y));
       }
     for (const auto& b : e.states.back().blocks) off_board += !on_board(b.position);
+    success_pushed_off += e.success && e.label.block >= 0 && !on_board(e.states.back().blocks[e.label.block].position);
     labels.insert(e.label.key());
     instructions.insert(e.instruction);
     phrasings += e.phrasings.size();
@@ -156,7 +160,8 @@ void run_stats(const std::string& dir, std::ostream& log) {
       << " phrasings per episode, feature dim " << (d.episodes.empty() ? 0 : d.episodes[0].feature_dim) << ", "
       << frames << " stored frames\n";
   log << "largest block displacement in one step: " << std::setprecision(4) << max_jump << " m; blocks off the board at "
-      << "episode end: " << off_board << " of " << d.episodes.size() * kNumBlocks << "\n";
+      << "episode end: " << off_board << " of " << d.episodes.size() * kNumBlocks << "; successes whose pushed block "
+      << "ends off the board: " << success_pushed_off << "\n";
   print_family_table(d, log);
 }
 

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "sim/board.h"
+#include "sim/episode_io.h"
 #include "sim/render_features.h"
 
 namespace clasp::sim {
@@ -51,12 +53,33 @@ TEST(DatasetTool, GenerateStatsRender) {
   std::ostringstream log;
   run_stats(dir, log);
   EXPECT_NE(log.str().find("6 episodes"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("successes whose pushed block ends off the board: 0"), std::string::npos) << log.str();
   EXPECT_NE(run_tool("render --data " + dir + " --episode 6 --out " + dir + "/clip"), 0);  // out of range
   if (have_renderer()) {
     ASSERT_EQ(run_tool("render --data " + dir + " --episode 2 --out " + dir + "/clip"), 0);
     EXPECT_GT(fs::file_size(dir + "/clip.mp4"), 1000u);
     EXPECT_GT(fs::file_size(dir + "/clip.png"), 1000u);
   }
+  fs::remove_all(dir);
+}
+
+// A success whose pushed block ends past the board's edge is counted (the state vector reads that
+// block as gone); a failure that pushes it off, or another block off, is not.
+TEST(DatasetTool, StatsCountSuccessesThatEndWithThePushedBlockOffTheBoard) {
+  const std::string dir = temp_dir("edge");
+  ASSERT_EQ(run_tool("generate --split train --episodes 3 --seed 5 --threads 1 --out " + dir), 0);
+  Dataset d = load_dataset(dir);
+  ASSERT_EQ(d.episodes.size(), 3u);
+  for (auto& e : d.episodes) e.success = true;
+  auto push_off = [](Episode& e, int block) { e.states.back().blocks[block].position.y = kBoardYMin - 0.002; };
+  push_off(d.episodes[0], d.episodes[0].label.block);
+  push_off(d.episodes[1], d.episodes[1].label.block);
+  d.episodes[1].success = false;
+  push_off(d.episodes[2], (d.episodes[2].label.block + 1) % kNumBlocks);
+  save_dataset(dir, d);
+  std::ostringstream log;
+  run_stats(dir, log);
+  EXPECT_NE(log.str().find("successes whose pushed block ends off the board: 1\n"), std::string::npos) << log.str();
   fs::remove_all(dir);
 }
 
