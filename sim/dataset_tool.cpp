@@ -160,8 +160,8 @@ void run_stats(const std::string& dir, std::ostream& log) {
       << " phrasings per episode, feature dim " << (d.episodes.empty() ? 0 : d.episodes[0].feature_dim) << ", "
       << frames << " stored frames\n";
   log << "largest block displacement in one step: " << std::setprecision(4) << max_jump << " m; blocks off the board at "
-      << "episode end: " << off_board << " of " << d.episodes.size() * kNumBlocks << "; successes whose pushed block "
-      << "ends off the board: " << success_pushed_off << "\n";
+      << "episode end: " << off_board << " of " << d.episodes.size() * kNumBlocks
+      << "; successes whose pushed block ends off the board: " << success_pushed_off << "\n";
   print_family_table(d, log);
 }
 

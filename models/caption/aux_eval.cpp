@@ -123,7 +123,8 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
         auto tokens = model.tokenizer().encode(phrasings.sentences[static_cast<size_t>(k)], false, false);
         std::vector<int> with_end = tokens;
         with_end.push_back(kEosToken);
-        const bool proposed = std::any_of(hyps.begin(), hyps.end(), [&](const Hypothesis& h) { return h.tokens == with_end; });
+        const bool proposed =
+            std::any_of(hyps.begin(), hyps.end(), [&](const Hypothesis& h) { return h.tokens == with_end; });
         if (!proposed) extra.push_back(std::move(tokens));
       }
       for (auto& h : score_captions(heads.lm, heads.mapper, z, extra)) hyps.push_back(std::move(h));

@@ -108,7 +108,9 @@ TEST(DdsServer, ClientsReceiveOnlyTheRepliesOfTheirLane) {
   // sent before that is lost to a2. Warm each client up (its own call answered), let the warm-ups'
   // cross-deliveries settle, then count from there.
   for (auto* c : {&ca2, &cb, &ca}) ASSERT_NO_FATAL_FAILURE(warm_up(*c));
-  auto foreign = [&] { return std::array<uint64_t, 3>{ca.foreign_replies(), ca2.foreign_replies(), cb.foreign_replies()}; };
+  auto foreign = [&] {
+    return std::array<uint64_t, 3>{ca.foreign_replies(), ca2.foreign_replies(), cb.foreign_replies()};
+  };
   auto base = foreign();
   for (int quiet = 0, i = 0; quiet < 10 && i < 200; ++i) {  // 200 ms without a change, at most 4 s
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
