@@ -101,23 +101,19 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
   for (size_t i = 0; i < data.episodes.size(); ++i) {
     models::MatF z(1, static_cast<Eigen::Index>(zb[i].mean.size()));
     for (size_t d = 0; d < zb[i].mean.size(); ++d) z(0, static_cast<Eigen::Index>(d)) = zb[i].mean[d];
-    if (options.project_temperature > 0) {  // decode from the projection, judge against z_b
-      const models::MatF behaviour = z;
-      Eigen::VectorXf w = memory * z.row(0).transpose() / options.project_temperature;
-      w = (w.array() - w.maxCoeff()).exp();
-      z = (w.transpose() * memory) / w.sum();
-      z /= z.norm();
+    if (options.project_temperature > 0 || options.retrieved > 0) {
+      // Evaluation-only decoding: from z_b or its projection onto the text side, the whole beam
+      // plus any retrieved phrasings, re-ranked against z_b itself.
+      models::MatF from = z;
+      if (options.project_temperature > 0) {
+        Eigen::VectorXf w = memory * z.row(0).transpose() / options.project_temperature;
+        w = (w.array() - w.maxCoeff()).exp();
+        from = (w.transpose() * memory) / w.sum();
+        from /= from.norm();
+      }
       BeamOptions whole = o;
       whole.n_best = rerank.enabled ? o.beam_width : 1;
-      auto hyps = caption_beam(heads.lm, heads.mapper, z, whole);
-      if (rerank.enabled) hyps = rerank_hypotheses(std::move(hyps), behaviour, embed, rerank.lm_weight);
-      ev.add(judged(model.tokenizer(), hyps, data.episodes[i].instruction));
-      continue;
-    }
-    if (options.retrieved > 0) {
-      BeamOptions whole = o;
-      whole.n_best = o.beam_width;
-      auto hyps = caption_beam(heads.lm, heads.mapper, z, whole);
+      auto hyps = caption_beam(heads.lm, heads.mapper, from, whole);
       std::vector<std::vector<int>> extra;
       for (const Eigen::Index k : phrasings.nearest_k(z, options.retrieved)) {
         auto tokens = model.tokenizer().encode(phrasings.sentences[static_cast<size_t>(k)], false, false);
@@ -127,8 +123,8 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
             std::any_of(hyps.begin(), hyps.end(), [&](const Hypothesis& h) { return h.tokens == with_end; });
         if (!proposed) extra.push_back(std::move(tokens));
       }
-      for (auto& h : score_captions(heads.lm, heads.mapper, z, extra)) hyps.push_back(std::move(h));
-      hyps = rerank_hypotheses(std::move(hyps), z, embed, rerank.lm_weight);
+      for (auto& h : score_captions(heads.lm, heads.mapper, from, extra)) hyps.push_back(std::move(h));
+      if (rerank.enabled) hyps = rerank_hypotheses(std::move(hyps), z, embed, rerank.lm_weight);
       ev.add(judged(model.tokenizer(), hyps, data.episodes[i].instruction));
       continue;
     }
