@@ -222,6 +222,9 @@ Vec2 Task::live_target(const BoardState& s) const {
 
 bool Task::succeeded(const BoardState& s) const {
   const Vec2 a = s.blocks[label_.block].position;
+  // Beyond LT: a block past the board's edge has left the board (the state vector reads it as
+  // gone), so it is at no target, although LT's discs around the edge targets reach past it.
+  if (!on_board(a)) return false;
   switch (label_.family) {
     case TaskFamily::kBlockToBlock:
       return distance(a, s.blocks[label_.target_block].position) < kBlockToBlockDistance;

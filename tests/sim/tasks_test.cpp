@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "sim/board.h"
 #include "sim/world.h"
 
 namespace clasp::sim {
@@ -43,6 +44,19 @@ TEST(Tasks, BlockToAbsoluteLocation) {
   s.blocks[2].position = {0.35 + 0.095, 0.0};
   EXPECT_TRUE(centre.succeeded(s));
   EXPECT_THROW(Task::from_label(SemanticLabel::make(TaskFamily::kBlockToAbsoluteLocation, 2, -1, "nowhere"), s0), Error);
+}
+
+// LT's discs around the edge targets reach past the board; a block there has left the board (the
+// state vector reads it as gone), so it is at no target: episode 196 of the seed-2002 unseen split
+// ended so, 2 mm past the edge, 0.100 m from center_left.
+TEST(Tasks, APushedBlockPastTheBoardsEdgeIsAtNoTarget) {
+  const BoardState s0 = spread();
+  const Task side = Task::from_label(SemanticLabel::make(TaskFamily::kBlockToAbsoluteLocation, 6, -1, "center_left"), s0);
+  BoardState s = s0;
+  s.blocks[6].position = {0.250, kBoardYMin + 0.002};  // 0.100 from (0.35, -0.3048), on the board
+  EXPECT_TRUE(side.succeeded(s));
+  s.blocks[6].position = {0.250, kBoardYMin - 0.002};  // 0.100 from it, past the edge
+  EXPECT_FALSE(side.succeeded(s));
 }
 
 TEST(Tasks, BlockToRelativeLocation) {
