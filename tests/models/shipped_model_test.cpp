@@ -11,8 +11,8 @@
 namespace clasp::models {
 namespace {
 
-constexpr double kFloorR1 = 55.0;  // measured 73.9 (t->b) / 72.3 (b->t) on the seed-2002 split
-constexpr double kFloorR5 = 90.0;  // measured 99.9 (semantic R@5)
+constexpr double kFloorR1 = 70.0;  // measured 87.7 (t->b) / 87.5 (b->t) here (session 9)
+constexpr double kFloorR5 = 95.0;  // measured 99.1 (semantic R@5)
 
 TEST(ShippedModel, RetrievalFloorOnFreshUnseenEpisodes) {
   const ClaspModel model = ClaspModel::load(std::string(CLASP_SOURCE_DIR) +
