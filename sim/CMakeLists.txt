@@ -1,5 +1,6 @@
 add_library(clasp_sim STATIC board.cpp state.cpp episode.cpp world.cpp tasks.cpp instructions.cpp
-            split.cpp planner.cpp demonstrator.cpp episode_io.cpp generate.cpp)
+            split.cpp planner.cpp demonstrator.cpp episode_io.cpp generate.cpp
+            describes.cpp)
 target_link_libraries(clasp_sim PUBLIC clasp_common box2d::box2d Threads::Threads
                       PRIVATE nlohmann_json::nlohmann_json)
 # Renderer, frame encoder and media writers live in sim/render (library clasp_render).

@@ -12,6 +12,7 @@
 #include "models/policy/rollout.h"
 #include "models/train/episode_data.h"
 #include "sim/demonstrator.h"
+#include "sim/describes.h"
 #include "sim/generate.h"
 #include "sim/instructions.h"
 #include "sim/split.h"
@@ -23,13 +24,15 @@ namespace clasp::caption {
 using nlohmann::json;
 
 namespace {
-// The best hypothesis judged against the true instruction.
+// The best hypothesis judged against the episode: its true instruction, and what it did.
 CaptionExample judged(const models::Tokenizer& tok, const std::vector<Hypothesis>& hyps,
-                      const std::string& truth) {
+                      const sim::Episode& episode) {
   CaptionExample ex;
-  ex.truth = truth;
+  ex.truth = episode.instruction;
+  ex.chance_describes = sim::describing_label_share(episode);
   if (hyps.empty()) return ex;
-  const auto j = judge_caption(tok, hyps[0].tokens, truth);
+  const auto j = judge_caption(tok, hyps[0].tokens, episode.instruction);
+  if (j.well_formed) ex.describes = sim::label_describes(*sim::parse_instruction(j.text), episode);
   ex.caption = j.text;
   ex.well_formed = j.well_formed;
   ex.correct = j.correct;
@@ -47,10 +50,11 @@ json CaptionEval::to_json(size_t max_examples) const {
     ex.push_back({{"truth", examples[i].truth}, {"caption", examples[i].caption},
                   {"well_formed", examples[i].well_formed}, {"correct", examples[i].correct},
                   {"family", examples[i].family}, {"block", examples[i].block},
-                  {"target", examples[i].target}});
+                  {"target", examples[i].target}, {"describes", examples[i].describes}});
   return {{"episodes", episodes},          {"accuracy", accuracy()},
           {"well_formed", well_formed_share()}, {"family", share(family)},
           {"block", share(block)},         {"target", share(target)},
+          {"describes", share(describes)}, {"chance_describes", chance_describes_share()},
           {"examples", ex}};
 }
 
@@ -61,6 +65,8 @@ void CaptionEval::add(CaptionExample ex) {
   family += ex.family;
   block += ex.block;
   target += ex.target;
+  describes += ex.describes;
+  chance_describes += ex.chance_describes;
   examples.push_back(std::move(ex));
 }
 
@@ -125,12 +131,12 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
       }
       for (auto& h : score_captions(heads.lm, heads.mapper, from, extra)) hyps.push_back(std::move(h));
       if (rerank.enabled) hyps = rerank_hypotheses(std::move(hyps), z, embed, rerank.lm_weight);
-      ev.add(judged(model.tokenizer(), hyps, data.episodes[i].instruction));
+      ev.add(judged(model.tokenizer(), hyps, data.episodes[i]));
       continue;
     }
     // The daemon's path (server/clasp_model_adapter.cpp): the same call, the same n-best order.
     const auto hyps = caption_nbest(heads.lm, heads.mapper, z, o, rerank, embed);
-    ev.add(judged(model.tokenizer(), hyps, data.episodes[i].instruction));
+    ev.add(judged(model.tokenizer(), hyps, data.episodes[i]));
   }
   return ev;
 }
@@ -204,7 +210,7 @@ CaptionEval retrieve_captions(const models::ClaspModel& model, const sim::Datase
     Hypothesis h;
     h.tokens = model.tokenizer().encode(ix.sentences[static_cast<size_t>(best)], false, false);
     h.log_prob = score;
-    ev.add(judged(model.tokenizer(), {h}, data.episodes[i].instruction));
+    ev.add(judged(model.tokenizer(), {h}, data.episodes[i]));
   }
   return ev;
 }
@@ -267,7 +273,7 @@ CaptionEval oracle_captions(const AuxConfig& config, const sim::Dataset& train,
   CaptionEval ev;
   for (const auto& e : test.episodes) {
     const auto hyps = caption_beam(h.lm, h.mapper, oracle_embedding(e.label, D), o);
-    ev.add(judged(tok, hyps, e.instruction));
+    ev.add(judged(tok, hyps, e));
   }
   return ev;
 }

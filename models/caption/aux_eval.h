@@ -28,13 +28,22 @@ struct CaptionExample {
   std::string truth, caption;
   bool well_formed = false, correct = false;
   bool family = false, block = false, target = false;  // per-field judgement (CaptionJudgement)
+  // Judged by what the behaviour did, not by its label (sim::label_describes): the caption's
+  // command, posed at the episode's first state, is achieved at its last. The paper judged its
+  // captions by watching the behaviour; this is the automatic stand-in.
+  bool describes = false;
+  double chance_describes = 0;  // the share of all grammar labels that describe this episode
   double log_prob = 0;
 };
 struct CaptionEval {
   int episodes = 0, correct = 0, well_formed = 0;
   int family = 0, block = 0, target = 0;  // captions with that label field right
+  int describes = 0;                      // captions that describe what the behaviour did
+  double chance_describes = 0;            // sum over episodes of CaptionExample::chance_describes
   std::vector<CaptionExample> examples;  // every episode, in dataset order
   double accuracy() const { return share(correct); }
+  /// What naming a uniformly random grammar label would score on `describes`.
+  double chance_describes_share() const { return episodes ? chance_describes / episodes : 0; }
   double well_formed_share() const { return share(well_formed); }
   double share(int n) const { return episodes ? double(n) / episodes : 0; }
   void add(CaptionExample ex);

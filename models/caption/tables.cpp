@@ -162,7 +162,8 @@ void caption_sheet(const CaptionEval& ev, const sim::Dataset& unseen, int n, con
     r.render(e.states.front(), a);
     r.render(e.states.back(), b);
     sim::render::draw_caption(a, "truth: " + e.instruction);
-    sim::render::draw_caption(b, std::string(ex.correct ? "[right] " : "[wrong] ") + ex.caption);
+    const char* verdict = ex.correct ? "[right] " : ex.describes ? "[describes it] " : "[wrong] ";
+    sim::render::draw_caption(b, std::string(verdict) + ex.caption);
     frames.push_back(a.clone());
     frames.push_back(b.clone());
   }
@@ -333,10 +334,11 @@ json run_tables(const TablesSpec& spec, const TablesOptions& o) {
         sheets_done = true;
       }
       rec["eval_seconds"] = seconds_since(t0);
-      spdlog::info("{} seed {}: caption {:.1f}% (family {:.1f}, block {:.1f}, target {:.1f}), "
-                   "text useful {:.1f}% success {:.1f}%, prior useful {:.1f}%, t->b R@1 {:.1f}",
+      spdlog::info("{} seed {}: caption {:.1f}% (family {:.1f}, block {:.1f}, target {:.1f}; "
+                   "describes the behaviour {:.1f}), text useful {:.1f}% success {:.1f}%, "
+                   "prior useful {:.1f}%, t->b R@1 {:.1f}",
                    run.name, seed, 100 * ce.accuracy(), 100 * ce.share(ce.family),
-                   100 * ce.share(ce.block), 100 * ce.share(ce.target),
+                   100 * ce.share(ce.block), 100 * ce.share(ce.target), 100 * ce.share(ce.describes),
                    100 * rec["text"]["useful_rate"].get<double>(),
                    100 * rec["text"]["success_rate"].get<double>(),
                    100 * rec["prior"]["useful_rate"].get<double>(), rr.text_to_behaviour_strict.r1);
@@ -396,16 +398,23 @@ std::string tables_markdown(const json& r) {
        << cell(p, "/retrieval/behaviour_r5", 1) << " |\n";
   }
   md << "\n### Table II: caption accuracy on unseen behaviours (beam " << sp["beam"] << ")\n\n"
-     << "| run | n | accuracy (exact label) | paper | well-formed | family | pushed block | target |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
+     << "| run | n | accuracy (exact label) | describes the behaviour | paper | well-formed | family | "
+        "pushed block | target |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& run : runs) {
     const auto& p = run["per_seed"];
     const std::string name = run["name"];
     md << "| " << name << " | " << p.size() << " | " << cell(p, "/caption/accuracy") << " | "
-       << paper(name, "46.6", "40.0", "26.6") << " | " << cell(p, "/caption/well_formed") << " | "
-       << cell(p, "/caption/family") << " | " << cell(p, "/caption/block") << " | "
-       << cell(p, "/caption/target") << " |\n";
+       << cell(p, "/caption/describes") << " | " << paper(name, "46.6", "40.0", "26.6") << " | "
+       << cell(p, "/caption/well_formed") << " | " << cell(p, "/caption/family") << " | "
+       << cell(p, "/caption/block") << " | " << cell(p, "/caption/target") << " |\n";
   }
+  if (!runs.empty())
+    md << "\n\"Describes the behaviour\": the caption's command, posed at the episode's first "
+          "state, is achieved at its last by Language-Table's success oracle "
+          "(sim::label_describes; the paper judged by watching the behaviour). A uniformly random "
+          "label scores "
+       << cell(runs.front()["per_seed"], "/caption/chance_describes") << " % on it.\n";
   md << "\n### Table III: useful trajectories on unseen layouts (" << sp["generation_episodes"]
      << " episodes per cell and seed, horizon " << sp["horizon"] << ")\n\n"
      << "| mode | run | n | useful | paper useful | task success |\n|---|---|---|---|---|---|\n";

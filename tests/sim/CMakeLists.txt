@@ -1,6 +1,7 @@
 clasp_test(sim_board_test SOURCES board_test.cpp LIBS clasp_sim)
 clasp_test(sim_world_test SOURCES world_test.cpp LIBS clasp_sim)
 clasp_test(sim_tasks_test SOURCES tasks_test.cpp LIBS clasp_sim)
+clasp_test(sim_describes_test SOURCES describes_test.cpp LIBS clasp_sim)
 clasp_test(sim_instructions_test SOURCES instructions_test.cpp LIBS clasp_sim)
 clasp_test(sim_split_test SOURCES split_test.cpp LIBS clasp_sim)
 clasp_test(sim_episode_io_test SOURCES episode_io_test.cpp LIBS clasp_sim)

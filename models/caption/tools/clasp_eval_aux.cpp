@@ -355,9 +355,10 @@ int main(int argc, char** argv) {
         std::cout << ev.to_json().dump() << "\n";
       } else {
         std::printf("caption accuracy %.1f%%  well-formed %.1f%%  family %.1f%%  block %.1f%%  "
-                    "target %.1f%%  (%d episodes, %s)\n",
+                    "target %.1f%%  describes the behaviour %.1f%% (chance %.2f%%)  (%d episodes, %s)\n",
                     100 * ev.accuracy(), 100 * ev.well_formed_share(), 100 * ev.share(ev.family),
-                    100 * ev.share(ev.block), 100 * ev.share(ev.target), ev.episodes,
+                    100 * ev.share(ev.block), 100 * ev.share(ev.target), 100 * ev.share(ev.describes),
+                    100 * ev.chance_describes_share(), ev.episodes,
                     retrieve ? "retrieval"
                              : ("beam " + std::to_string(beam) +
                                 (rerank >= 0 ? ", re-ranked, LM weight " + std::to_string(rerank) : "") +

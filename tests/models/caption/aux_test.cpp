@@ -13,6 +13,7 @@
 #include "models/policy/noisy_demos.h"
 #include "models/policy/rollout.h"
 #include "models/train/episode_data.h"
+#include "sim/describes.h"
 #include "sim/generate.h"
 #include "sim/instructions.h"
 #include "sim/split.h"
@@ -503,8 +504,26 @@ TEST(AuxHeads, RetrievedCaptionsAreGrammarPhrasings) {
   const CaptionEval a = retrieve_captions(f.model, f.data), b = retrieve_captions(f.model, f.data);
   EXPECT_EQ(a.episodes, static_cast<int>(f.data.episodes.size()));
   EXPECT_GE(a.well_formed_share(), 0.9);
-  for (size_t i = 0; i < a.examples.size(); ++i)
-    EXPECT_EQ(a.examples[i].caption, b.examples[i].caption);
+  int describes = 0;
+  for (size_t i = 0; i < a.examples.size(); ++i) {
+    const auto& ex = a.examples[i];
+    const auto& e = f.data.episodes[i];
+    EXPECT_EQ(ex.caption, b.examples[i].caption);
+    // "Describes" is the oracle's verdict on the caption's own label for this episode; an exact
+    // label on a successful demonstration always describes it.
+    const auto label = sim::parse_instruction(ex.caption);
+    EXPECT_EQ(ex.describes, label && sim::label_describes(*label, e)) << ex.caption;
+    if (ex.correct && e.success) {
+      EXPECT_TRUE(ex.describes) << ex.caption;
+    }
+    if (e.success) {
+      EXPECT_GT(ex.chance_describes, 0.0);  // its own label at least
+    }
+    EXPECT_LT(ex.chance_describes, 0.05);
+    describes += ex.describes;
+  }
+  EXPECT_EQ(a.describes, describes);
+  EXPECT_EQ(a.to_json()["describes"].get<double>(), a.share(describes));
   EXPECT_THROW(retrieve_captions(f.model, sim::Dataset{}), Error);
 }
 
