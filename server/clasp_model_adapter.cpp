@@ -159,7 +159,8 @@ std::vector<api::Caption> ClaspModelAdapter::caption(const api::Embedding& z, ui
         m(static_cast<Eigen::Index>(i), k) = zl[i].mean[static_cast<size_t>(k)];
     return m;
   };
-  auto hyps = caption::caption_nbest(aux.lm, aux.mapper, zm, o, aux.config.caption, embed);
+  auto hyps = caption::caption_nbest(aux.lm, aux.mapper, zm, o, aux.config.caption, embed,
+                                     caption::grammar_parser(model_.tokenizer()));
   if (!aux.config.caption.enabled)
     std::stable_sort(hyps.begin(), hyps.end(), [](const caption::Hypothesis& a, const caption::Hypothesis& b) {
       return a.log_prob > b.log_prob;

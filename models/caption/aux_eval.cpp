@@ -95,7 +95,9 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
   o.n_best = 1;  // only the best is judged
   o.length_penalty = options.length_penalty;
   CaptionRerank rerank;
-  if (options.rerank_lm_weight) rerank = {true, *options.rerank_lm_weight};
+  if (options.rerank_lm_weight) rerank = {true, *options.rerank_lm_weight, options.well_formed_first};
+  CLASP_CHECK(rerank.enabled || !options.well_formed_first,
+              "caption eval: well-formed-first needs re-ranking");
   const auto embed = text_embedder(model);
   CLASP_CHECK(options.retrieved >= 0 && (options.retrieved == 0 || rerank.enabled),
               "caption eval: retrieved candidates need re-ranking and a count >= 0");
@@ -135,7 +137,8 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
       continue;
     }
     // The daemon's path (server/clasp_model_adapter.cpp): the same call, the same n-best order.
-    const auto hyps = caption_nbest(heads.lm, heads.mapper, z, o, rerank, embed);
+    const auto hyps = caption_nbest(heads.lm, heads.mapper, z, o, rerank, embed,
+                                    grammar_parser(model.tokenizer()));
     ev.add(judged(model.tokenizer(), hyps, data.episodes[i]));
   }
   return ev;

@@ -57,6 +57,8 @@ struct CaptionOptions {
   /// text_embedder(model) and this LM weight) and its best is judged. Unset: the beam's best.
   /// (`clasp-eval-aux caption` sets it from the heads' "caption" section unless told otherwise.)
   std::optional<double> rerank_lm_weight;
+  /// With re-ranking: grammar-parsed captions first (CaptionRerank::well_formed_first).
+  bool well_formed_first = false;
   /// > 0: decode from z' = the softmax(cos / T)-weighted mean of the text embeddings of every
   /// grammar_sentences() phrasing (normalised) instead of z_b itself, T this temperature: the
   /// behaviour embedding projected onto the text side of the space (as DeCap), for a mapper

@@ -99,9 +99,12 @@ AuxConfig AuxConfig::from_json(const json& j) {
   }
   if (j.contains("caption")) {
     const auto& s = j["caption"];
-    only_keys(s, "caption", {"rerank", "rerank_lm_weight"});
+    only_keys(s, "caption", {"rerank", "rerank_lm_weight", "well_formed_first"});
     get(s, "caption", "rerank", c.caption.enabled);
     get(s, "caption", "rerank_lm_weight", c.caption.lm_weight);
+    get(s, "caption", "well_formed_first", c.caption.well_formed_first);
+    CLASP_CHECK(c.caption.enabled || !c.caption.well_formed_first,
+                "aux config: caption.well_formed_first needs caption.rerank");
     CLASP_CHECK(std::isfinite(c.caption.lm_weight) && c.caption.lm_weight >= 0,
                 "aux config: caption.rerank_lm_weight must be finite and >= 0, got ",
                 c.caption.lm_weight);
@@ -244,6 +247,7 @@ json AuxConfig::to_json() const {
   }
   if (caption.enabled)  // written only when on, so heads without it are written as before
     j["caption"] = {{"rerank", true}, {"rerank_lm_weight", caption.lm_weight}};
+  if (caption.well_formed_first) j["caption"]["well_formed_first"] = true;  // likewise
   if (done.enabled)
     j["done"] = {{"hidden", done.hidden}, {"layers", done.layers}, {"threshold", done.threshold},
                  {"patience", done.patience}, {"hold", done.hold}};

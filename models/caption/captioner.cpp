@@ -22,6 +22,16 @@ void log_softmax_row(const models::MatF& logits, Eigen::Index i, models::MatF& o
   const float lse = mx + std::log((row.array() - mx).exp().sum());
   out.row(r) = row.array() - lse;
 }
+
+// A hypothesis' words: its tokens up to the end token.
+std::vector<int> words_of(const std::vector<int>& tokens) {
+  std::vector<int> words;
+  for (int t : tokens) {
+    if (t == kEosToken) break;
+    words.push_back(t);
+  }
+  return words;
+}
 }  // namespace
 
 StepFn prefix_step(const CausalLm& lm, const models::MatF& prefix) {
@@ -171,14 +181,7 @@ std::vector<Hypothesis> rerank_hypotheses(std::vector<Hypothesis> hyps, const mo
   CLASP_CHECK(z.rows() == 1 && z.allFinite() && z.norm() > 0,
               "rerank: one finite, non-zero embedding expected, got ", z.rows(), " rows");
   std::vector<std::vector<int>> captions;
-  for (const auto& h : hyps) {
-    std::vector<int> words;
-    for (int t : h.tokens) {
-      if (t == kEosToken) break;
-      words.push_back(t);
-    }
-    captions.push_back(std::move(words));
-  }
+  for (const auto& h : hyps) captions.push_back(words_of(h.tokens));
   const models::MatF e = embed(captions);
   CLASP_CHECK(e.rows() == static_cast<Eigen::Index>(hyps.size()) && e.cols() == z.cols(),
               "rerank: ", e.rows(), "x", e.cols(), " text embeddings for ", hyps.size(),
@@ -196,17 +199,29 @@ std::vector<Hypothesis> rerank_hypotheses(std::vector<Hypothesis> hyps, const mo
   return hyps;
 }
 
+CaptionParsesFn grammar_parser(const models::Tokenizer& tokenizer) {
+  return [&tokenizer](const std::vector<int>& caption) {
+    return sim::parse_instruction(tokenizer.decode(caption)).has_value();
+  };
+}
+
 std::vector<Hypothesis> caption_nbest(const CausalLm& lm, const Mapper& mapper,
                                       const models::MatF& z, const BeamOptions& options,
-                                      const CaptionRerank& rerank, const TextEmbedFn& embed) {
+                                      const CaptionRerank& rerank, const TextEmbedFn& embed,
+                                      const CaptionParsesFn& parses) {
   if (!rerank.enabled) return caption_beam(lm, mapper, z, options);
   CLASP_CHECK(embed != nullptr, "caption: re-ranking needs a text embedder");
+  CLASP_CHECK(!rerank.well_formed_first || parses != nullptr,
+              "caption: well-formed-first re-ranking needs a grammar parser");
   CLASP_CHECK(options.n_best >= 0 && options.n_best <= options.beam_width,
               "caption: n_best must be in [0, beam width], got ", options.n_best, " for beam ",
               options.beam_width);
   BeamOptions whole = options;
   whole.n_best = options.beam_width;  // the shared space judges every hypothesis the beam holds
   auto hyps = rerank_hypotheses(caption_beam(lm, mapper, z, whole), z, embed, rerank.lm_weight);
+  if (rerank.well_formed_first)
+    std::stable_partition(hyps.begin(), hyps.end(),
+                          [&](const Hypothesis& h) { return parses(words_of(h.tokens)); });
   const size_t keep = static_cast<size_t>(options.n_best > 0 ? options.n_best : options.beam_width);
   if (hyps.size() > keep) hyps.resize(keep);
   return hyps;
@@ -218,12 +233,7 @@ CaptionJudgement judge_caption(const models::Tokenizer& tokenizer, const std::ve
   CLASP_CHECK(truth.has_value(), "judge caption: true instruction '", true_instruction,
               "' is not in the instruction grammar");
   CaptionJudgement j;
-  std::vector<int> words;
-  for (int t : tokens) {
-    if (t == kEosToken) break;
-    words.push_back(t);
-  }
-  j.text = tokenizer.decode(words);
+  j.text = tokenizer.decode(words_of(tokens));
   const auto label = sim::parse_instruction(j.text);
   j.well_formed = label.has_value();
   j.correct = j.well_formed && *label == *truth;

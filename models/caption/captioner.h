@@ -58,14 +58,24 @@ std::vector<Hypothesis> rerank_hypotheses(std::vector<Hypothesis> hyps, const mo
 struct CaptionRerank {
   bool enabled = false;
   double lm_weight = 0.0;
+  /// (With enabled.) Captions the instruction grammar parses come before those it does not, each
+  /// group in the re-ranked order (session 11): a sentence that is no instruction ("push the red
+  /// moon next to the red moon") is never served while the beam holds one that is.
+  bool well_formed_first = false;
 };
+/// Whether a caption (token ids, EOS excluded) is an instruction of the grammar.
+using CaptionParsesFn = std::function<bool(const std::vector<int>& caption)>;
+/// CaptionParsesFn of `tokenizer`'s captions under sim::parse_instruction.
+CaptionParsesFn grammar_parser(const models::Tokenizer& tokenizer);
 /// The captions a captioner serves for z (1, Dz): beam search with `options`, then, when `rerank`
 /// is on, every one of the beam_width finished hypotheses re-ranked in the aligned space (`embed`
 /// embeds their captions) and the best options.n_best kept. One code path for the daemon and the
 /// evaluation, so Table II's re-ranked cell is what the daemon serves.
+/// `parses` is needed only with rerank.well_formed_first.
 std::vector<Hypothesis> caption_nbest(const CausalLm& lm, const Mapper& mapper,
                                       const models::MatF& z, const BeamOptions& options,
-                                      const CaptionRerank& rerank, const TextEmbedFn& embed);
+                                      const CaptionRerank& rerank, const TextEmbedFn& embed,
+                                      const CaptionParsesFn& parses = {});
 
 /// Outcome of judging one generated caption against a true instruction.
 struct CaptionJudgement {

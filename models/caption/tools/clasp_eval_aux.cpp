@@ -160,6 +160,12 @@ int main(int argc, char** argv) {
                       "scored by the decoder")
       ->check(CLI::Range(0, 1000))
       ->excludes("--decoded");
+  int well_formed_first = -1;
+  caption->add_option("--well-formed-first", well_formed_first,
+                      "1: with re-ranking, captions the grammar parses first; 0: not; "
+                      "default: as the heads' \"caption\" section")
+      ->check(CLI::Range(0, 1))
+      ->excludes("--decoded");
   bool retrieve = false;
   caption->add_flag("--retrieve", retrieve,
                     "no decoder: the grammar phrasing whose text embedding is nearest to z_b");
@@ -331,6 +337,7 @@ int main(int argc, char** argv) {
       const auto model = models::ClaspModel::load(model_path);
       const auto data = sim::load_dataset(data_dir);
       caption::CaptionEval ev;
+      bool grammar_first = false;
       if (retrieve) {
         ev = caption::retrieve_captions(model, data);
       } else {
@@ -342,6 +349,9 @@ int main(int argc, char** argv) {
         o.max_length = max_length;
         o.length_penalty = length_penalty;
         if (rerank >= 0) o.rerank_lm_weight = rerank;
+        grammar_first = well_formed_first < 0 ? rerank >= 0 && heads.config.caption.well_formed_first
+                                              : well_formed_first == 1;
+        o.well_formed_first = grammar_first;
         o.project_temperature = project;
         o.retrieved = retrieved;
         ev = caption::evaluate_captions(model, heads, data, o);
@@ -362,6 +372,7 @@ int main(int argc, char** argv) {
                     retrieve ? "retrieval"
                              : ("beam " + std::to_string(beam) +
                                 (rerank >= 0 ? ", re-ranked, LM weight " + std::to_string(rerank) : "") +
+                                (grammar_first ? ", well-formed first" : "") +
                                 (length_penalty != 1 ? ", alpha " + std::to_string(length_penalty) : "") +
                                 (project > 0 ? ", projected, T " + std::to_string(project) : "") +
                                 (retrieved > 0 ? ", " + std::to_string(retrieved) + " retrieved" : ""))

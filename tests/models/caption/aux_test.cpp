@@ -220,6 +220,13 @@ TEST(AuxHeads, ConfigCaptionRerankSection) {
   EXPECT_THROW(AuxConfig::from_json({{"caption", {{"rerank", "yes"}}}}), Error);
   EXPECT_THROW(AuxConfig::from_json({{"caption", {{"rerank_lm_weight", -1.0}}}}), Error);
   EXPECT_THROW(AuxConfig::from_json({{"caption", 1}}), Error);
+  // well_formed_first: written only when on, round-trips, needs re-ranking.
+  EXPECT_FALSE(back.caption.well_formed_first);
+  EXPECT_FALSE(back.to_json()["caption"].contains("well_formed_first"));
+  const AuxConfig w = AuxConfig::from_json({{"caption", {{"rerank", true}, {"well_formed_first", true}}}});
+  EXPECT_TRUE(AuxConfig::from_json(w.to_json()).caption.well_formed_first);
+  EXPECT_THROW(AuxConfig::from_json({{"caption", {{"well_formed_first", true}}}}), Error);
+  EXPECT_THROW(AuxConfig::from_json({{"caption", {{"rerank", true}, {"well_formed_first", 1}}}}), Error);
 }
 
 // The mapper on text embeddings too (caption_text_share): with the episodes' own instructions and

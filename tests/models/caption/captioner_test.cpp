@@ -201,6 +201,44 @@ TEST(Captioner, CaptionNbestReranksTheWholeBeamWhenOn) {
   EXPECT_THROW(caption_nbest(lm, m, z, o, CaptionRerank{true, 0.5}, TextEmbedFn{}), Error);
 }
 
+// Well-formed first: the re-ranked beam is partitioned, captions that parse before those that do
+// not, each group keeping the re-ranked order; without a parser it is an error.
+TEST(Captioner, WellFormedFirstPutsParsedCaptionsAheadInTheRerankedOrder) {
+  Rng rng(5);
+  CausalLm lm("lm", tiny_lm_config(12, 14), rng);
+  Mapper m("map", tiny_mapper_config(), rng);
+  models::MatF z(1, 4);
+  z << 0.3f, -0.2f, 0.9f, 0.1f;
+  BeamOptions o;
+  o.beam_width = 6;
+  o.n_best = 0;
+  o.max_length = 6;
+  const TextEmbedFn embed = [](const std::vector<std::vector<int>>& captions) {
+    models::MatF e = models::MatF::Constant(static_cast<Eigen::Index>(captions.size()), 4, 0.01f);
+    for (size_t i = 0; i < captions.size(); ++i) e(static_cast<Eigen::Index>(i), captions[i].size() % 4) += 1;
+    return e;
+  };
+  const auto reranked = caption_nbest(lm, m, z, o, CaptionRerank{true, 0.0}, embed);
+  ASSERT_EQ(reranked.size(), 6u);
+  // The toy "grammar": captions whose first token is even.
+  const CaptionParsesFn even = [](const std::vector<int>& c) { return !c.empty() && c[0] % 2 == 0; };
+  std::vector<std::vector<int>> want;
+  for (bool parsed : {true, false})
+    for (const auto& h : reranked)
+      if (even({h.tokens.begin(), h.tokens.end() - (h.tokens.back() == kEosToken)}) == parsed)
+        want.push_back(h.tokens);
+  const auto first = caption_nbest(lm, m, z, o, CaptionRerank{true, 0.0, true}, embed, even);
+  ASSERT_EQ(first.size(), want.size());
+  for (size_t i = 0; i < first.size(); ++i) EXPECT_EQ(first[i].tokens, want[i]) << i;
+  EXPECT_THROW(caption_nbest(lm, m, z, o, CaptionRerank{true, 0.0, true}, embed), Error);
+  // The grammar's own parser: an instruction parses, a word salad does not.
+  const std::vector<std::string> corpus = {"push the blue cube to the top left", "left the cube"};
+  const auto tok = models::Tokenizer::build(corpus);
+  const auto parses = grammar_parser(tok);
+  EXPECT_TRUE(parses(tok.encode("push the blue cube to the top left", false, false)));
+  EXPECT_FALSE(parses(tok.encode("left the cube", false, false)));
+}
+
 // Teacher forcing scores a caption as the decoder would have generated it: the sum over its
 // tokens and the end token of the step's log-probabilities (the uncached reference step), and a
 // finished beam hypothesis gets back the log-probability the beam gave it.
