@@ -30,6 +30,7 @@ CaptionExample judged(const models::Tokenizer& tok, const std::vector<Hypothesis
   CaptionExample ex;
   ex.truth = episode.instruction;
   ex.chance_describes = sim::describing_label_share(episode);
+  ex.held_out_label = sim::label_held_out(episode.label);
   if (hyps.empty()) return ex;
   const auto j = judge_caption(tok, hyps[0].tokens, episode.instruction);
   if (j.well_formed) ex.describes = sim::label_describes(*sim::parse_instruction(j.text), episode);
@@ -55,7 +56,25 @@ json CaptionEval::to_json(size_t max_examples) const {
           {"well_formed", well_formed_share()}, {"family", share(family)},
           {"block", share(block)},         {"target", share(target)},
           {"describes", share(describes)}, {"chance_describes", chance_describes_share()},
-          {"examples", ex}};
+          {"by_subgroup", by_subgroup()},  {"examples", ex}};
+}
+
+json CaptionEval::by_subgroup() const {
+  // Half the unseen split carries held-out label combinations, half seen labels in held-out words.
+  json out = json::object();
+  for (const bool held_out : {true, false}) {
+    int n = 0, right = 0, described = 0;
+    for (const auto& e : examples)
+      if (e.held_out_label == held_out) {
+        ++n;
+        right += e.correct;
+        described += e.describes;
+      }
+    if (n == 0) continue;
+    out[held_out ? "held_out_label" : "seen_label"] = {
+        {"episodes", n}, {"accuracy", double(right) / n}, {"describes", double(described) / n}};
+  }
+  return out;
 }
 
 void CaptionEval::add(CaptionExample ex) {

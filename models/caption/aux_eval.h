@@ -33,6 +33,7 @@ struct CaptionExample {
   // captions by watching the behaviour; this is the automatic stand-in.
   bool describes = false;
   double chance_describes = 0;  // the share of all grammar labels that describe this episode
+  bool held_out_label = false;  // the episode's label is a held-out combination (sim::label_held_out)
   double log_prob = 0;
 };
 struct CaptionEval {
@@ -47,6 +48,8 @@ struct CaptionEval {
   double well_formed_share() const { return share(well_formed); }
   double share(int n) const { return episodes ? double(n) / episodes : 0; }
   void add(CaptionExample ex);
+  /// Accuracy and "describes" per half of the split: held-out label combinations, seen labels.
+  nlohmann::json by_subgroup() const;
   nlohmann::json to_json(size_t max_examples = 20) const;
 };
 /// How evaluate_captions decodes (the paper: beam search from the behaviour embedding's mean).

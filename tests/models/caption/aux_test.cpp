@@ -530,8 +530,37 @@ TEST(AuxHeads, RetrievedCaptionsAreGrammarPhrasings) {
     describes += ex.describes;
   }
   EXPECT_EQ(a.describes, describes);
+  int held_out = 0;
+  for (const auto& e : f.data.episodes) held_out += sim::label_held_out(e.label);
+  const auto groups = a.by_subgroup();
+  int grouped = 0;
+  for (const auto& [name, g] : groups.items()) grouped += g["episodes"].get<int>();
+  EXPECT_EQ(grouped, a.episodes);
+  if (held_out == 0) {
+    EXPECT_FALSE(groups.contains("held_out_label"));
+  } else {
+    EXPECT_EQ(groups["held_out_label"]["episodes"].get<int>(), held_out);
+  }
   EXPECT_EQ(a.to_json()["describes"].get<double>(), a.share(describes));
   EXPECT_THROW(retrieve_captions(f.model, sim::Dataset{}), Error);
+}
+
+// The per-half figures count each example once, in its own half.
+TEST(AuxHeads, CaptionEvalSplitsByHeldOutLabel) {
+  CaptionEval ev;
+  CaptionExample right_held_out, wrong_held_out, described_seen;
+  right_held_out.held_out_label = wrong_held_out.held_out_label = true;
+  right_held_out.correct = right_held_out.describes = true;
+  described_seen.describes = true;
+  for (const auto& e : {right_held_out, wrong_held_out, described_seen}) ev.add(e);
+  const auto g = ev.to_json()["by_subgroup"];
+  EXPECT_EQ(g["held_out_label"]["episodes"], 2);
+  EXPECT_DOUBLE_EQ(g["held_out_label"]["accuracy"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(g["held_out_label"]["describes"].get<double>(), 0.5);
+  EXPECT_EQ(g["seen_label"]["episodes"], 1);
+  EXPECT_DOUBLE_EQ(g["seen_label"]["accuracy"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(g["seen_label"]["describes"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(ev.share(ev.describes), 2.0 / 3.0);
 }
 
 // Heads without a done head (every file before it) load, run to the horizon under --stop auto
