@@ -5,7 +5,9 @@
 # that file to OUT_DIR/s1.model to skip retraining it; a seed whose OUT_DIR/s<seed>.model exists
 # is not retrained), and each seed's heads are measured on the unseen split:
 #   - Table II: caption exact-label accuracy (beam 5) in the daemon's order (re-ranked), the
-#     beam's own best (--decoded) and retrieval without a decoder (--retrieve);
+#     beam's own best (--decoded) and retrieval without a decoder (--retrieve); the share of
+#     captions that describe the behaviour (LT's oracle, the paper's protocol automated) and the
+#     exact label on the held-out label combinations;
 #   - Table III at the paper-comparable horizon of 25 steps: useful rate of text-conditioned
 #     generation and of the prior (300 unseen layouts x evaluation seeds 1-3 per training seed).
 # Prints, per cell, every seed's figure and the mean +- sample sd over the training seeds.
@@ -74,6 +76,8 @@ echo "== heads training seeds $SEEDS on $(basename "$MODEL"): cell | per seed | 
 echo "Table II exact, daemon order (re-ranked) | $(stat "$OUT/sSEED.caption.json" .accuracy)"
 echo "Table II exact, beam's own best | $(stat "$OUT/sSEED.decoded.json" .accuracy)"
 echo "Table II well-formed, daemon order | $(stat "$OUT/sSEED.caption.json" .well_formed)"
+echo "Table II describes the behaviour, daemon order | $(stat "$OUT/sSEED.caption.json" .describes)"
+echo "Table II exact on held-out label combinations, daemon order | $(stat "$OUT/sSEED.caption.json" .by_subgroup.held_out_label.accuracy)"
 echo "Table II exact, retrieval (no decoder) | $(stat "$OUT/sSEED.retrieve.json" .accuracy)"
 echo "Table III useful, text-conditioned, 25 steps | $(stat "$OUT/sSEED.h25-text.e*.json" .useful_rate)"
 echo "Table III useful, prior, 25 steps | $(stat "$OUT/sSEED.h25-prior.e*.json" .useful_rate)"
