@@ -409,12 +409,16 @@ std::string tables_markdown(const json& r) {
        << cell(p, "/caption/well_formed") << " | " << cell(p, "/caption/family") << " | "
        << cell(p, "/caption/block") << " | " << cell(p, "/caption/target") << " |\n";
   }
-  if (!runs.empty())
+  if (!runs.empty()) {
+    char chance[32];  // the same episodes in every run: one figure
+    std::snprintf(chance, sizeof chance, "%.2f",
+                  100 * runs.front()["per_seed"][0]["caption"]["chance_describes"].get<double>());
     md << "\n\"Describes the behaviour\": the caption's command, posed at the episode's first "
           "state, is achieved at its last by Language-Table's success oracle "
           "(sim::label_describes; the paper judged by watching the behaviour). A uniformly random "
           "label scores "
-       << cell(runs.front()["per_seed"], "/caption/chance_describes") << " % on it.\n";
+       << chance << " % on it.\n";
+  }
   md << "\n### Table III: useful trajectories on unseen layouts (" << sp["generation_episodes"]
      << " episodes per cell and seed, horizon " << sp["horizon"] << ")\n\n"
      << "| mode | run | n | useful | paper useful | task success |\n|---|---|---|---|---|---|\n";
