@@ -2,8 +2,12 @@
 # The Seq2Seq baseline of Table II (B) at the shipped heads' budget (docs/captioning.md, "Captions
 # (session 6)"): a behaviour encoder trained by the caption loss alone straight into the frozen
 # decoder, no aligned space (no text encoder, no L_align), on the same data as deploy/train-heads.sh.
-#   bash deploy/train-seq2seq.sh [BUILD_DIR] [SEED]   (defaults: build-caption, training seed 1;
-#     seed 1 writes out/seq2seq/seq2seq.model, seed N out/seq2seq/seq2seq-sN.model)
+#   bash deploy/train-seq2seq.sh [BUILD_DIR] [SEED] [BUDGET]   (defaults: build-caption, training
+#     seed 1, budget "heads"; seed 1 writes out/seq2seq/seq2seq.model, seed N
+#     out/seq2seq/seq2seq-sN.model)
+#   BUDGET "encoder" (session 11): the CLASP encoders' own data and steps instead, the 160000
+#     train-split episodes of deploy/train-default.sh (out/models/default/train) x 12 epochs =
+#     14.9k steps of 128, ~30 min per seed on one thread; writes out/seq2seq/seq2seq160k[-sN].model
 # Steps (seeds fixed, one thread, so the run is bit-reproducible):
 #   1. clasp-sim generate: train-heads.sh's train (20000 episodes, seed 1001) and unseen (300,
 #      seed 2002) splits, unless present
@@ -18,18 +22,25 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${1:-$ROOT/build-caption}"
 SEED="${2:-1}"
+BUDGET="${3:-heads}"
 HEADS="$ROOT/out/heads"
 OUT="$ROOT/out/seq2seq"
-NAME="seq2seq"
-[[ "$SEED" == 1 ]] || NAME="seq2seq-s$SEED"
+case "$BUDGET" in
+  heads) TRAIN="$HEADS/train"; NAME="seq2seq" ;;
+  encoder) TRAIN="$ROOT/out/models/default/train"; NAME="seq2seq160k" ;;
+  *) echo "train-seq2seq.sh: BUDGET must be heads or encoder, got '$BUDGET'" >&2; exit 2 ;;
+esac
+[[ "$SEED" == 1 ]] || NAME="$NAME-s$SEED"
 AUX="$BUILD/models/caption/clasp-eval-aux"
 SIM="$BUILD/sim/clasp-sim"
 source "$ROOT/deploy/build-tools.sh"
 build_tools "$BUILD" ON clasp-sim clasp-eval-aux
 export OMP_NUM_THREADS=1
 mkdir -p "$OUT" "$HEADS"
-[[ -f "$HEADS/train/episodes.bin" ]] || "$SIM" generate --split train --episodes 20000 --seed 1001 --out "$HEADS/train" --threads 2
+EPISODES=20000
+[[ "$BUDGET" == heads ]] || EPISODES=160000
+[[ -f "$TRAIN/episodes.bin" ]] || "$SIM" generate --split train --episodes "$EPISODES" --seed 1001 --out "$TRAIN" --threads 2
 [[ -f "$HEADS/unseen/episodes.bin" ]] || "$SIM" generate --split unseen --episodes 300 --seed 2002 --out "$HEADS/unseen" --threads 2
 "$AUX" joint --config "$ROOT/deploy/configs/clasp-deterministic.json" \
-  --aux-config "$ROOT/deploy/configs/aux-seq2seq.json" --data "$HEADS/train" --out "$OUT/$NAME.model" --seed "$SEED"
+  --aux-config "$ROOT/deploy/configs/aux-seq2seq.json" --data "$TRAIN" --out "$OUT/$NAME.model" --seed "$SEED"
 "$AUX" caption --model "$OUT/$NAME.model" --data "$HEADS/unseen" --beam 5 --decoded

@@ -95,8 +95,9 @@ ClaspModelAdapter::ClaspModelAdapter(const std::string& path, const std::string&
               cfg.lm.max_len, " leaves no room after a prefix of ", cfg.mapper.prefix_len);
   version_ += "+" + file_version(captioner_path);
   if (cfg.caption.enabled)
-    spdlog::info("captioner '{}': n-best re-ranked in the aligned space (LM weight {})", captioner_path,
-                 cfg.caption.lm_weight);
+    spdlog::info("captioner '{}': n-best re-ranked in the aligned space (LM weight {}){}", captioner_path,
+                 cfg.caption.lm_weight,
+                 cfg.caption.well_formed_first ? ", instructions of the grammar first" : "");
   else
     spdlog::info("captioner '{}': n-best by log-probability (heads without a \"caption\" section)", captioner_path);
 #else

@@ -1,5 +1,6 @@
 // Test helper (needs models/caption): a copy of a bundled model file whose heads' "caption" section
-// is set as asked (re-ranking in the aligned space on or off), the encoder and every head's tensors
+// is set as asked (re-ranking in the aligned space on or off, grammar-parsed captions first or
+// not), the encoder and every head's tensors
 // unchanged, so the tests cover both orders whatever the shipped file's heads say.
 #pragma once
 
@@ -11,9 +12,9 @@
 namespace clasp::testing {
 
 inline void write_caption_order_copy(const std::string& bundle, const std::string& out, bool rerank,
-                                     double lm_weight = 0.0) {
+                                     double lm_weight = 0.0, bool well_formed_first = false) {
   caption::AuxHeads heads = caption::AuxHeads::load(bundle);
-  heads.config.caption = {rerank, lm_weight};
+  heads.config.caption = {rerank, lm_weight, well_formed_first};
   caption::save_bundle(models::ClaspModel::load(bundle), heads, out);
 }
 

@@ -16,6 +16,7 @@
 #include "models/caption/aux_heads.h"
 #include "server/service.h"
 #include "server/standin.h"
+#include "sim/instructions.h"
 #include "tests/server/caption_order.h"
 
 namespace clasp::server {
@@ -127,7 +128,9 @@ TEST_F(ShippedHeads, ReRankingHeadsServeTheAlignedSpaceOrder) {
   const std::string rr = (dir / "rerank.model").string(), old = (dir / "beam-order.model").string();
   testing::write_caption_order_copy(kModel, rr, true, 0.0);
   testing::write_caption_order_copy(kModel, old, false);
-  ClaspModelAdapter plain(old, old), model(rr, rr);
+  const std::string wf = (dir / "well-formed-first.model").string();
+  testing::write_caption_order_copy(kModel, wf, true, 0.0, true);
+  ClaspModelAdapter plain(old, old), model(rr, rr), grammar_first(wf, wf);
   EXPECT_TRUE(model.reranks());
   EXPECT_FALSE(plain.reranks());
   EXPECT_EQ(ClaspModelAdapter(kModel, kHeads).reranks(), caption::AuxHeads::load(kHeads).config.caption.enabled);
@@ -165,6 +168,22 @@ TEST_F(ShippedHeads, ReRankingHeadsServeTheAlignedSpaceOrder) {
     differs += served[0].text != beam_order[0].text;
   }
   EXPECT_GT(differs, 0) << "re-ranking never changed the served caption";
+  // Well-formed first: the same re-ranked whole beam, instructions of the grammar ahead of the
+  // rest, each group in the re-ranked order (beam 8, so that some beam ranks a non-instruction
+  // above an instruction).
+  int moved = 0;
+  for (int i = 0; i < 32; ++i) {
+    const auto t = random_trajectory(rng, 8 + i % 16, model.feature_dim());
+    const auto z = model.encode_behaviour(t.features, t.actions, t.steps);
+    const auto whole = model.caption(z, 8, 8, 24);
+    std::vector<api::Caption> want;
+    for (const bool parses : {true, false})
+      for (const auto& c : whole)
+        if (sim::parse_instruction(c.text).has_value() == parses) want.push_back(c);
+    EXPECT_EQ(grammar_first.caption(z, 8, 8, 24), want);
+    moved += !(want == whole);
+  }
+  EXPECT_GT(moved, 0) << "no beam ranked a sentence outside the grammar above an instruction";
   std::filesystem::remove_all(dir);
 }
 

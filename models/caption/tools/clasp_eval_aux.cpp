@@ -9,7 +9,11 @@
 //                           [--retrieve]   (nearest grammar phrasing in the aligned space)
 //                           [--rerank W | --decoded]   (the n-best re-ranked in the aligned
 //                           space | the beam's own best; default: the heads' "caption" section)
+//                           [--well-formed-first 0|1]  (re-ranked: grammar instructions first;
+//                           default: the heads' "caption" section)
 //                           [--project T]  (decode from z_b projected onto the text embeddings)
+//                           Reports the exact label, each field, well-formed, and "describes":
+//                           the caption's command achieved by the behaviour (sim::label_describes)
 //                           [--sheet PNG [--sheet-examples N]]  (contact sheet: truth | caption)
 //   clasp-eval-aux probe    --model M --train DIR --data DIR [--k K] [--json]
 //   clasp-eval-aux oracle   --train DIR --data DIR [--config FILE] [--beam N] [--json]
