@@ -5,17 +5,12 @@
 #include "common/error.h"
 #include "sim/board.h"
 #include "sim/world.h"
+#include "tests/sim/spread_layout.h"
 
 namespace clasp::sim {
 namespace {
 
-// Blocks spread along y at x = 0.3, 0.085 m apart (not 'joined'), effector out of the way.
-BoardState spread() {
-  BoardState s;
-  for (int i = 0; i < kNumBlocks; ++i) s.blocks[i].position = {0.30, -0.2975 + 0.085 * i};
-  s.effector = s.effector_target = {0.5, 0.0};
-  return s;
-}
+BoardState spread() { return testing::spread_layout(); }
 
 TEST(Tasks, BlockToBlock) {
   const BoardState s0 = spread();

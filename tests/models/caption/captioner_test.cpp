@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "sim/instructions.h"
@@ -199,39 +200,31 @@ TEST(Captioner, CaptionNbestReranksTheWholeBeamWhenOn) {
   EXPECT_THROW(caption_nbest(lm, m, z, o, CaptionRerank{true, 0.5}, embed), Error);
   o.n_best = 2;
   EXPECT_THROW(caption_nbest(lm, m, z, o, CaptionRerank{true, 0.5}, TextEmbedFn{}), Error);
-}
 
-// Well-formed first: the re-ranked beam is partitioned, captions that parse before those that do
-// not, each group keeping the re-ranked order; without a parser it is an error.
-TEST(Captioner, WellFormedFirstPutsParsedCaptionsAheadInTheRerankedOrder) {
-  Rng rng(5);
-  CausalLm lm("lm", tiny_lm_config(12, 14), rng);
-  Mapper m("map", tiny_mapper_config(), rng);
-  models::MatF z(1, 4);
-  z << 0.3f, -0.2f, 0.9f, 0.1f;
-  BeamOptions o;
-  o.beam_width = 6;
+  // Well-formed first: the re-ranked whole beam partitioned, captions that parse (here, the toy
+  // "grammar" of captions without token 6) before those that do not, each group in the re-ranked
+  // order; without a parser it is an error.
   o.n_best = 0;
-  o.max_length = 6;
-  const TextEmbedFn embed = [](const std::vector<std::vector<int>>& captions) {
-    models::MatF e = models::MatF::Constant(static_cast<Eigen::Index>(captions.size()), 4, 0.01f);
-    for (size_t i = 0; i < captions.size(); ++i) e(static_cast<Eigen::Index>(i), captions[i].size() % 4) += 1;
-    return e;
+  const auto reranked = caption_nbest(lm, m, z, o, CaptionRerank{true, 0.5}, embed);
+  const CaptionParsesFn no_six = [](const std::vector<int>& c) {
+    return std::find(c.begin(), c.end(), 6) == c.end();
   };
-  const auto reranked = caption_nbest(lm, m, z, o, CaptionRerank{true, 0.0}, embed);
-  ASSERT_EQ(reranked.size(), 6u);
-  // The toy "grammar": captions whose first token is even.
-  const CaptionParsesFn even = [](const std::vector<int>& c) { return !c.empty() && c[0] % 2 == 0; };
-  std::vector<std::vector<int>> want;
+  std::vector<std::vector<int>> partitioned;
   for (bool parsed : {true, false})
     for (const auto& h : reranked)
-      if (even({h.tokens.begin(), h.tokens.end() - (h.tokens.back() == kEosToken)}) == parsed)
-        want.push_back(h.tokens);
-  const auto first = caption_nbest(lm, m, z, o, CaptionRerank{true, 0.0, true}, embed, even);
-  ASSERT_EQ(first.size(), want.size());
-  for (size_t i = 0; i < first.size(); ++i) EXPECT_EQ(first[i].tokens, want[i]) << i;
-  EXPECT_THROW(caption_nbest(lm, m, z, o, CaptionRerank{true, 0.0, true}, embed), Error);
-  // The grammar's own parser: an instruction parses, a word salad does not.
+      if (no_six({h.tokens.begin(), h.tokens.end() - (h.tokens.back() == kEosToken)}) == parsed)
+        partitioned.push_back(h.tokens);
+  bool reordered = false;  // the toy beam must rank some non-parsing caption above a parsing one
+  for (size_t i = 0; i < partitioned.size(); ++i) reordered |= partitioned[i] != reranked[i].tokens;
+  EXPECT_TRUE(reordered);
+  const auto first = caption_nbest(lm, m, z, o, CaptionRerank{true, 0.5, true}, embed, no_six);
+  ASSERT_EQ(first.size(), partitioned.size());
+  for (size_t i = 0; i < first.size(); ++i) EXPECT_EQ(first[i].tokens, partitioned[i]) << i;
+  EXPECT_THROW(caption_nbest(lm, m, z, o, CaptionRerank{true, 0.5, true}, embed), Error);
+}
+
+// grammar_parser: an instruction of the grammar parses, a word salad does not.
+TEST(Captioner, GrammarParserAcceptsInstructionsOnly) {
   const std::vector<std::string> corpus = {"push the blue cube to the top left", "left the cube"};
   const auto tok = models::Tokenizer::build(corpus);
   const auto parses = grammar_parser(tok);
