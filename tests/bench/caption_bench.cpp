@@ -41,8 +41,10 @@ void BM_CaptionBeam(benchmark::State& state) {
 BENCHMARK(BM_CaptionBeam)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond);
 
 // What the daemon serves on the shipped file (deploy/data/clasp-default.model, its own text
-// encoder): beam 5, n-best 3, in the beam's order (arg 0) or re-ranked in the aligned space (arg 1:
-// caption_nbest embeds all 5 captions with the text encoder). Skipped without the file.
+// encoder): beam 5, n-best 3, in the beam's order (arg 0), re-ranked in the aligned space (arg 1:
+// caption_nbest embeds all 5 captions with the text encoder), or re-ranked with instructions of
+// the grammar first (arg 2: the shipped heads' order since session 11, one parse per caption).
+// Skipped without the file.
 void BM_CaptionServed(benchmark::State& state) {
   static const std::string path = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";
   if (!std::filesystem::exists(path)) {
@@ -56,14 +58,15 @@ void BM_CaptionServed(benchmark::State& state) {
   o.beam_width = 5;
   o.n_best = 3;
   o.max_length = 24;
-  const caption::CaptionRerank rerank{state.range(0) == 1, 0.0};
+  const caption::CaptionRerank rerank{state.range(0) >= 1, 0.0, state.range(0) == 2};
+  const caption::CaptionParsesFn parses = caption::grammar_parser(model.tokenizer());
   models::MatF z = embedding(5);
   z /= z.norm();  // a unit-length embedding, as the encoder's means
   for (auto _ : state)
-    benchmark::DoNotOptimize(caption::caption_nbest(shipped.lm, shipped.mapper, z, o, rerank, embed));
+    benchmark::DoNotOptimize(caption::caption_nbest(shipped.lm, shipped.mapper, z, o, rerank, embed, parses));
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_CaptionServed)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CaptionServed)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_CaptionGreedy(benchmark::State& state) {
   auto& h = heads();
