@@ -167,14 +167,8 @@ std::vector<api::Caption> ClaspModelAdapter::caption(const api::Embedding& z, ui
       return a.log_prob > b.log_prob;
     });
   std::vector<api::Caption> out;
-  for (const auto& h : hyps) {
-    std::vector<int> words;
-    for (int t : h.tokens) {
-      if (t == caption::kEosToken) break;
-      words.push_back(t);
-    }
-    out.push_back({model_.tokenizer().decode(words), static_cast<float>(h.log_prob)});
-  }
+  for (const auto& h : hyps)
+    out.push_back({model_.tokenizer().decode(caption::caption_words(h.tokens)), static_cast<float>(h.log_prob)});
   return out;
 #else
   return Model::caption(z, beam, n_best, max_length);

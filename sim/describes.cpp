@@ -12,7 +12,6 @@ bool label_describes(const SemanticLabel& label, const Episode& episode) {
   CLASP_CHECK(episode.states.size() >= 2, "label_describes: episode ", episode.id, " has ",
               episode.states.size(), " states, at least 2 needed");
   const BoardState& first = episode.states.front();
-  if (label.block < 0 || label.block >= kNumBlocks) return false;
   std::optional<Task> task;
   try {
     task = Task::from_label(label, first);

@@ -33,7 +33,7 @@ CaptionExample judged(const models::Tokenizer& tok, const std::vector<Hypothesis
   ex.held_out_label = sim::label_held_out(episode.label);
   if (hyps.empty()) return ex;
   const auto j = judge_caption(tok, hyps[0].tokens, episode.instruction);
-  if (j.well_formed) ex.describes = sim::label_describes(*sim::parse_instruction(j.text), episode);
+  if (j.label) ex.describes = sim::label_describes(*j.label, episode);
   ex.caption = j.text;
   ex.well_formed = j.well_formed;
   ex.correct = j.correct;
@@ -118,6 +118,7 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
   CLASP_CHECK(rerank.enabled || !options.well_formed_first,
               "caption eval: well-formed-first needs re-ranking");
   const auto embed = text_embedder(model);
+  const auto parses = grammar_parser(model.tokenizer());
   CLASP_CHECK(options.retrieved >= 0 && (options.retrieved == 0 || rerank.enabled),
               "caption eval: retrieved candidates need re-ranking and a count >= 0");
   CLASP_CHECK(options.retrieved == 0 || options.project_temperature == 0,
@@ -156,8 +157,7 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
       continue;
     }
     // The daemon's path (server/clasp_model_adapter.cpp): the same call, the same n-best order.
-    const auto hyps = caption_nbest(heads.lm, heads.mapper, z, o, rerank, embed,
-                                    grammar_parser(model.tokenizer()));
+    const auto hyps = caption_nbest(heads.lm, heads.mapper, z, o, rerank, embed, parses);
     ev.add(judged(model.tokenizer(), hyps, data.episodes[i]));
   }
   return ev;

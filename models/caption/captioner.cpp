@@ -22,9 +22,9 @@ void log_softmax_row(const models::MatF& logits, Eigen::Index i, models::MatF& o
   const float lse = mx + std::log((row.array() - mx).exp().sum());
   out.row(r) = row.array() - lse;
 }
+}  // namespace
 
-// A hypothesis' words: its tokens up to the end token.
-std::vector<int> words_of(const std::vector<int>& tokens) {
+std::vector<int> caption_words(const std::vector<int>& tokens) {
   std::vector<int> words;
   for (int t : tokens) {
     if (t == kEosToken) break;
@@ -32,7 +32,6 @@ std::vector<int> words_of(const std::vector<int>& tokens) {
   }
   return words;
 }
-}  // namespace
 
 StepFn prefix_step(const CausalLm& lm, const models::MatF& prefix) {
   check_prefix(lm, prefix);
@@ -181,7 +180,7 @@ std::vector<Hypothesis> rerank_hypotheses(std::vector<Hypothesis> hyps, const mo
   CLASP_CHECK(z.rows() == 1 && z.allFinite() && z.norm() > 0,
               "rerank: one finite, non-zero embedding expected, got ", z.rows(), " rows");
   std::vector<std::vector<int>> captions;
-  for (const auto& h : hyps) captions.push_back(words_of(h.tokens));
+  for (const auto& h : hyps) captions.push_back(caption_words(h.tokens));
   const models::MatF e = embed(captions);
   CLASP_CHECK(e.rows() == static_cast<Eigen::Index>(hyps.size()) && e.cols() == z.cols(),
               "rerank: ", e.rows(), "x", e.cols(), " text embeddings for ", hyps.size(),
@@ -221,7 +220,7 @@ std::vector<Hypothesis> caption_nbest(const CausalLm& lm, const Mapper& mapper,
   auto hyps = rerank_hypotheses(caption_beam(lm, mapper, z, whole), z, embed, rerank.lm_weight);
   if (rerank.well_formed_first)
     std::stable_partition(hyps.begin(), hyps.end(),
-                          [&](const Hypothesis& h) { return parses(words_of(h.tokens)); });
+                          [&](const Hypothesis& h) { return parses(caption_words(h.tokens)); });
   const size_t keep = static_cast<size_t>(options.n_best > 0 ? options.n_best : options.beam_width);
   if (hyps.size() > keep) hyps.resize(keep);
   return hyps;
@@ -233,8 +232,9 @@ CaptionJudgement judge_caption(const models::Tokenizer& tokenizer, const std::ve
   CLASP_CHECK(truth.has_value(), "judge caption: true instruction '", true_instruction,
               "' is not in the instruction grammar");
   CaptionJudgement j;
-  j.text = tokenizer.decode(words_of(tokens));
-  const auto label = sim::parse_instruction(j.text);
+  j.text = tokenizer.decode(caption_words(tokens));
+  j.label = sim::parse_instruction(j.text);
+  const auto& label = j.label;
   j.well_formed = label.has_value();
   j.correct = j.well_formed && *label == *truth;
   if (j.well_formed) {

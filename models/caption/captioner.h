@@ -12,6 +12,7 @@
 #include "models/caption/beam_search.h"
 #include "models/caption/mapper.h"
 #include "models/text/tokenizer.h"
+#include "sim/episode.h"
 
 namespace clasp::caption {
 
@@ -63,6 +64,8 @@ struct CaptionRerank {
   /// moon next to the red moon") is never served while the beam holds one that is.
   bool well_formed_first = false;
 };
+/// A hypothesis' words: its tokens up to (not including) the end token.
+std::vector<int> caption_words(const std::vector<int>& tokens);
 /// Whether a caption (token ids, EOS excluded) is an instruction of the grammar.
 using CaptionParsesFn = std::function<bool(const std::vector<int>& caption)>;
 /// CaptionParsesFn of `tokenizer`'s captions under sim::parse_instruction.
@@ -85,6 +88,7 @@ struct CaptionJudgement {
   // Per field of the label (false when not well-formed): the task family, the pushed block, and
   // the rest of the label (anchor block, location or direction, avoid set: "target").
   bool family = false, block = false, target = false;
+  std::optional<sim::SemanticLabel> label;  // the caption's label, when well-formed
 };
 /// Decodes `tokens` with `tokenizer` and parses both it and `true_instruction` with the
 /// instruction grammar; an unparseable true instruction is a caller error.
