@@ -23,11 +23,18 @@ bool label_describes(const SemanticLabel& label, const Episode& episode) {
   return !task->succeeded(first) && task->succeeded(episode.states.back());
 }
 
+std::vector<SemanticLabel> describing_labels(const Episode& episode) {
+  std::vector<SemanticLabel> out;
+  for (const auto& l : all_labels())
+    if (label_describes(l, episode)) out.push_back(l);
+  return out;
+}
+
 double describing_label_share(const Episode& episode) {
   const auto& labels = all_labels();
-  int n = 0;
-  for (const auto& l : labels) n += label_describes(l, episode);
-  return labels.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(labels.size());
+  return labels.empty() ? 0.0
+                        : static_cast<double>(describing_labels(episode).size()) /
+                              static_cast<double>(labels.size());
 }
 
 }  // namespace clasp::sim

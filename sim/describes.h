@@ -6,6 +6,8 @@
 // yet achieved there and is achieved at its last.
 #pragma once
 
+#include <vector>
+
 #include "sim/episode.h"
 
 namespace clasp::sim {
@@ -15,6 +17,10 @@ namespace clasp::sim {
 /// is the pushed block; separate_blocks for a block with no joined neighbours, or naming another
 /// avoid set than the one the first state has). Throws on an episode with fewer than 2 states.
 bool label_describes(const SemanticLabel& label, const Episode& episode);
+
+/// Every grammar label (all_labels()) that describes the episode, in all_labels() order. A
+/// successful demonstration is described by its own label and, often, by several others.
+std::vector<SemanticLabel> describing_labels(const Episode& episode);
 
 /// The share of the grammar's labels (all_labels()) that describe the episode: what a captioner
 /// naming a uniformly random label scores on it, the chance level of label_describes.

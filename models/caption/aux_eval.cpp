@@ -29,11 +29,17 @@ CaptionExample judged(const models::Tokenizer& tok, const std::vector<Hypothesis
                       const sim::Episode& episode) {
   CaptionExample ex;
   ex.truth = episode.instruction;
-  ex.chance_describes = sim::describing_label_share(episode);
+  ex.describing_labels = static_cast<int>(sim::describing_labels(episode).size());
+  ex.chance_describes = static_cast<double>(ex.describing_labels) /
+                        static_cast<double>(sim::all_labels().size());
+  ex.truth_label = episode.label.key();
   ex.held_out_label = sim::label_held_out(episode.label);
   if (hyps.empty()) return ex;
   const auto j = judge_caption(tok, hyps[0].tokens, episode.instruction);
-  if (j.label) ex.describes = sim::label_describes(*j.label, episode);
+  if (j.label) {
+    ex.describes = sim::label_describes(*j.label, episode);
+    ex.caption_label = j.label->key();
+  }
   ex.caption = j.text;
   ex.well_formed = j.well_formed;
   ex.correct = j.correct;
@@ -51,11 +57,15 @@ json CaptionEval::to_json(size_t max_examples) const {
     ex.push_back({{"truth", examples[i].truth}, {"caption", examples[i].caption},
                   {"well_formed", examples[i].well_formed}, {"correct", examples[i].correct},
                   {"family", examples[i].family}, {"block", examples[i].block},
-                  {"target", examples[i].target}, {"describes", examples[i].describes}});
+                  {"target", examples[i].target}, {"describes", examples[i].describes},
+                  {"truth_label", examples[i].truth_label},
+                  {"caption_label", examples[i].caption_label},
+                  {"describing_labels", examples[i].describing_labels}});
   return {{"episodes", episodes},          {"accuracy", accuracy()},
           {"well_formed", well_formed_share()}, {"family", share(family)},
           {"block", share(block)},         {"target", share(target)},
           {"describes", share(describes)}, {"chance_describes", chance_describes_share()},
+          {"uniform_describer_exact", uniform_describer_exact()},
           {"by_subgroup", by_subgroup()},  {"examples", ex}};
 }
 
@@ -64,15 +74,19 @@ json CaptionEval::by_subgroup() const {
   json out = json::object();
   for (const bool held_out : {true, false}) {
     int n = 0, right = 0, described = 0;
+    double uniform = 0;
     for (const auto& e : examples)
       if (e.held_out_label == held_out) {
         ++n;
         right += e.correct;
         described += e.describes;
+        uniform += e.describing_labels > 0 ? 1.0 / e.describing_labels : 0.0;
       }
     if (n == 0) continue;
-    out[held_out ? "held_out_label" : "seen_label"] = {
-        {"episodes", n}, {"accuracy", double(right) / n}, {"describes", double(described) / n}};
+    out[held_out ? "held_out_label" : "seen_label"] = {{"episodes", n},
+                                                       {"accuracy", double(right) / n},
+                                                       {"describes", double(described) / n},
+                                                       {"uniform_describer_exact", uniform / n}};
   }
   return out;
 }
@@ -86,6 +100,7 @@ void CaptionEval::add(CaptionExample ex) {
   target += ex.target;
   describes += ex.describes;
   chance_describes += ex.chance_describes;
+  uniform_describer += ex.describing_labels > 0 ? 1.0 / ex.describing_labels : 0.0;
   examples.push_back(std::move(ex));
 }
 

@@ -33,6 +33,8 @@ struct CaptionExample {
   // captions by watching the behaviour; this is the automatic stand-in.
   bool describes = false;
   double chance_describes = 0;  // the share of all grammar labels that describe this episode
+  int describing_labels = 0;    // how many grammar labels describe it (its own among them)
+  std::string truth_label, caption_label;  // SemanticLabel::key(); caption_label empty if unparsed
   bool held_out_label = false;  // the episode's label is a held-out combination (sim::label_held_out)
   double log_prob = 0;
 };
@@ -41,10 +43,15 @@ struct CaptionEval {
   int family = 0, block = 0, target = 0;  // captions with that label field right
   int describes = 0;                      // captions that describe what the behaviour did
   double chance_describes = 0;            // sum over episodes of CaptionExample::chance_describes
+  double uniform_describer = 0;           // sum over episodes of 1 / describing_labels
   std::vector<CaptionExample> examples;  // every episode, in dataset order
   double accuracy() const { return share(correct); }
   /// What naming a uniformly random grammar label would score on `describes`.
   double chance_describes_share() const { return episodes ? chance_describes / episodes : 0; }
+  /// The exact-label accuracy of a captioner whose every caption describes the behaviour, naming
+  /// one of the labels that do uniformly at random: how far "describes" is from the exact label
+  /// when nothing in the behaviour tells the commanded label from the other true descriptions.
+  double uniform_describer_exact() const { return episodes ? uniform_describer / episodes : 0; }
   double well_formed_share() const { return share(well_formed); }
   double share(int n) const { return episodes ? double(n) / episodes : 0; }
   void add(CaptionExample ex);

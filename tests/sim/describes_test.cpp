@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "common/error.h"
 #include "sim/generate.h"
 #include "sim/instructions.h"
@@ -69,6 +71,11 @@ TEST(Describes, EverySuccessfulDemonstrationIsDescribedByItsOwnLabelAndFewOthers
       successes += e.success;
       const double chance = describing_label_share(e);
       EXPECT_LT(chance, 0.05) << e.label.key();  // a random label rarely describes a behaviour
+      // The share counts exactly the labels listed, each one the oracle's verdict, own included.
+      const auto listed = describing_labels(e);
+      EXPECT_DOUBLE_EQ(chance, double(listed.size()) / double(all_labels().size()));
+      for (const auto& l : listed) EXPECT_TRUE(label_describes(l, e)) << l.key();
+      EXPECT_EQ(std::count(listed.begin(), listed.end(), e.label), e.success ? 1 : 0);
       if (e.success) {
         EXPECT_GT(chance, 0.0);
       }

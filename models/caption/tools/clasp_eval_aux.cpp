@@ -15,6 +15,7 @@
 //                           Reports the exact label, each field, well-formed, and "describes":
 //                           the caption's command achieved by the behaviour (sim::label_describes)
 //                           [--sheet PNG [--sheet-examples N]]  (contact sheet: truth | caption)
+//                           [--examples N]  (per-episode verdicts in the JSON; default 20)
 //   clasp-eval-aux probe    --model M --train DIR --data DIR [--k K] [--json]
 //   clasp-eval-aux oracle   --train DIR --data DIR [--config FILE] [--beam N] [--json]
 //   clasp-eval-aux imitate  --model M [--aux AUX] --data DIR [--json]
@@ -154,6 +155,9 @@ int main(int argc, char** argv) {
   caption->add_option("--sheet", caption_sheet_path,
                       "contact sheet PNG of the first episodes (start with the truth | end with the caption)");
   caption->add_option("--sheet-examples", caption_sheet_examples)->check(CLI::Range(1, 64));
+  int json_examples = 20;
+  caption->add_option("--examples", json_examples, "per-episode verdicts in the JSON (first N episodes)")
+      ->check(CLI::Range(0, 1000000));
   double project = 0;
   caption->add_option("--project", project,
                       "decode from z_b projected onto the grammar's text embeddings at temperature T")
@@ -366,7 +370,7 @@ int main(int argc, char** argv) {
         if (!as_json) spdlog::info("wrote {}", caption_sheet_path);  // stdout stays JSON
       }
       if (as_json) {
-        std::cout << ev.to_json().dump() << "\n";
+        std::cout << ev.to_json(static_cast<size_t>(json_examples)).dump() << "\n";
       } else {
         std::printf("caption accuracy %.1f%%  well-formed %.1f%%  family %.1f%%  block %.1f%%  "
                     "target %.1f%%  describes the behaviour %.1f%% (chance %.2f%%)  (%d episodes, %s)\n",

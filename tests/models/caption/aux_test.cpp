@@ -512,6 +512,7 @@ TEST(AuxHeads, RetrievedCaptionsAreGrammarPhrasings) {
   EXPECT_EQ(a.episodes, static_cast<int>(f.data.episodes.size()));
   EXPECT_GE(a.well_formed_share(), 0.9);
   int describes = 0;
+  double uniform = 0;
   for (size_t i = 0; i < a.examples.size(); ++i) {
     const auto& ex = a.examples[i];
     const auto& e = f.data.episodes[i];
@@ -527,9 +528,17 @@ TEST(AuxHeads, RetrievedCaptionsAreGrammarPhrasings) {
       EXPECT_GT(ex.chance_describes, 0.0);  // its own label at least
     }
     EXPECT_LT(ex.chance_describes, 0.05);
+    EXPECT_EQ(ex.describing_labels, static_cast<int>(sim::describing_labels(e).size()));
+    EXPECT_EQ(ex.truth_label, e.label.key());
+    EXPECT_EQ(ex.caption_label, label ? label->key() : "");
+    uniform += ex.describing_labels ? 1.0 / ex.describing_labels : 0.0;
     describes += ex.describes;
   }
   EXPECT_EQ(a.describes, describes);
+  // A mean of 1 / k over episodes with k >= 1 describing labels (the fixture has successes).
+  EXPECT_NEAR(a.uniform_describer_exact(), uniform / a.episodes, 1e-12);
+  EXPECT_GT(a.uniform_describer_exact(), 0.0);
+  EXPECT_LE(a.uniform_describer_exact(), 1.0);
   int held_out = 0;
   for (const auto& e : f.data.episodes) held_out += sim::label_held_out(e.label);
   const auto groups = a.by_subgroup();
