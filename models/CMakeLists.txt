@@ -38,6 +38,7 @@ add_library(clasp_models_train STATIC
   train/batch_order.cpp
   train/curves.cpp
   train/episode_data.cpp
+  train/text_negatives.cpp
   train/trainer.cpp
   train/word_dropout.cpp
 )

@@ -163,7 +163,8 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
     const json& t = j["train"];
     check_keys(t, "train", {"epochs", "batch_size", "lr", "min_lr_ratio", "warmup_steps", "decay",
                             "weight_decay", "clip_norm", "threads", "seed", "checkpoint_every",
-                            "length_buckets", "hard_negative_group", "episodes"});
+                            "length_buckets", "hard_negative_group", "episodes",
+                            "text_negatives"});
     TrainConfig& tc = c.train;
     read(t, "epochs", tc.epochs);
     read(t, "batch_size", tc.batch_size);
@@ -179,6 +180,9 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
     read(t, "length_buckets", tc.length_buckets);
     read(t, "hard_negative_group", tc.hard_negative_group);
     read(t, "episodes", tc.episodes);
+    read(t, "text_negatives", tc.text_negatives);
+    CLASP_CHECK(tc.text_negatives >= 0 && tc.text_negatives <= 16,
+                "config: train.text_negatives must be in [0, 16], got ", tc.text_negatives);
     CLASP_CHECK(tc.episodes >= 0, "config: train.episodes must be >= 0 (0 = all), got ",
                 tc.episodes);
     parse_decay(tc.decay);
@@ -240,6 +244,7 @@ json ClaspConfig::to_json() const {
               {"hard_negative_group", train.hard_negative_group},
               {"episodes", train.episodes}}}};
   if (samples != 1) j["loss"]["samples"] = samples;
+  if (train.text_negatives != 0) j["train"]["text_negatives"] = train.text_negatives;
   if (sigma_detach) j["head"]["sigma_detach"] = true;
   if (behaviour_block_relations) j["behaviour"]["block_relations"] = true;
   return j;

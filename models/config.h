@@ -18,7 +18,7 @@
 //     "train": {"epochs":40, "batch_size":64, "lr":1e-3, "min_lr_ratio":0.05, "warmup_steps":100,
 //               "decay":"cosine", "weight_decay":0.01, "clip_norm":1.0, "threads":2,
 //               "seed":1, "checkpoint_every":5, "length_buckets":0, "hard_negative_group":0,
-//               "episodes":0}
+//               "episodes":0, "text_negatives":0}
 //   }
 #pragma once
 
@@ -54,6 +54,10 @@ struct TrainConfig {
   // > 0: clasp-train uses only the first this many episodes of its --data (episode i of a split
   // depends only on (seed, i), so the first N of a larger set ARE the N-episode set).
   int episodes = 0;
+  // > 0 (beyond the paper): each episode of a batch brings this many near-miss commands as extra
+  // text negatives: commands about its pushed block that the behaviour did not achieve
+  // (models/train/text_negatives.h).
+  int text_negatives = 0;
 };
 
 struct ClaspConfig {

@@ -76,6 +76,8 @@ struct BatchTerms {
 AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const sim::Dataset& data,
                      const JointRun& run, std::vector<JointEpoch>* epochs, AuxTrainStats* stats) {
   const models::TrainConfig& tc = model.config().train;
+  CLASP_CHECK(tc.text_negatives == 0, "joint training draws no near-miss text negatives: "
+              "train.text_negatives must be 0 in its CLASP config, got ", tc.text_negatives);
   const AuxTrainConfig& t = config.train;
   CLASP_CHECK(data.episodes.size() >= 2, "joint training needs at least 2 episodes");
   CLASP_CHECK(t.beta_align > 0 || t.beta_caption > 0 || t.beta_policy > 0,

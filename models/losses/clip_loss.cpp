@@ -23,17 +23,17 @@ S softmax_rows_nll(const Mat<S>& m, Mat<S>& p) {
 
 template <typename S>
 S clip_loss_forward(const Mat<S>& za, const Mat<S>& zb, S log_scale, ClipLossCache<S>& c) {
-  CLASP_CHECK(za.rows() == zb.rows() && za.cols() == zb.cols() && za.rows() >= 1,
+  CLASP_CHECK(za.rows() >= zb.rows() && za.cols() == zb.cols() && zb.rows() >= 1,
               "clip loss: shapes (", za.rows(), ",", za.cols(), ") and (", zb.rows(), ",",
-              zb.cols(), ") must match");
-  const Eigen::Index n = za.rows();
+              zb.cols(), "): need the same width and at least as many rows on the first side");
+  const Eigen::Index n = zb.rows();
   c.za = za;
   c.zb = zb;
   c.scale = std::exp(log_scale);
-  c.logits.resize(n, n);
+  c.logits.resize(za.rows(), n);
   c.logits.noalias() = za * zb.transpose();
   c.logits *= c.scale;
-  const S a = softmax_rows_nll<S>(c.logits, c.p_rows);
+  const S a = softmax_rows_nll<S>(Mat<S>(c.logits.topRows(n)), c.p_rows);
   Mat<S> pt;
   const S b = softmax_rows_nll<S>(Mat<S>(c.logits.transpose()), pt);
   c.p_cols = pt.transpose();
@@ -42,13 +42,14 @@ S clip_loss_forward(const Mat<S>& za, const Mat<S>& zb, S log_scale, ClipLossCac
 
 template <typename S>
 void clip_loss_backward(const ClipLossCache<S>& c, Mat<S>& dza, Mat<S>& dzb, S& dlog_scale) {
-  const Eigen::Index n = c.logits.rows();
-  // dL/dlogits = 0.5/N * ((P_rows - I) + (P_cols - I)).
-  Mat<S> g = c.p_rows + c.p_cols;
-  g.diagonal().array() -= S(2);
+  const Eigen::Index n = c.logits.cols();
+  // dL/dlogits = 0.5/N * ((P_rows - I) on the first N rows + (P_cols - I)).
+  Mat<S> g = c.p_cols;
+  g.topRows(n) += c.p_rows;
+  g.topRows(n).diagonal().array() -= S(2);
   g *= S(0.5) / static_cast<S>(n);
   dlog_scale = g.cwiseProduct(c.logits).sum();
-  dza.resize(n, c.za.cols());
+  dza.resize(c.za.rows(), c.za.cols());
   dzb.resize(n, c.zb.cols());
   dza.noalias() = (g * c.zb) * c.scale;
   dzb.noalias() = (g.transpose() * c.za) * c.scale;

@@ -39,7 +39,14 @@ ClaspLosses ClaspNetT<S>::compute(const ClaspBatch<S>& batch, uint64_t seed, boo
   GaussianOut<S> gt, gb;
   typename TextEncoderT<S>::Cache ct;
   typename BehaviourEncoderT<S>::Cache cb;
-  text_.forward(batch.tokens, gt, ct, drop);
+  const Eigen::Index pairs = static_cast<Eigen::Index>(batch.tokens.size());
+  if (batch.negative_tokens.empty()) {
+    text_.forward(batch.tokens, gt, ct, drop);
+  } else {  // the negatives are rows B.. of the text side: one encoder pass over all of them
+    std::vector<std::vector<int>> texts = batch.tokens;
+    texts.insert(texts.end(), batch.negative_tokens.begin(), batch.negative_tokens.end());
+    text_.forward(texts, gt, ct, drop);
+  }
   behaviour_.forward(batch.steps, batch.layout, gb, cb, drop);
   // One (z_text, z_behaviour) pair per sample; sample 0 is drawn first (et then eb), so one
   // sample reproduces the single-sample objective draw for draw.
@@ -64,20 +71,30 @@ ClaspLosses ClaspNetT<S>::compute(const ClaspBatch<S>& batch, uint64_t seed, boo
   const S w = static_cast<S>(config_.kl_weight) * b1;
   Mat<S> dmt = Mat<S>::Zero(gt.mu.rows(), gt.mu.cols()), dst = dmt;
   Mat<S> dmb = Mat<S>::Zero(gb.mu.rows(), gb.mu.cols()), dsb = dmb;
-  l.kl_text = kl_standard_normal<S>(gt.mu, gt.sigma, backward ? w : S(0), &dmt, &dst);
+  if (batch.negative_tokens.empty()) {
+    l.kl_text = kl_standard_normal<S>(gt.mu, gt.sigma, backward ? w : S(0), &dmt, &dst);
+  } else {  // the KL regularises the paired texts only: negatives enter the CLIP term alone
+    Mat<S> dm = Mat<S>::Zero(pairs, gt.mu.cols()), ds = dm;
+    l.kl_text = kl_standard_normal<S>(Mat<S>(gt.mu.topRows(pairs)), Mat<S>(gt.sigma.topRows(pairs)),
+                                      backward ? w : S(0), &dm, &ds);
+    dmt.topRows(pairs) = dm;
+    dst.topRows(pairs) = ds;
+  }
   l.kl_behaviour = kl_standard_normal<S>(gb.mu, gb.sigma, backward ? w : S(0), &dmb, &dsb);
   l.total = aux.align_weight * (l.clip + config_.kl_weight * (l.kl_text + l.kl_behaviour));
   Mat<S> dxt = Mat<S>::Zero(gt.mu.rows(), gt.mu.cols());
   Mat<S> dxb = Mat<S>::Zero(gb.mu.rows(), gb.mu.cols());
   if (aux.terms) {
-    l.extra = aux.terms(zt[0], zb[0], dxt, dxb);
-    CLASP_CHECK(dxt.rows() == gt.mu.rows() && dxt.cols() == gt.mu.cols() &&
+    Mat<S> dxt_pairs = Mat<S>::Zero(pairs, gt.mu.cols());
+    l.extra = aux.terms(Mat<S>(zt[0].topRows(pairs)), zb[0], dxt_pairs, dxb);
+    CLASP_CHECK(dxt_pairs.rows() == pairs && dxt_pairs.cols() == gt.mu.cols() &&
                     dxb.rows() == gb.mu.rows() && dxb.cols() == gb.mu.cols(),
                 "CLASP batch: extra-loss gradients have the wrong shape");
+    dxt.topRows(pairs) = dxt_pairs;
     l.total += l.extra;
   }
   l.temperature = std::exp(-static_cast<double>(log_scale_.value(0, 0)));
-  l.sigma_text = static_cast<double>(gt.sigma.mean());
+  l.sigma_text = static_cast<double>(gt.sigma.topRows(pairs).mean());
   l.sigma_behaviour = static_cast<double>(gb.sigma.mean());
   if (!backward) return l;
   const S per_sample = b1 / static_cast<S>(samples);

@@ -6,7 +6,9 @@
 // With `samples` S > 1 the CLIP term is the mean over S independent samples per side (the same
 // objective in expectation, a lower-variance gradient: the sigmas' gradient is a product of the
 // noise and the logits' gradient, and one draw mostly carries the noise).
-// Row i of the text batch and row i of the behaviour batch are a positive pair.
+// Row i of the text batch and row i of the behaviour batch are a positive pair. A batch may also
+// carry text-only negatives (no behaviour of their own): every behaviour's CLIP softmax over texts
+// includes them (clip_loss.h), e.g. near-miss commands it did not achieve (train/text_negatives.h).
 #pragma once
 
 #include <cstdint>
@@ -30,12 +32,14 @@ struct ClaspNetConfig {
   int samples = 1;                 // reparameterised samples per side averaged in the CLIP term
 };
 
-/// One training batch: B token sequences and B padded step sequences.
+/// One training batch: B token sequences and B padded step sequences, plus M >= 0 text-only
+/// negatives.
 template <typename S>
 struct ClaspBatch {
-  std::vector<std::vector<int>> tokens;  // B
-  Mat<S> steps;                          // (B*T, in_dim)
-  SeqLayout layout;                      // of steps
+  std::vector<std::vector<int>> tokens;           // B
+  Mat<S> steps;                                   // (B*T, in_dim)
+  SeqLayout layout;                               // of steps
+  std::vector<std::vector<int>> negative_tokens;  // M: texts no behaviour of the batch pairs with
 };
 
 struct ClaspLosses {
@@ -49,7 +53,8 @@ struct ClaspLosses {
 /// paper's total loss b1 L_align + b2 L_caption + b3 L_pi). `terms` gets the samples z_text,
 /// z_behaviour (B, D) the alignment loss sees (the first of them with `samples` > 1; the means
 /// for the deterministic variant), returns
-/// the (already weighted) extra loss and writes its gradients dz_text, dz_behaviour (B, D); they
+/// the (already weighted) extra loss and writes its gradients dz_text, dz_behaviour (B, D) (the
+/// batch's negative texts are not among them); they
 /// flow back into both encoders with the alignment gradients. align_weight is b1 (it scales the
 /// CLIP and KL terms; 0 trains the encoders on the extra terms alone).
 template <typename S>

@@ -1,5 +1,7 @@
 #include "models/train/episode_data.h"
 
+#include "models/train/text_negatives.h"
+
 namespace clasp::models {
 
 std::vector<float> flat_actions(const sim::Episode& e) {
@@ -15,9 +17,11 @@ std::vector<float> flat_actions(const sim::Episode& e) {
 std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim::Dataset& data,
                                               bool successful_only) {
   std::vector<PreparedEpisode> out;
+  std::vector<const sim::Episode*> kept;
   out.reserve(data.episodes.size());
   for (const auto& e : data.episodes) {
     if (successful_only && !e.success) continue;
+    kept.push_back(&e);
     CLASP_CHECK(e.feature_dim == model.feature_dim(), "episode ", e.id, " has feature_dim ",
                 e.feature_dim, " but the model expects ", model.feature_dim());
     PreparedEpisode p;
@@ -28,6 +32,12 @@ std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim
     if (p.phrasings.empty()) p.phrasings.push_back(model.tokens(e.instruction));
     p.label = e.label;
     out.push_back(std::move(p));
+  }
+  if (model.config().train.text_negatives > 0) {
+    const TextNegatives negatives(model);
+    // ~150 oracle checks per episode: spread over the training threads.
+#pragma omp parallel for schedule(dynamic, 256)
+    for (size_t i = 0; i < out.size(); ++i) out[i].near_misses = negatives.near_misses(*kept[i]);
   }
   return out;
 }

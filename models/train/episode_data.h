@@ -2,6 +2,7 @@
 // every phrasing, the instruction and the semantic label.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@ struct PreparedEpisode {
   std::vector<std::vector<int>> phrasings;   // token ids of every phrasing
   std::string instruction;                   // the episode's own text
   sim::SemanticLabel label;
+  // Indices into sim::all_labels() of the near-miss commands (TextNegatives::near_misses); filled
+  // only for a model whose train.text_negatives > 0.
+  std::vector<uint16_t> near_misses;
 };
 
 /// Actions of an episode as a flat T x 2 float array (metres).
@@ -22,7 +26,8 @@ std::vector<float> flat_actions(const sim::Episode& e);
 /// Prepares every episode for `model` (feature width checked; bad episodes -> clasp::Error).
 /// With `successful_only`, failed demonstrations are left out: their instruction names a task the
 /// behaviour did not achieve, so as a training pair it is mislabelled (and it runs to the step
-/// limit, padding its whole batch to 200 rows).
+/// limit, padding its whole batch to 200 rows). For a model trained with text negatives
+/// (train.text_negatives > 0) each episode's near misses are listed too.
 std::vector<PreparedEpisode> prepare_episodes(const ClaspModel& model, const sim::Dataset& data,
                                               bool successful_only = false);
 /// The behaviour embedding of every episode of `data`, in order (feature width checked).

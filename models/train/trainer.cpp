@@ -1,6 +1,7 @@
 #include "models/train/trainer.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <chrono>
 #include <malloc.h>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "common/progress.h"
 #include "models/optim/adamw.h"
 #include "models/train/batch_order.h"
+#include "models/train/text_negatives.h"
 #include "models/train/word_dropout.h"
 
 namespace clasp::models {
@@ -83,6 +85,14 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
                    tc.min_lr_ratio};
   ParamList<float> params;
   model.net().collect(params);
+  std::unique_ptr<TextNegatives> negatives;
+  if (tc.text_negatives > 0) {
+    negatives = std::make_unique<TextNegatives>(model);
+    const bool listed = std::any_of(train.begin(), train.end(),
+                                    [](const PreparedEpisode& e) { return !e.near_misses.empty(); });
+    CLASP_CHECK(listed, "train.text_negatives ", tc.text_negatives,
+                ": no episode lists near misses (prepare_episodes with this model's config)");
+  }
 
   std::vector<EpochStats> history;
   if (state.contains("history"))
@@ -110,6 +120,8 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
   for (int epoch = start_epoch; epoch < tc.epochs; ++epoch) {
     if (run.stop_after_epochs > 0 && epoch - start_epoch >= run.stop_after_epochs) break;
     Rng rng = Rng::stream(tc.seed, static_cast<uint64_t>(epoch));
+    // A stream of its own, so that runs without negatives keep every other draw.
+    Rng negative_rng = Rng::stream(tc.seed + 0x6e65676174697665ull, static_cast<uint64_t>(epoch));
     const std::vector<size_t> order =
         epoch_order(train, {bs, tc.length_buckets, tc.hard_negative_group}, rng);
     std::vector<size_t> phrasing(train.size());
@@ -121,8 +133,10 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
       std::span<const size_t> idx(order.data() + s * bs, bs);
       std::vector<size_t> ph;
       for (size_t i : idx) ph.push_back(phrasing[i]);
-      const ClaspBatch<float> batch =
-          make_batch(train, idx, ph, model.config().text_unk_dropout, &rng);
+      ClaspBatch<float> batch = make_batch(train, idx, ph, model.config().text_unk_dropout, &rng);
+      if (negatives)
+        for (size_t i : idx)
+          negatives->draw(train[i].near_misses, tc.text_negatives, negative_rng, batch.negative_tokens);
       es.fill += static_cast<double>(std::accumulate(batch.layout.lengths.begin(),
                                                      batch.layout.lengths.end(), 0)) /
                  std::max(batch.layout.rows(), 1);

@@ -110,6 +110,17 @@ TEST(ClaspConfig, SamplesParseReachTheNetAndRoundTrip) {
   EXPECT_EQ(ClaspConfig::from_json(c.to_json()).samples, 4);
 }
 
+TEST(ClaspConfig, TextNegativesParseRoundTripAndAreBounded) {
+  const ClaspConfig def = ClaspConfig::from_json(nlohmann::json::object());
+  EXPECT_EQ(def.train.text_negatives, 0);
+  EXPECT_FALSE(def.to_json()["train"].contains("text_negatives"));  // old models keep their bytes
+  const ClaspConfig c = ClaspConfig::from_json({{"train", {{"text_negatives", 2}}}});
+  EXPECT_EQ(c.train.text_negatives, 2);
+  EXPECT_EQ(ClaspConfig::from_json(c.to_json()).train.text_negatives, 2);
+  EXPECT_THROW(ClaspConfig::from_json({{"train", {{"text_negatives", -1}}}}), Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"train", {{"text_negatives", 17}}}}), Error);
+}
+
 TEST(ClaspConfig, SigmaDetachParsesReachesBothHeadsAndRoundTrips) {
   const ClaspConfig def;
   EXPECT_FALSE(def.sigma_detach);

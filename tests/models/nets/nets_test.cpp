@@ -91,12 +91,13 @@ TEST(Nets, BehaviourEncoderGradCheckIncludingInput) {
   EXPECT_TRUE(res.ok) << res.worst;
 }
 
-void check_objective(bool distributional, double dropout, int samples = 1) {
+void check_objective(bool distributional, double dropout, int samples = 1, bool negatives = false) {
   Rng rng(3);
   ClaspNetConfig c = tiny_config(distributional, dropout);
   c.samples = samples;
   ClaspNetT<double> net(c, rng);
-  const auto batch = tiny_batch();
+  auto batch = tiny_batch();
+  if (negatives) batch.negative_tokens = {{2, 6, 5, 3}, {2, 8, 3}};
   ParamList<double> params;
   net.collect(params);
   zero_grads(params);
@@ -169,6 +170,27 @@ TEST(Nets, DistributionalObjectiveGradCheck) { check_objective(true, 0.0); }
 TEST(Nets, DeterministicObjectiveGradCheck) { check_objective(false, 0.0); }
 TEST(Nets, ObjectiveGradCheckWithDropout) { check_objective(true, 0.3); }
 TEST(Nets, ObjectiveGradCheckWithSeveralSamples) { check_objective(true, 0.0, 3); }
+TEST(Nets, ObjectiveGradCheckWithTextNegatives) {
+  check_objective(true, 0.0, 1, true);
+  check_objective(false, 0.0, 1, true);
+}
+
+// Text-only negatives join every behaviour's softmax over texts: the loss grows, and the text
+// encoder is run once over pairs and negatives, so the pairs' own terms are those of the plain
+// batch (deterministic variant: no noise draws differ).
+TEST(Nets, TextNegativesRaiseTheLossAndLeaveThePairsAlone) {
+  Rng rng(3);
+  ClaspNetT<double> net(tiny_config(false, 0.0), rng);
+  auto plain = tiny_batch(), with = tiny_batch();
+  with.negative_tokens = {{2, 6, 5, 3}, {2, 8, 3}};
+  const ClaspLosses a = net.compute(plain, 5, false, false), b = net.compute(with, 5, false, false);
+  EXPECT_GT(b.clip, a.clip);
+  EXPECT_DOUBLE_EQ(b.sigma_text, a.sigma_text);  // reported over the paired texts
+  // A negative identical to a batch text is a false negative: the loss rises further still.
+  auto copy = tiny_batch();
+  copy.negative_tokens = {copy.tokens[0], copy.tokens[1]};
+  EXPECT_GT(net.compute(copy, 5, false, false).clip, a.clip);
+}
 
 // Averaging the CLIP term over S samples keeps its expectation and divides its variance over
 // noise draws by ~S: over 40 seeds, 8 samples must cut the spread of the loss by well over 2x

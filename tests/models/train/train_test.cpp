@@ -111,6 +111,33 @@ TEST(Train, DeterministicAndResumable) {
   }
 }
 
+// Near-miss text negatives (train.text_negatives): the run is deterministic, trains other weights
+// than the plain run (the negatives reach the encoders) and leaves the plain run's random stream
+// alone; a model asking for them refuses episodes prepared without their near misses.
+TEST(Train, TextNegativesAreDeterministicAndReachTheEncoders) {
+  ClaspConfig c = small_config("distributional", 2);
+  ClaspConfig cn = c;
+  cn.train.text_negatives = 2;
+  ClaspModel plain = fresh(c), a = fresh(cn), b = fresh(cn);
+  const auto data = prepare_episodes(a, small_train(), true);
+  ASSERT_FALSE(data.front().near_misses.empty());
+  TrainRun run;
+  run.progress = false;
+  const auto sa = train_clasp(a, data, nullptr, run);
+  train_clasp(b, data, nullptr, run);
+  EXPECT_EQ(flat_params(a), flat_params(b));
+  EXPECT_TRUE(std::isfinite(sa.back().loss));
+  train_clasp(plain, prepare_episodes(plain, small_train(), true), nullptr, run);
+  EXPECT_NE(flat_params(plain), flat_params(a));
+  // The near misses are ignored by a plain model's run: it equals a run on episodes without them.
+  ClaspModel plain2 = fresh(c);
+  train_clasp(plain2, data, nullptr, run);
+  EXPECT_EQ(flat_params(plain2), flat_params(plain));
+
+  ClaspModel asks = fresh(cn);
+  EXPECT_THROW(train_clasp(asks, prepare_episodes(plain, small_train(), true), nullptr, run), Error);
+}
+
 TEST(Train, LengthBucketsPadLess) {
   // Batches cut from length-sorted runs pad less than plain shuffled ones: the episodes' lengths
   // differ (the families take from a handful to dozens of steps).
