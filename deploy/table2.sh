@@ -78,12 +78,12 @@ for set in unseen fresh; do
   done
 done
 
-cell() {  # row set jq-path: "s1 / s2 / s3 (mean ± sd)" in percent
+cell() {  # row set jq-path: "s1 / s2 / s3 (mean ± sd)" in percent, one decimal
   local vals=()
   for s in $SEEDS; do vals+=("$(jq "$3 * 100" "$OUT/$1.$2.s$s.json")"); done
-  echo "$(printf '%s\n' "${vals[@]}" | jq -s -r 'map(. * 10 | round / 10) | join(" / ")')" \
-       "($(printf '%s\n' "${vals[@]}" | mean_sd))"
+  echo "$(printf '%.1f\n' "${vals[@]}" | paste -sd/ | sed 's|/| / |g') ($(printf '%s\n' "${vals[@]}" | mean_sd))"
 }
+pct() { printf '%.2f' "$(jq "$2 * 100" "$1")"; }  # file jq-path
 echo "| Table II (B), beam 5, seeds 1 / 2 / 3 (mean ± sd) | unseen: exact label | unseen: describes" \
      "| unseen, held-out combinations: exact | unseen, seen labels: exact | fresh episodes: exact" \
      "| fresh episodes: describes | paper |"
@@ -95,8 +95,8 @@ for row in dist:distributional:46.6 det:deterministic:40.0 seq2seq:Seq2Seq:26.6;
        "| $(cell "$key" unseen .by_subgroup.seen_label.accuracy) | $(cell "$key" fresh .accuracy)" \
        "| $(cell "$key" fresh .describes) | $paper |"
 done
-echo "Chance of 'describes' for a uniformly random label: unseen $(jq '.chance_describes * 100' \
-  "$OUT/dist.unseen.s1.json") %, fresh $(jq '.chance_describes * 100' "$OUT/dist.fresh.s1.json") %." \
-  "Exact label of a captioner that always describes the behaviour, naming one of the labels that" \
-  "do at random: unseen $(jq '.uniform_describer_exact * 100' "$OUT/dist.unseen.s1.json") %, fresh" \
-  "$(jq '.uniform_describer_exact * 100' "$OUT/dist.fresh.s1.json") %."
+for set in unseen fresh; do
+  echo "$set: chance of 'describes' for a uniformly random label $(pct "$OUT/dist.$set.s1.json" .chance_describes) %;" \
+       "exact label of a captioner that always describes the behaviour, naming one of the labels" \
+       "that do at random, $(pct "$OUT/dist.$set.s1.json" .uniform_describer_exact) %"
+done
