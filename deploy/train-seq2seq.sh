@@ -41,6 +41,8 @@ EPISODES=20000
 [[ "$BUDGET" == heads ]] || EPISODES=160000
 [[ -f "$TRAIN/episodes.bin" ]] || "$SIM" generate --split train --episodes "$EPISODES" --seed 1001 --out "$TRAIN" --threads 2
 [[ -f "$HEADS/unseen/episodes.bin" ]] || "$SIM" generate --split unseen --episodes 300 --seed 2002 --out "$HEADS/unseen" --threads 2
-"$AUX" joint --config "$ROOT/deploy/configs/clasp-deterministic.json" \
+# Seq2Seq has no text side, so the deterministic config's near-miss text negatives do not apply.
+jq 'del(.train.text_negatives)' "$ROOT/deploy/configs/clasp-deterministic.json" > "$OUT/$NAME.encoder.json"
+"$AUX" joint --config "$OUT/$NAME.encoder.json" \
   --aux-config "$ROOT/deploy/configs/aux-seq2seq.json" --data "$TRAIN" --out "$OUT/$NAME.model" --seed "$SEED"
 "$AUX" caption --model "$OUT/$NAME.model" --data "$HEADS/unseen" --beam 5 --decoded

@@ -1,6 +1,8 @@
 // Training-step throughput of the CLASP objective (forward + backward + AdamW) at the default
 // config's sizes, reported as GFLOP/s of the matrix products (counted analytically below), next
 // to a plain Eigen GEMM of similar shape, so the two can be compared side by side as a ratio.
+// The second argument is train.text_negatives: that many near-miss texts per episode join the text
+// side (extra text-encoder rows and CLIP columns), so /1/0 against /1/2 is the option's cost.
 //   ./build-models/tests/bench/models_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
@@ -29,31 +31,37 @@ ClaspNetConfig bench_config() {
 }
 
 // Multiply-add FLOPs (2 per MAC) of one forward pass; backward does two products per forward one.
-double forward_flops() {
+double forward_flops(int negatives) {
   auto tf = [](double rows, double T, double B) {
     const double per_layer = 2 * rows * kD * 3 * kD + 2 * rows * kD * kD +
                              2 * rows * kD * kFfn * 2 + 2 * 2 * B * T * T * kD;
     return kLayers * per_layer;
   };
   auto head = [](double B) { return 2 * B * (kD * kHidden + kHidden * kHidden + kHidden * 2 * kEmbed); };
-  const double beh_rows = kBatch * (kSteps + 1.0), txt_rows = kBatch * double(kTokens);
+  const double texts = kBatch * (1.0 + negatives);
+  const double beh_rows = kBatch * (kSteps + 1.0), txt_rows = texts * kTokens;
   const double input_mlp = 2.0 * kBatch * kSteps * (kFeat * kD + kD * kD);
-  const double clip = 2.0 * kBatch * kBatch * kEmbed;
-  return tf(beh_rows, kSteps + 1, kBatch) + tf(txt_rows, kTokens, kBatch) + input_mlp +
-         2 * head(kBatch) + clip;
+  const double clip = 2.0 * texts * kBatch * kEmbed;
+  return tf(beh_rows, kSteps + 1, kBatch) + tf(txt_rows, kTokens, texts) + input_mlp +
+         head(kBatch) + head(texts) + clip;
 }
 
 void BM_ClaspTrainStep(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
+  const int negatives = static_cast<int>(state.range(1));
   Eigen::setNbThreads(threads);
   clasp::Rng rng(1);
   ClaspNetT<float> net(bench_config(), rng);
   ClaspBatch<float> b;
   std::vector<int> lengths;
-  for (int i = 0; i < kBatch; ++i) {
+  auto random_text = [&] {
     std::vector<int> t(kTokens);
     for (auto& x : t) x = 4 + static_cast<int>(rng.below(56));
-    b.tokens.push_back(t);
+    return t;
+  };
+  for (int i = 0; i < kBatch; ++i) {
+    b.tokens.push_back(random_text());
+    for (int k = 0; k < negatives; ++k) b.negative_tokens.push_back(random_text());
     lengths.push_back(kSteps);
   }
   b.layout = SeqLayout::from_lengths(lengths);
@@ -67,13 +75,19 @@ void BM_ClaspTrainStep(benchmark::State& state) {
     benchmark::DoNotOptimize(net.compute(b, ++seed, true, true));
     opt.step(params, 1e-4);
   }
-  const double flops = 3.0 * forward_flops();  // forward + 2x for backward
+  const double flops = 3.0 * forward_flops(negatives);  // forward + 2x for backward
   state.counters["GFLOP/s"] =
       benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["episodes/s"] =
       benchmark::Counter(kBatch, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_ClaspTrainStep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ClaspTrainStep)
+    ->Args({1, 0})
+    ->Args({1, 2})
+    ->Args({2, 0})
+    ->Args({2, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The dominant product of a step: (B*T, d) x (d, 3d), the qkv projection.
 void BM_GemmQkvShape(benchmark::State& state) {

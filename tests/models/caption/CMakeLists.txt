@@ -18,5 +18,8 @@ set_tests_properties(models_caption_test PROPERTIES ENVIRONMENT "OMP_NUM_THREADS
 # The decoder's key/value cache against the full recompute (logits, steps, beams).
 clasp_test(models_caption_decode_test LIBS clasp_caption SOURCES incremental_decode_test.cpp)
 set_tests_properties(models_caption_decode_test PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+# Quality floors of the shipped heads on freshly generated data (captions, generation).
+clasp_test(models_shipped_heads_test LIBS clasp_aux SOURCES shipped_heads_test.cpp)
+set_tests_properties(models_shipped_heads_test PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 clasp_test(models_tables_test LIBS clasp_aux SOURCES tables_test.cpp LABEL e2e)
 set_tests_properties(models_tables_test PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
