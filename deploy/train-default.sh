@@ -7,12 +7,13 @@
 #      seed 2002
 #   2. clasp-train both variants (deploy/configs/clasp-{distributional,deterministic}.json), each at
 #      its config's train.seed (1 for both: of training seeds 1-3 the run with the lowest final
-#      training loss; docs/models.md, "Session 9" and "Session 10"), one after the other (~13-18 min
-#      each on one core). One recipe for both but the learning rate (AdamW 0.001 distributional,
+#      training loss; docs/models.md, "Session 9", "Session 10" and "Session 12"), one after the
+#      other (~15-25 min each on one core). One recipe for both but the learning rate (AdamW 0.001 distributional,
 #      0.0005 deterministic; docs/models.md, "Session 4" to "Session 10"): all 160000 episodes,
 #      batch 128, 12 epochs, behaviour rows strided by 4 plus one input row per block holding its
 #      offsets to the other blocks (behaviour.stride, behaviour.block_tokens,
-#      behaviour.block_relations)
+#      behaviour.block_relations); the distributional variant also draws 2 near-miss text
+#      negatives per episode (train.text_negatives, since session 12: docs/models.md)
 #   3. export the distributional model (no optimiser state) to deploy/data/clasp-default.model
 #   4. clasp-eval retrieval on unseen: gallery 15 (200 random galleries, seed 1) and the whole split,
 #      scores ip and csd; the markdown table goes to out/models/results-table.md
