@@ -30,8 +30,6 @@ CaptionExample judged(const models::Tokenizer& tok, const std::vector<Hypothesis
   CaptionExample ex;
   ex.truth = episode.instruction;
   ex.describing_labels = static_cast<int>(sim::describing_labels(episode).size());
-  ex.chance_describes = static_cast<double>(ex.describing_labels) /
-                        static_cast<double>(sim::all_labels().size());
   ex.truth_label = episode.label.key();
   ex.held_out_label = sim::label_held_out(episode.label);
   if (hyps.empty()) return ex;
@@ -50,6 +48,10 @@ CaptionExample judged(const models::Tokenizer& tok, const std::vector<Hypothesis
   return ex;
 }
 }  // namespace
+
+double CaptionExample::chance_describes() const {
+  return static_cast<double>(describing_labels) / static_cast<double>(sim::all_labels().size());
+}
 
 json CaptionEval::to_json(size_t max_examples) const {
   json ex = json::array();
@@ -80,7 +82,7 @@ json CaptionEval::by_subgroup() const {
         ++n;
         right += e.correct;
         described += e.describes;
-        uniform += e.describing_labels > 0 ? 1.0 / e.describing_labels : 0.0;
+        uniform += e.uniform_describer();
       }
     if (n == 0) continue;
     out[held_out ? "held_out_label" : "seen_label"] = {{"episodes", n},
@@ -99,8 +101,8 @@ void CaptionEval::add(CaptionExample ex) {
   block += ex.block;
   target += ex.target;
   describes += ex.describes;
-  chance_describes += ex.chance_describes;
-  uniform_describer += ex.describing_labels > 0 ? 1.0 / ex.describing_labels : 0.0;
+  chance_describes += ex.chance_describes();
+  uniform_describer += ex.uniform_describer();
   examples.push_back(std::move(ex));
 }
 

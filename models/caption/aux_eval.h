@@ -32,18 +32,21 @@ struct CaptionExample {
   // command, posed at the episode's first state, is achieved at its last. The paper judged its
   // captions by watching the behaviour; this is the automatic stand-in.
   bool describes = false;
-  double chance_describes = 0;  // the share of all grammar labels that describe this episode
   int describing_labels = 0;    // how many grammar labels describe it (its own among them)
   std::string truth_label, caption_label;  // SemanticLabel::key(); caption_label empty if unparsed
   bool held_out_label = false;  // the episode's label is a held-out combination (sim::label_held_out)
   double log_prob = 0;
+  /// The share of all grammar labels that describe this episode (a random label's chance).
+  double chance_describes() const;
+  /// 1 / describing_labels: the chance that a random one of the describing labels is the truth.
+  double uniform_describer() const { return describing_labels > 0 ? 1.0 / describing_labels : 0.0; }
 };
 struct CaptionEval {
   int episodes = 0, correct = 0, well_formed = 0;
   int family = 0, block = 0, target = 0;  // captions with that label field right
   int describes = 0;                      // captions that describe what the behaviour did
-  double chance_describes = 0;            // sum over episodes of CaptionExample::chance_describes
-  double uniform_describer = 0;           // sum over episodes of 1 / describing_labels
+  double chance_describes = 0;            // sum over episodes of CaptionExample::chance_describes()
+  double uniform_describer = 0;           // sum over episodes of CaptionExample::uniform_describer()
   std::vector<CaptionExample> examples;  // every episode, in dataset order
   double accuracy() const { return share(correct); }
   /// What naming a uniformly random grammar label would score on `describes`.

@@ -525,9 +525,9 @@ TEST(AuxHeads, RetrievedCaptionsAreGrammarPhrasings) {
       EXPECT_TRUE(ex.describes) << ex.caption;
     }
     if (e.success) {
-      EXPECT_GT(ex.chance_describes, 0.0);  // its own label at least
+      EXPECT_GT(ex.chance_describes(), 0.0);  // its own label at least
     }
-    EXPECT_LT(ex.chance_describes, 0.05);
+    EXPECT_LT(ex.chance_describes(), 0.05);
     EXPECT_EQ(ex.describing_labels, static_cast<int>(sim::describing_labels(e).size()));
     EXPECT_EQ(ex.truth_label, e.label.key());
     EXPECT_EQ(ex.caption_label, label ? label->key() : "");
