@@ -164,7 +164,7 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
     check_keys(t, "train", {"epochs", "batch_size", "lr", "min_lr_ratio", "warmup_steps", "decay",
                             "weight_decay", "clip_norm", "threads", "seed", "checkpoint_every",
                             "length_buckets", "hard_negative_group", "episodes",
-                            "text_negatives"});
+                            "text_negatives", "text_negatives_after"});
     TrainConfig& tc = c.train;
     read(t, "epochs", tc.epochs);
     read(t, "batch_size", tc.batch_size);
@@ -183,6 +183,12 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
     read(t, "text_negatives", tc.text_negatives);
     CLASP_CHECK(tc.text_negatives >= 0 && tc.text_negatives <= 16,
                 "config: train.text_negatives must be in [0, 16], got ", tc.text_negatives);
+    read(t, "text_negatives_after", tc.text_negatives_after);
+    CLASP_CHECK(tc.text_negatives_after >= 0 && tc.text_negatives_after < tc.epochs,
+                "config: train.text_negatives_after must be in [0, epochs), got ",
+                tc.text_negatives_after);
+    CLASP_CHECK(tc.text_negatives_after == 0 || tc.text_negatives > 0,
+                "config: train.text_negatives_after needs train.text_negatives > 0");
     CLASP_CHECK(tc.episodes >= 0, "config: train.episodes must be >= 0 (0 = all), got ",
                 tc.episodes);
     parse_decay(tc.decay);
@@ -245,6 +251,8 @@ json ClaspConfig::to_json() const {
               {"episodes", train.episodes}}}};
   if (samples != 1) j["loss"]["samples"] = samples;
   if (train.text_negatives != 0) j["train"]["text_negatives"] = train.text_negatives;
+  if (train.text_negatives_after != 0)
+    j["train"]["text_negatives_after"] = train.text_negatives_after;
   if (sigma_detach) j["head"]["sigma_detach"] = true;
   if (behaviour_block_relations) j["behaviour"]["block_relations"] = true;
   return j;

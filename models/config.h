@@ -18,7 +18,7 @@
 //     "train": {"epochs":40, "batch_size":64, "lr":1e-3, "min_lr_ratio":0.05, "warmup_steps":100,
 //               "decay":"cosine", "weight_decay":0.01, "clip_norm":1.0, "threads":2,
 //               "seed":1, "checkpoint_every":5, "length_buckets":0, "hard_negative_group":0,
-//               "episodes":0, "text_negatives":0}
+//               "episodes":0, "text_negatives":0, "text_negatives_after":0}
 //   }
 #pragma once
 
@@ -58,6 +58,10 @@ struct TrainConfig {
   // text negatives: commands about its pushed block that the behaviour did not achieve
   // (models/train/text_negatives.h).
   int text_negatives = 0;
+  // With text_negatives: the number of epochs trained without them before they join (a
+  // curriculum: the plain contrastive task first, the near misses once it is learnt). 0 = from
+  // the first epoch.
+  int text_negatives_after = 0;
 };
 
 struct ClaspConfig {

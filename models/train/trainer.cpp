@@ -134,7 +134,7 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
       std::vector<size_t> ph;
       for (size_t i : idx) ph.push_back(phrasing[i]);
       ClaspBatch<float> batch = make_batch(train, idx, ph, model.config().text_unk_dropout, &rng);
-      if (negatives)
+      if (negatives && epoch >= tc.text_negatives_after)
         for (size_t i : idx)
           negatives->draw(train[i].near_misses, tc.text_negatives, negative_rng, batch.negative_tokens);
       es.fill += static_cast<double>(std::accumulate(batch.layout.lengths.begin(),

@@ -121,6 +121,25 @@ TEST(ClaspConfig, TextNegativesParseRoundTripAndAreBounded) {
   EXPECT_THROW(ClaspConfig::from_json({{"train", {{"text_negatives", 17}}}}), Error);
 }
 
+TEST(ClaspConfig, TextNegativesAfterParsesRoundTripsAndIsBounded) {
+  EXPECT_FALSE(ClaspConfig{}.to_json()["train"].contains("text_negatives_after"));
+  const ClaspConfig c = ClaspConfig::from_json(
+      {{"train", {{"epochs", 12}, {"text_negatives", 2}, {"text_negatives_after", 6}}}});
+  EXPECT_EQ(c.train.text_negatives_after, 6);
+  EXPECT_EQ(ClaspConfig::from_json(c.to_json()).train.text_negatives_after, 6);
+  // Not before the first epoch, not at or past the last, not without negatives to add.
+  EXPECT_THROW(ClaspConfig::from_json(
+                   {{"train", {{"text_negatives", 2}, {"text_negatives_after", -1}}}}),
+               Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"train",
+                                        {{"epochs", 12},
+                                         {"text_negatives", 2},
+                                         {"text_negatives_after", 12}}}}),
+               Error);
+  EXPECT_THROW(ClaspConfig::from_json({{"train", {{"epochs", 12}, {"text_negatives_after", 6}}}}),
+               Error);
+}
+
 TEST(ClaspConfig, SigmaDetachParsesReachesBothHeadsAndRoundTrips) {
   const ClaspConfig def;
   EXPECT_FALSE(def.sigma_detach);

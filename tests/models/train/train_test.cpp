@@ -138,6 +138,32 @@ TEST(Train, TextNegativesAreDeterministicAndReachTheEncoders) {
   EXPECT_THROW(train_clasp(asks, prepare_episodes(plain, small_train(), true), nullptr, run), Error);
 }
 
+// train.text_negatives_after N: the first N epochs are the plain run's, bit for bit; the near
+// misses join after them, so the run ends away from both the plain one and the one that had them
+// from the first epoch.
+TEST(Train, TextNegativesJoinAfterTheirEpochs) {
+  ClaspConfig c = small_config("distributional", 2);
+  ClaspConfig from_start = c, after = c;
+  from_start.train.text_negatives = after.train.text_negatives = 2;
+  after.train.text_negatives_after = 1;
+  ClaspModel plain = fresh(c), early = fresh(from_start), late = fresh(after);
+  const auto data = prepare_episodes(late, small_train(), true);
+  TrainRun one;
+  one.progress = false;
+  one.stop_after_epochs = 1;
+  ClaspModel plain1 = fresh(c), late1 = fresh(after);
+  train_clasp(plain1, data, nullptr, one);
+  train_clasp(late1, data, nullptr, one);
+  EXPECT_EQ(flat_params(late1), flat_params(plain1));
+  TrainRun all;
+  all.progress = false;
+  train_clasp(plain, data, nullptr, all);
+  train_clasp(early, data, nullptr, all);
+  train_clasp(late, data, nullptr, all);
+  EXPECT_NE(flat_params(late), flat_params(plain));
+  EXPECT_NE(flat_params(late), flat_params(early));
+}
+
 TEST(Train, LengthBucketsPadLess) {
   // Batches cut from length-sorted runs pad less than plain shuffled ones: the episodes' lengths
   // differ (the families take from a handful to dozens of steps).
