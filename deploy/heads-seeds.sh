@@ -13,7 +13,7 @@
 # Prints, per cell, every seed's figure and the mean +- sample sd over the training seeds.
 #   bash deploy/heads-seeds.sh [MODEL] [OUT_DIR] [BUILD_DIR]
 #     (defaults: deploy/data/clasp-default.model, out/heads-seeds, build-caption)
-# Needs out/heads/{train,unseen} (deploy/train-heads.sh writes them). Two seeds train side by side
+# Needs out/models/default/train and out/heads/unseen (deploy/train-heads.sh writes them). Two seeds train side by side
 # (one thread each): ~35-40 min on the 2-core machine, then ~8 min of evaluation.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -22,6 +22,7 @@ OUT="${2:-$ROOT/out/heads-seeds}"
 BUILD="${3:-$ROOT/build-caption}"
 AUX="$BUILD/models/caption/clasp-eval-aux"
 DATA="$ROOT/out/heads"
+TRAIN="$ROOT/out/models/default/train"  # the heads' training set: deploy/train-heads.sh
 CONFIG="$ROOT/deploy/configs/aux-default.json"
 SEEDS="1 2 3"
 source "$ROOT/deploy/build-tools.sh"
@@ -29,11 +30,11 @@ source "$ROOT/deploy/stats.sh"
 build_tools "$BUILD" ON clasp-eval-aux
 export OMP_NUM_THREADS=1
 mkdir -p "$OUT"
-[[ -f "$DATA/train/episodes.bin" && -f "$DATA/unseen/episodes.bin" ]] ||
+[[ -f "$TRAIN/episodes.bin" && -f "$DATA/unseen/episodes.bin" ]] ||
   { echo "heads-seeds.sh: run deploy/train-heads.sh first (it generates $DATA)" >&2; exit 1; }
 
 train_seed() {  # seed: heads on the frozen encoder, bundled into OUT/s<seed>.model
-  "$AUX" train --model "$MODEL" --data "$DATA/train" --out "$OUT/s$1.aux" --config "$CONFIG" \
+  "$AUX" train --model "$MODEL" --data "$TRAIN" --out "$OUT/s$1.aux" --config "$CONFIG" \
     --seed "$1" 2> "$OUT/s$1.train.log"
   "$AUX" bundle --model "$MODEL" --aux "$OUT/s$1.aux" --out "$OUT/s$1.model" 2>> "$OUT/s$1.train.log"
 }

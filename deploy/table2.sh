@@ -21,7 +21,7 @@
 # their LM and mapper train exactly as in the full heads (the other heads draw from streams of
 # their own). Missing ones are trained, two at a time (~4 min each on an idle core).
 #   bash deploy/table2.sh [OUT_DIR] [BUILD_DIR]   (defaults: out/table2, build-caption)
-# Needs out/heads/train and out/heads/unseen (deploy/train-heads.sh writes them).
+# Needs out/models/default/train and out/heads/unseen (deploy/train-heads.sh writes them).
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 OUT="${1:-$ROOT/out/table2}"
@@ -29,6 +29,7 @@ BUILD="${2:-$ROOT/build-caption}"
 AUX="$BUILD/models/caption/clasp-eval-aux"
 SIM="$BUILD/sim/clasp-sim"
 DATA="$ROOT/out/heads"
+TRAIN="$ROOT/out/models/default/train"  # the heads' training set: deploy/train-heads.sh
 DIST="$ROOT/deploy/data/clasp-default.model"
 DET="$ROOT/out/models/default/clasp-deterministic.model"
 SEEDS="1 2 3"
@@ -37,7 +38,7 @@ source "$ROOT/deploy/stats.sh"
 build_tools "$BUILD" ON clasp-sim clasp-eval-aux
 export OMP_NUM_THREADS=1
 mkdir -p "$OUT"
-[[ -f "$DATA/train/episodes.bin" && -f "$DATA/unseen/episodes.bin" ]] ||
+[[ -f "$TRAIN/episodes.bin" && -f "$DATA/unseen/episodes.bin" ]] ||
   { echo "table2.sh: run deploy/train-heads.sh first (it generates $DATA)" >&2; exit 1; }
 [[ -f "$DET" ]] || { echo "table2.sh: $DET missing (deploy/train-default.sh trains it)" >&2; exit 1; }
 seq2seq_model() { [[ "$1" == 1 ]] && echo "$ROOT/out/seq2seq/seq2seq160k.model" ||
@@ -56,7 +57,7 @@ pending=()
 heads() {  # name encoder seed: caption-only heads OUT/<name>-s<seed>.aux
   local aux="$OUT/$1-s$3.aux"
   [[ -f "$aux" ]] && return 0
-  "$AUX" train --model "$2" --data "$DATA/train" --out "$aux.tmp" --config "$OUT/caption-only.json" \
+  "$AUX" train --model "$2" --data "$TRAIN" --out "$aux.tmp" --config "$OUT/caption-only.json" \
     --seed "$3" 2> "$OUT/$1-s$3.train.log" && mv "$aux.tmp" "$aux" &
   pending+=($!)
   if (( ${#pending[@]} == 2 )); then wait "${pending[0]}"; pending=("${pending[@]:1}"); fi

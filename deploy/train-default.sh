@@ -29,14 +29,9 @@ EVAL="$BUILD/models/clasp-eval"
 source "$ROOT/deploy/build-tools.sh"
 build_tools "$BUILD" OFF clasp-sim clasp-train clasp-eval clasp-model-export
 mkdir -p "$OUT"
-[[ -f "$OUT/train/episodes.bin" ]] || "$SIM" generate --split train --episodes 160000 --seed 1001 --out "$OUT/train" --threads 2
-# An older 80k train set left in place would silently change both recipes.
-count="$(jq -r .count "$OUT/train/manifest.json")"
-if [[ "$count" != 160000 ]]; then
-  echo "train-default: $OUT/train holds $count episodes, expected 160000 (remove it to regenerate)" >&2
-  exit 1
-fi
-[[ -f "$OUT/unseen/episodes.bin" ]] || "$SIM" generate --split unseen --episodes 300 --seed 2002 --out "$OUT/unseen" --threads 2
+source "$ROOT/deploy/splits.sh"
+train_split "$SIM" "$OUT/train"
+unseen_split "$SIM" "$OUT/unseen"
 for v in distributional deterministic; do
   # A model that finished its configured epochs is kept (remove out/models/default to retrain).
   want="$(jq -r .train.epochs "$ROOT/deploy/configs/clasp-$v.json")"

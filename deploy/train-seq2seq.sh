@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The Seq2Seq baseline of Table II (B) at the shipped heads' budget (docs/captioning.md, "Captions
 # (session 6)"): a behaviour encoder trained by the caption loss alone straight into the frozen
-# decoder, no aligned space (no text encoder, no L_align), on the same data as deploy/train-heads.sh.
+# decoder, no aligned space (no text encoder, no L_align), on the data the heads trained on until
+# session 13 (the first 20000 train-split episodes, out/heads/train).
 #   bash deploy/train-seq2seq.sh [BUILD_DIR] [SEED] [BUDGET]   (defaults: build-caption, training
 #     seed 1, budget "heads"; seed 1 writes out/seq2seq/seq2seq.model, seed N
 #     out/seq2seq/seq2seq-sN.model)
@@ -9,7 +10,7 @@
 #     train-split episodes of deploy/train-default.sh (out/models/default/train) x 12 epochs =
 #     14.9k steps of 128, ~30 min per seed on one thread; writes out/seq2seq/seq2seq160k[-sN].model
 # Steps (seeds fixed, one thread, so the run is bit-reproducible):
-#   1. clasp-sim generate: train-heads.sh's train (20000 episodes, seed 1001) and unseen (300,
+#   1. clasp-sim generate: that train set (20000 episodes, seed 1001) and unseen (300,
 #      seed 2002) splits, unless present
 #   2. clasp-eval-aux joint with betas (0, 1, 0): the deterministic encoder's architecture and
 #      recipe (deploy/configs/clasp-deterministic.json: 12 epochs, batches of 128) + the shipped

@@ -5,6 +5,8 @@
 // the paper-comparable horizon of 25 steps.
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "models/caption/aux_eval.h"
 #include "sim/generate.h"
 
@@ -27,8 +29,9 @@ TEST(ShippedHeads, CaptionFloorOnFreshUnseenBehaviours) {
   o.rerank_lm_weight = heads.config.caption.lm_weight;
   o.well_formed_first = heads.config.caption.well_formed_first;
   const CaptionEval ev = evaluate_captions(model, heads, data, o);
-  // Measured 49.0 % exact, 70.3 % describing, 100 % well-formed on the 300 episodes of seed
-  // 424242 (docs/results.md); chance: 1 label in 1224 exact, 0.45 % describing.
+  // Measured here 51 % exact, 73 % describing, 100 % well-formed (session 13), and 51.0 / 68.7 /
+  // 99.7 % on the 300 episodes of seed 424242 (docs/results.md); chance: 1 label in 1224 exact,
+  // 0.45 % describing.
   EXPECT_GT(ev.accuracy(), 0.30) << ev.to_json(0).dump();
   EXPECT_GT(ev.share(ev.describes), 0.50) << ev.to_json(0).dump();
   EXPECT_GT(ev.well_formed_share(), 0.90) << ev.to_json(0).dump();
@@ -37,16 +40,17 @@ TEST(ShippedHeads, CaptionFloorOnFreshUnseenBehaviours) {
 TEST(ShippedHeads, GenerationFloorOnFreshUnseenLayouts) {
   const auto model = models::ClaspModel::load(kModel);
   const auto heads = AuxHeads::load(kModel);
-  for (const auto mode : {GenerationMode::kText, GenerationMode::kPrior}) {
+  // Measured here 86 % (text) and 93 % (prior) useful (session 13), 89.6 / 92.3 % over 900
+  // layouts (docs/results.md, Table III (B)); random exploration: 27.9 %.
+  for (const auto& [mode, floor] : {std::pair{GenerationMode::kText, 0.70},
+                                    std::pair{GenerationMode::kPrior, 0.80}}) {
     GenerationOptions o;
     o.mode = mode;
     o.episodes = 100;
     o.seed = 515151;
     o.horizon = 25;
     const GenerationEval ev = evaluate_generation(&model, &heads, o);
-    // Measured ~80 % (text) and ~89 % (prior) useful over 900 layouts (docs/results.md, Table
-    // III (B)); random exploration: 27.9 %.
-    EXPECT_GT(ev.useful_rate(), 0.60) << ev.to_json().dump();
+    EXPECT_GT(ev.useful_rate(), floor) << ev.to_json().dump();
   }
 }
 
