@@ -14,7 +14,8 @@
 #   bash deploy/heads-seeds.sh [MODEL] [OUT_DIR] [BUILD_DIR]
 #     (defaults: deploy/data/clasp-default.model, out/heads-seeds, build-caption)
 # Needs out/models/default/train and out/heads/unseen (deploy/train-heads.sh writes them). Two seeds train side by side
-# (one thread each): ~35-40 min on the 2-core machine, then ~8 min of evaluation.
+# (one thread each): ~7 min each, ~15 min for two on the 2-core machine beside other jobs, then
+# ~1 min of evaluation.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 MODEL="${1:-$ROOT/deploy/data/clasp-default.model}"
@@ -31,7 +32,7 @@ build_tools "$BUILD" ON clasp-eval-aux
 export OMP_NUM_THREADS=1
 mkdir -p "$OUT"
 [[ -f "$TRAIN/episodes.bin" && -f "$DATA/unseen/episodes.bin" ]] ||
-  { echo "heads-seeds.sh: run deploy/train-heads.sh first (it generates $DATA)" >&2; exit 1; }
+  { echo "heads-seeds.sh: run deploy/train-heads.sh first (it generates $TRAIN and $DATA/unseen)" >&2; exit 1; }
 
 train_seed() {  # seed: heads on the frozen encoder, bundled into OUT/s<seed>.model
   "$AUX" train --model "$MODEL" --data "$TRAIN" --out "$OUT/s$1.aux" --config "$CONFIG" \

@@ -19,7 +19,8 @@
 #     ~30 min per seed; the script stops if one is missing).
 # Caption-only heads are deploy/configs/aux-default.json with the generator, prior and done head off;
 # their LM and mapper train exactly as in the full heads (the other heads draw from streams of
-# their own). Missing ones are trained, two at a time (~4 min each on an idle core).
+# their own). Missing ones are trained, two at a time (~3.5 min each, 1.3 of it loading the 160k
+# episodes).
 #   bash deploy/table2.sh [OUT_DIR] [BUILD_DIR]   (defaults: out/table2, build-caption)
 # Needs out/models/default/train and out/heads/unseen (deploy/train-heads.sh writes them).
 set -euo pipefail
@@ -39,7 +40,7 @@ build_tools "$BUILD" ON clasp-sim clasp-eval-aux
 export OMP_NUM_THREADS=1
 mkdir -p "$OUT"
 [[ -f "$TRAIN/episodes.bin" && -f "$DATA/unseen/episodes.bin" ]] ||
-  { echo "table2.sh: run deploy/train-heads.sh first (it generates $DATA)" >&2; exit 1; }
+  { echo "table2.sh: run deploy/train-heads.sh first (it generates $TRAIN and $DATA/unseen)" >&2; exit 1; }
 [[ -f "$DET" ]] || { echo "table2.sh: $DET missing (deploy/train-default.sh trains it)" >&2; exit 1; }
 seq2seq_model() { [[ "$1" == 1 ]] && echo "$ROOT/out/seq2seq/seq2seq160k.model" ||
                     echo "$ROOT/out/seq2seq/seq2seq160k-s$1.model"; }
