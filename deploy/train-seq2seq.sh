@@ -37,11 +37,14 @@ SIM="$BUILD/sim/clasp-sim"
 source "$ROOT/deploy/build-tools.sh"
 build_tools "$BUILD" ON clasp-sim clasp-eval-aux
 export OMP_NUM_THREADS=1
+source "$ROOT/deploy/splits.sh"
 mkdir -p "$OUT" "$HEADS"
-EPISODES=20000
-[[ "$BUDGET" == heads ]] || EPISODES=160000
-[[ -f "$TRAIN/episodes.bin" ]] || "$SIM" generate --split train --episodes "$EPISODES" --seed 1001 --out "$TRAIN" --threads 2
-[[ -f "$HEADS/unseen/episodes.bin" ]] || "$SIM" generate --split unseen --episodes 300 --seed 2002 --out "$HEADS/unseen" --threads 2
+if [[ "$BUDGET" == heads ]]; then  # the old 20k heads set: a prefix of the 160k split
+  [[ -f "$TRAIN/episodes.bin" ]] || "$SIM" generate --split train --episodes 20000 --seed 1001 --out "$TRAIN" --threads 2
+else
+  train_split "$SIM" "$TRAIN"
+fi
+unseen_split "$SIM" "$HEADS/unseen"
 # Seq2Seq has no text side, so the deterministic config's near-miss text negatives do not apply.
 jq 'del(.train.text_negatives)' "$ROOT/deploy/configs/clasp-deterministic.json" > "$OUT/$NAME.encoder.json"
 "$AUX" joint --config "$OUT/$NAME.encoder.json" \
