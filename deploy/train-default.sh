@@ -12,8 +12,9 @@
 #      0.0005 deterministic; docs/models.md, "Session 4" to "Session 10"): all 160000 episodes,
 #      batch 128, 12 epochs, behaviour rows strided by 4 plus one input row per block holding its
 #      offsets to the other blocks (behaviour.stride, behaviour.block_tokens,
-#      behaviour.block_relations); the distributional variant also draws 2 near-miss text
-#      negatives per episode (train.text_negatives, since session 12: docs/models.md)
+#      behaviour.block_relations), and 2 near-miss text negatives per episode
+#      (train.text_negatives: the distributional variant since session 12, the deterministic one
+#      since session 14 after 6 plain epochs, train.text_negatives_after; docs/models.md)
 #   3. export the distributional model (no optimiser state) to deploy/data/clasp-default.model
 #   4. clasp-eval retrieval on unseen: gallery 15 (200 random galleries, seed 1) and the whole split,
 #      scores ip and csd; the markdown table goes to out/models/results-table.md
@@ -33,12 +34,16 @@ source "$ROOT/deploy/splits.sh"
 train_split "$SIM" "$OUT/train"
 unseen_split "$SIM" "$OUT/unseen"
 for v in distributional deterministic; do
-  # A model that finished its configured epochs is kept (remove out/models/default to retrain).
-  want="$(jq -r .train.epochs "$ROOT/deploy/configs/clasp-$v.json")"
+  # A model that finished its configured epochs from the config as it is now is kept (remove
+  # out/models/default to retrain); one trained from an older config is retrained.
+  config="$ROOT/deploy/configs/clasp-$v.json"
+  want="$(jq -r .train.epochs "$config")"
   have="$(tail -n 1 "$OUT/clasp-$v.model.log.jsonl" 2>/dev/null | jq -r .epoch 2>/dev/null || true)"
-  [[ -f "$OUT/clasp-$v.model" && "$have" == "$want" ]] && continue
-  "$TRAIN" --config "$ROOT/deploy/configs/clasp-$v.json" --data "$OUT/train" --val "$OUT/unseen" \
-    --out "$OUT/clasp-$v.model" --seed "$(jq -r .train.seed "$ROOT/deploy/configs/clasp-$v.json")" --threads 1
+  [[ -f "$OUT/clasp-$v.model" && "$have" == "$want" ]] && cmp -s "$config" "$OUT/clasp-$v.config.json" &&
+    continue
+  "$TRAIN" --config "$config" --data "$OUT/train" --val "$OUT/unseen" \
+    --out "$OUT/clasp-$v.model" --seed "$(jq -r .train.seed "$config")" --threads 1
+  cp "$config" "$OUT/clasp-$v.config.json"
 done
 mkdir -p "$ROOT/deploy/data"
 "$BUILD/models/clasp-model-export" --model "$OUT/clasp-distributional.model" \

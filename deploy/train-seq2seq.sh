@@ -8,12 +8,15 @@
 #     out/seq2seq/seq2seq-sN.model)
 #   BUDGET "encoder" (session 11): the CLASP encoders' own data and steps instead, the 160000
 #     train-split episodes of deploy/train-default.sh (out/models/default/train) x 12 epochs =
-#     14.9k steps of 128, ~30 min per seed on one thread; writes out/seq2seq/seq2seq160k[-sN].model
+#     14.9k steps of 128, 15-30 min per seed on one thread; writes out/seq2seq/seq2seq160k[-sN].model
 # Steps (seeds fixed, one thread, so the run is bit-reproducible):
 #   1. clasp-sim generate: that train set (20000 episodes, seed 1001) and unseen (300,
 #      seed 2002) splits, unless present
 #   2. clasp-eval-aux joint with betas (0, 1, 0): the deterministic encoder's architecture and
-#      recipe (deploy/configs/clasp-deterministic.json: 12 epochs, batches of 128) + the shipped
+#      recipe (deploy/configs/clasp-deterministic.json: 12 epochs, batches of 128) at AdamW lr
+#      0.001 since session 14 (the distributional encoder's; of 0.0005 / 0.001 / 0.002 on seed 1,
+#      the lowest final training caption loss, 0.513 / 0.478 / 0.484: docs/captioning.md,
+#      "Session 14"; the heads-budget figures of sessions 10-13 are at 0.0005) + the shipped
 #      captioner's LM and mapper sizes and LM pre-training (deploy/configs/aux-seq2seq.json: 3000 LM
 #      steps on the grammar corpus), so ~230k caption rows against the shipped mapper's 8000 x 32
 #   3. clasp-eval-aux caption on unseen, beam 5 (the beam's best: there is no text side to re-rank
@@ -45,8 +48,10 @@ else
   train_split "$SIM" "$TRAIN"
 fi
 unseen_split "$SIM" "$HEADS/unseen"
-# Seq2Seq has no text side, so the deterministic config's near-miss text negatives do not apply.
-jq 'del(.train.text_negatives)' "$ROOT/deploy/configs/clasp-deterministic.json" > "$OUT/$NAME.encoder.json"
+# Seq2Seq has no text side, so the deterministic config's near-miss text negatives (and their
+# curriculum) do not apply.
+jq 'del(.train.text_negatives, .train.text_negatives_after) | .train.lr = 0.001' \
+  "$ROOT/deploy/configs/clasp-deterministic.json" > "$OUT/$NAME.encoder.json"
 "$AUX" joint --config "$OUT/$NAME.encoder.json" \
   --aux-config "$ROOT/deploy/configs/aux-seq2seq.json" --data "$TRAIN" --out "$OUT/$NAME.model" --seed "$SEED"
 "$AUX" caption --model "$OUT/$NAME.model" --data "$HEADS/unseen" --beam 5 --decoded

@@ -121,5 +121,13 @@ TEST(Tables, BadSpecsFailClearly) {
   fs::remove_all(dir);
 }
 
+// The shipped spec patches the shipped CLASP configs into valid joint configs: a key a config
+// gains (such as train.text_negatives_after) must not make `clasp-eval-aux all` refuse it.
+TEST(Tables, ShippedSpecLoadsTheShippedConfigs) {
+  const TablesSpec s = TablesSpec::load(std::string(CLASP_SOURCE_DIR) + "/deploy/configs/tables.json");
+  ASSERT_FALSE(s.runs.empty());
+  for (const auto& run : s.runs) EXPECT_TRUE(fs::exists(run.config)) << run.name;
+}
+
 }  // namespace
 }  // namespace clasp::caption
