@@ -35,7 +35,8 @@ train_split "$SIM" "$OUT/train"
 unseen_split "$SIM" "$OUT/unseen"
 for v in distributional deterministic; do
   # A model that finished its configured epochs from the config as it is now is kept (remove
-  # out/models/default to retrain); one trained from an older config is retrained.
+  # out/models/default to retrain); one trained from another config, or with no copy of its
+  # config beside it (models from before session 14), is retrained.
   config="$ROOT/deploy/configs/clasp-$v.json"
   want="$(jq -r .train.epochs "$config")"
   have="$(tail -n 1 "$OUT/clasp-$v.model.log.jsonl" 2>/dev/null | jq -r .epoch 2>/dev/null || true)"
