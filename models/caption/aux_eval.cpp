@@ -45,6 +45,10 @@ CaptionExample judged(const models::Tokenizer& tok, const std::vector<Hypothesis
   ex.block = j.block;
   ex.target = j.target;
   ex.log_prob = hyps[0].log_prob;
+  ex.in_beam = std::any_of(hyps.begin(), hyps.end(), [&](const Hypothesis& h) {
+    const auto label = sim::parse_instruction(tok.decode(caption_words(h.tokens)));
+    return label && *label == episode.label;
+  });
   return ex;
 }
 }  // namespace
@@ -68,7 +72,8 @@ json CaptionEval::to_json(size_t max_examples) const {
           {"block", share(block)},         {"target", share(target)},
           {"describes", share(describes)}, {"chance_describes", chance_describes_share()},
           {"uniform_describer_exact", uniform_describer_exact()},
-          {"by_subgroup", by_subgroup()},  {"examples", ex}};
+          {"in_beam", share(in_beam)},     {"by_subgroup", by_subgroup()},
+          {"examples", ex}};
 }
 
 json CaptionEval::by_subgroup() const {
@@ -101,6 +106,7 @@ void CaptionEval::add(CaptionExample ex) {
   block += ex.block;
   target += ex.target;
   describes += ex.describes;
+  in_beam += ex.in_beam;
   chance_describes += ex.chance_describes();
   uniform_describer += ex.uniform_describer();
   examples.push_back(std::move(ex));
@@ -128,7 +134,7 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
   BeamOptions o;
   o.beam_width = options.beam;
   o.max_length = options.max_length;
-  o.n_best = 1;  // only the best is judged
+  o.n_best = options.beam;  // the best is judged, the whole beam tells in_beam
   o.length_penalty = options.length_penalty;
   CaptionRerank rerank;
   if (options.rerank_lm_weight) rerank = {true, *options.rerank_lm_weight, options.well_formed_first};
@@ -156,9 +162,7 @@ CaptionEval evaluate_captions(const models::ClaspModel& model, const AuxHeads& h
         from = (w.transpose() * memory) / w.sum();
         from /= from.norm();
       }
-      BeamOptions whole = o;
-      whole.n_best = rerank.enabled ? o.beam_width : 1;
-      auto hyps = caption_beam(heads.lm, heads.mapper, from, whole);
+      auto hyps = caption_beam(heads.lm, heads.mapper, from, o);
       std::vector<std::vector<int>> extra;
       for (const Eigen::Index k : phrasings.nearest_k(z, options.retrieved)) {
         auto tokens = model.tokenizer().encode(phrasings.sentences[static_cast<size_t>(k)], false, false);
@@ -308,7 +312,7 @@ CaptionEval oracle_captions(const AuxConfig& config, const sim::Dataset& train,
   BeamOptions o;
   o.beam_width = beam;
   o.max_length = max_length;
-  o.n_best = 1;
+  o.n_best = beam;  // the whole beam, for in_beam
   CaptionEval ev;
   for (const auto& e : test.episodes) {
     const auto hyps = caption_beam(h.lm, h.mapper, oracle_embedding(e.label, D), o);

@@ -35,6 +35,9 @@ struct CaptionExample {
   int describing_labels = 0;    // how many grammar labels describe it (its own among them)
   std::string truth_label, caption_label;  // SemanticLabel::key(); caption_label empty if unparsed
   bool held_out_label = false;  // the episode's label is a held-out combination (sim::label_held_out)
+  // The true label is among the captioner's hypotheses (its whole beam, plus any retrieved
+  // phrasings): the ceiling of every ordering of them.
+  bool in_beam = false;
   double log_prob = 0;
   /// The share of all grammar labels that describe this episode (a random label's chance).
   double chance_describes() const;
@@ -45,6 +48,7 @@ struct CaptionEval {
   int episodes = 0, correct = 0, well_formed = 0;
   int family = 0, block = 0, target = 0;  // captions with that label field right
   int describes = 0;                      // captions that describe what the behaviour did
+  int in_beam = 0;                        // episodes whose hypotheses hold the true label
   double chance_describes = 0;            // sum over episodes of CaptionExample::chance_describes()
   double uniform_describer = 0;           // sum over episodes of CaptionExample::uniform_describer()
   std::vector<CaptionExample> examples;  // every episode, in dataset order

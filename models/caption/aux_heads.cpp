@@ -112,7 +112,7 @@ AuxConfig AuxConfig::from_json(const json& j) {
   if (j.contains("train")) {
     const auto& s = j["train"];
     only_keys(s, "train", {"lm_steps", "lm_corpus", "caption_steps", "caption_text_share",
-                           "caption_text_corpus", "caption_noise", "caption_text_shift", "prior_steps", "policy_steps",
+                           "caption_text_corpus", "caption_noise", "caption_text_shift", "caption_target", "prior_steps", "policy_steps",
                            "batch_size", "lr", "seed", "beta_align", "beta_caption",
                            "beta_policy", "policy_pairs", "policy_batch", "policy_lr",
                            "policy_sample_z", "policy_z", "policy_z_noise", "prior_z",
@@ -127,6 +127,7 @@ AuxConfig AuxConfig::from_json(const json& j) {
     get(s, "train", "caption_text_corpus", t.caption_text_corpus);
     get(s, "train", "caption_noise", t.caption_noise);
     get(s, "train", "caption_text_shift", t.caption_text_shift);
+    get(s, "train", "caption_target", t.caption_target);
     get(s, "train", "prior_steps", t.prior_steps);
     get(s, "train", "policy_steps", t.policy_steps);
     get(s, "train", "batch_size", t.batch_size);
@@ -164,6 +165,9 @@ AuxConfig AuxConfig::from_json(const json& j) {
   CLASP_CHECK(t.caption_text_corpus == "train" || t.caption_text_corpus == "grammar",
               "aux config: train.caption_text_corpus must be \"train\" or \"grammar\", got \"",
               t.caption_text_corpus, "\"");
+  CLASP_CHECK(t.caption_target == "instruction" || t.caption_target == "canonical",
+              "aux config: train.caption_target must be \"instruction\" or \"canonical\", got \"",
+              t.caption_target, "\"");
   CLASP_CHECK(t.caption_text_share >= 0 && t.caption_text_share <= 1 && t.caption_noise >= 0,
               "aux config: train.caption_text_share must be in [0, 1] and train.caption_noise >= 0, "
               "got ", t.caption_text_share, " / ", t.caption_noise);
@@ -240,6 +244,8 @@ json AuxConfig::to_json() const {
     j["prior"]["reach_steps"] = prior_draw.reach_steps;
     j["prior"]["reach_distance"] = prior_draw.reach_distance;
   }
+  if (train.caption_target != "instruction")  // likewise
+    j["train"]["caption_target"] = train.caption_target;
   if (prior_rollout.any()) {  // likewise
     j["prior"]["horizon"] = prior_rollout.horizon;
     j["prior"]["stop_threshold"] = prior_rollout.stop_threshold;

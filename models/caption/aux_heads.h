@@ -51,6 +51,11 @@ struct AuxTrainConfig {
   // mapper sees them, z_l + mean(z_b - z_l) over the training episodes (scaled back to z_l's
   // length), so the text side teaches the mapper the region behaviour embeddings occupy.
   bool caption_text_shift = false;
+  // What the mapper learns to say (session 15, beyond the paper): "instruction" = each row's own
+  // sentence (the paper); "canonical" = one fixed phrasing of the row's command
+  // (canonical_phrasing), so the decoder's probability for a command is not spread over its up
+  // to 50 phrasings and a beam of 5 holds 5 commands, not 5 wordings of one.
+  std::string caption_target = "instruction";
   int prior_steps = 1500;
   int policy_steps = 3000;
   int batch_size = 32;

@@ -103,6 +103,7 @@ std::vector<AuxEpisode> prepare_aux_episodes(const models::ClaspModel& model,
     a.z_l_mu = row_of(zl[i].mean);
     a.z_l_sigma = row_of(zl[i].sigma);
     a.caption = model.tokenizer().encode(e.instruction, false, false);
+    a.label = e.label;
     a.s0.resize(1, sim::kStateDim);
     sim::state_vector(e.states.front(),
                       std::span<float>(a.s0.data(), static_cast<size_t>(sim::kStateDim)));
@@ -248,8 +249,27 @@ void train_prior(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episod
   }
 }
 
+std::string canonical_phrasing(const sim::SemanticLabel& label) {
+  for (auto& p : sim::all_phrasings(label))
+    if (!sim::phrasing_held_out(p)) return std::move(p);
+  throw Error(ErrorCode::kInvalidArgument,
+              "canonical phrasing: every phrasing of " + label.key() + " has a held-out word");
+}
+
+CaptionTargetFn caption_target_fn(const AuxTrainConfig& t, const models::Tokenizer& tokenizer) {
+  if (t.caption_target == "instruction") return {};
+  CLASP_CHECK(t.caption_target == "canonical", "aux training: unknown caption_target \"",
+              t.caption_target, "\"");
+  return [&tokenizer](const AuxEpisode& row) {
+    CLASP_CHECK(row.label.has_value(), "aux training: canonical caption target of '",
+                tokenizer.decode(row.caption), "', which carries no label");
+    return tokenizer.encode(canonical_phrasing(*row.label), false, false);
+  };
+}
+
 void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>& episodes,
-                        AuxTrainStats* stats, bool progress, const std::vector<AuxEpisode>& texts) {
+                        AuxTrainStats* stats, bool progress, const std::vector<AuxEpisode>& texts,
+                        const CaptionTargetFn& target) {
   CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
   const auto& t = h.config.train;
   // The text side of the batches (train.caption_text_share): the given sentences, or else the
@@ -286,6 +306,13 @@ void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>&
                  std::sqrt(resid / (episodes.size() * width)),
                  t.caption_text_shift ? " (text rows shifted by the mean)" : "");
   }
+  // The sentences the rows learn (`target`), mapped once.
+  std::vector<std::vector<int>> episode_says, text_says;
+  if (target) {
+    for (const auto& e : episodes) episode_says.push_back(target(e));
+    if (with_text)
+      for (const auto& x : text_side) text_says.push_back(target(x));
+  }
   Rng rng = Rng::stream(t.seed, 12);
   Rng extra = Rng::stream(t.seed, 16);  // text rows and noise: the paper's stream stays as it was
   Tail tail;
@@ -299,18 +326,20 @@ void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>&
     models::MatF z(B, D);
     std::vector<std::vector<int>> caps;
     for (Eigen::Index i = 0; i < B; ++i) {
-      const auto& e = episodes[rng.below(episodes.size())];
+      const size_t ei = rng.below(episodes.size());
+      const auto& e = episodes[ei];
       z.row(i) = draw(e.z_b_mu, e.z_b_sigma, sample, rng);
-      caps.push_back(e.caption);
+      caps.push_back(target ? episode_says[ei] : e.caption);
       if (with_text && extra.bernoulli(t.caption_text_share)) {
-        const auto& x = text_side[extra.below(text_side.size())];
+        const size_t xi = extra.below(text_side.size());
+        const auto& x = text_side[xi];
         z.row(i) = draw(x.z_l_mu, x.z_l_sigma, sample, extra);
         if (t.caption_text_shift) {
           const float n = z.row(i).norm();
           z.row(i) += gap;
           z.row(i) *= n / std::max(z.row(i).norm(), 1e-12f);
         }
-        caps.back() = x.caption;
+        caps.back() = target ? text_says[xi] : x.caption;
       }
       if (t.caption_noise > 0)
         for (Eigen::Index d = 0; d < D; ++d)
@@ -332,13 +361,21 @@ void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>&
 std::vector<AuxEpisode> prepare_caption_texts(const models::ClaspModel& model,
                                               const AuxTrainConfig& t) {
   if (t.caption_text_share <= 0 || t.caption_text_corpus != "grammar") return {};
-  const auto sentences = grammar_sentences();
+  std::vector<std::string> sentences;  // grammar_sentences(), with the label of each
+  std::vector<sim::SemanticLabel> labels;
+  for (const auto& label : sim::all_labels())
+    for (auto& p : sim::all_phrasings(label))
+      if (!sim::phrasing_held_out(p)) {
+        sentences.push_back(std::move(p));
+        labels.push_back(label);
+      }
   const auto zl = model.encode_texts(sentences);
   std::vector<AuxEpisode> out(sentences.size());
   for (size_t i = 0; i < sentences.size(); ++i) {
     out[i].z_l_mu = row_of(zl[i].mean);
     out[i].z_l_sigma = row_of(zl[i].sigma);
     out[i].caption = model.tokenizer().encode(sentences[i], false, false);
+    out[i].label = labels[i];
   }
   return out;
 }
@@ -458,7 +495,8 @@ AuxHeads train_aux(const AuxConfig& config, const models::ClaspModel& model,
   AuxTrainStats st;
   pretrain_lm(h, corpus, &st, progress);                                      // 1. then frozen
   if (t.beta_caption > 0)  // 2. mapper only
-    train_caption_head(h, sample, episodes, &st, progress, prepare_caption_texts(model, t));
+    train_caption_head(h, sample, episodes, &st, progress, prepare_caption_texts(model, t),
+                       caption_target_fn(t, model.tokenizer()));
   train_prior(h, sample, episodes, &st, progress);                            // 3.
   const bool done = config.done.enabled && t.done_steps > 0;
   // Noise-injected demonstrations when configured, for the policy and the done head.

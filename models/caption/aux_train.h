@@ -13,6 +13,9 @@
 //      oracle, on the same clean and noise-injected demonstrations.
 #pragma once
 
+#include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "models/caption/aux_heads.h"
@@ -26,6 +29,7 @@ struct AuxEpisode {
   models::MatF z_b_mu, z_b_sigma;      // (1, D) behaviour embedding
   models::MatF z_l_mu, z_l_sigma;      // (1, D) text embedding of the instruction
   std::vector<int> caption;            // instruction token ids, no BOS/EOS
+  std::optional<sim::SemanticLabel> label;  // the caption's command (caption_target "canonical")
   models::MatF s0;                     // (1, kStateDim)
   models::MatF states, actions;        // (T, kStateDim), (T, 2) normalised
   models::MatF done;                   // (T, 1) the done head's labels (policy::episode_done_labels)
@@ -65,12 +69,24 @@ void pretrain_lm(AuxHeads& heads, const std::vector<std::vector<int>>& corpus,
 void train_prior(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& episodes,
                  AuxTrainStats* stats, bool progress);
 
+/// The one phrasing of `label` a "canonical" captioner says (AuxTrainConfig::caption_target): the
+/// first of sim::all_phrasings(label) without a held-out word.
+std::string canonical_phrasing(const sim::SemanticLabel& label);
+/// What the mapper learns to say (token ids, no BOS/EOS) for a row with its own caption and label.
+using CaptionTargetFn = std::function<std::vector<int>(const AuxEpisode& row)>;
+/// train.caption_target as a CaptionTargetFn in `tokenizer`'s ids: empty for "instruction" (each
+/// row's own caption), the canonical_phrasing of the row's label for "canonical" (a row without a
+/// label -> clasp::Error when it is asked for).
+CaptionTargetFn caption_target_fn(const AuxTrainConfig& config, const models::Tokenizer& tokenizer);
+
 /// Stage 2 alone: the mapper on the caption loss through the frozen LM (z_b sampled when `sample`).
 /// With train.caption_text_share > 0 a share of the rows are text embeddings z_l with their
 /// captions: of `texts` (prepare_caption_texts) when given, else of the episodes' instructions.
+/// `target`, when given, maps each row's caption to the sentence the mapper learns (caption_target_fn).
 void train_caption_head(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& episodes,
                         AuxTrainStats* stats, bool progress,
-                        const std::vector<AuxEpisode>& texts = {});
+                        const std::vector<AuxEpisode>& texts = {},
+                        const CaptionTargetFn& target = {});
 /// The text-only caption pairs of train.caption_text_corpus "grammar" (every grammar_sentences()
 /// phrasing with its text embedding; only z_l, caption filled); empty for "train" or share 0.
 std::vector<AuxEpisode> prepare_caption_texts(const models::ClaspModel& model,

@@ -93,11 +93,16 @@ AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const s
 
   const auto prepared = models::prepare_episodes(model, data);
   std::vector<JointEpisode> extra(data.episodes.size());
+  const CaptionTargetFn target = caption_target_fn(t, model.tokenizer());
   for (size_t i = 0; i < data.episodes.size(); ++i) {
     const auto& e = data.episodes[i];
     for (const auto& p : e.phrasings) extra[i].captions.push_back(model.tokenizer().encode(p, false, false));
     if (extra[i].captions.empty())
       extra[i].captions.push_back(model.tokenizer().encode(e.instruction, false, false));
+    if (target) {  // every phrasing of the episode says its command's one canonical phrasing
+      const auto said = model.tokenizer().encode(canonical_phrasing(e.label), false, false);
+      for (auto& c : extra[i].captions) c = said;
+    }
     CLASP_CHECK(extra[i].captions.size() == prepared[i].phrasings.size(),
                 "joint training: phrasings of episode ", e.id, " do not line up");
     policy::episode_pairs(e, extra[i].states, extra[i].actions);

@@ -112,7 +112,9 @@ std::string train_run(const TablesSpec& spec, const TablesSpec::Run& run, uint64
   AuxHeads heads = train_joint(model, joint, train, jr, &epochs, &st);
   if (run.beta_caption == 0 || run.beta_policy == 0 || ac.done.enabled) {  // post-hoc heads
     const auto eps = prepare_aux_episodes(model, train);
-    if (run.beta_caption == 0) train_caption_head(heads, model.distributional(), eps, &st, o.progress);
+    if (run.beta_caption == 0)
+      train_caption_head(heads, model.distributional(), eps, &st, o.progress, {},
+                         caption_target_fn(ac.train, model.tokenizer()));
     if (run.beta_policy == 0) train_policy_head(heads, model.distributional(), eps, &st, o.progress);
     if (ac.done.enabled) retrain_heads(heads, ac, "done", model, eps, &st, o.progress);
   }

@@ -89,6 +89,14 @@ TEST(AuxHeads, TrainSaveLoadEvaluate) {
   EXPECT_LE(ce.correct, ce.well_formed);
   ASSERT_EQ(ce.examples.size(), f.data.episodes.size());
   EXPECT_EQ(ce.examples[0].truth, f.data.episodes[0].instruction);
+  // in_beam: the whole beam is looked at, so a right caption is always in it.
+  int in_beam = 0;
+  for (const auto& ex : ce.examples) {
+    if (ex.correct) EXPECT_TRUE(ex.in_beam) << ex.caption;
+    in_beam += ex.in_beam;
+  }
+  EXPECT_EQ(ce.in_beam, in_beam);
+  EXPECT_DOUBLE_EQ(ce.to_json()["in_beam"].get<double>(), ce.share(in_beam));
   // Retrieved phrasings join the beam only under re-ranking (they need the aligned space's judge).
   CaptionOptions with_retrieved;
   with_retrieved.beam = 2;
@@ -258,6 +266,10 @@ TEST(AuxHeads, CaptionHeadTrainsOnTextEmbeddings) {
   ASSERT_FALSE(texts.empty());
   EXPECT_EQ(texts[0].z_l_mu.cols(), 8);
   EXPECT_EQ(g.model.tokenizer().decode(texts[0].caption), sim::normalise_text(grammar_sentences()[0]));
+  for (const auto& x : texts) {
+    ASSERT_TRUE(x.label.has_value());
+    EXPECT_EQ(sim::parse_instruction(g.model.tokenizer().decode(x.caption)), x.label);
+  }
   const auto geps = prepare_aux_episodes(g.model, g.data);
   for (const bool grammar : {false, true}) {
     c.train.caption_text_corpus = grammar ? "grammar" : "train";
@@ -304,6 +316,81 @@ TEST(AuxHeads, CaptionHeadTrainsOnTextEmbeddings) {
   AuxHeads h = AuxHeads::create(c, g.model.tokenizer().size(), 8);
   EXPECT_THROW(train_caption_head(h, true, geps, nullptr, false, bad), Error);
   EXPECT_THROW(train_caption_head(h, true, geps, nullptr, false), Error);
+}
+
+// caption_target "canonical": every label has one canonical phrasing, a phrasing of that label
+// with no held-out word; every phrasing of a command maps to it (and "instruction" maps nothing);
+// a row without a label is refused; the grammar's text rows carry their labels. The mapper learning it reaches a lower caption loss
+// than learning the episodes' own wordings (one sentence per command instead of many), and the
+// key round-trips the config, written only when not the paper's.
+TEST(AuxHeads, CanonicalCaptionTargetSaysOnePhrasingPerCommand) {
+  std::set<std::string> canonical;
+  for (const auto& label : sim::all_labels()) {
+    const std::string c = canonical_phrasing(label);
+    EXPECT_FALSE(sim::phrasing_held_out(c)) << c;
+    const auto back = sim::parse_instruction(c);
+    ASSERT_TRUE(back.has_value()) << c;
+    EXPECT_EQ(*back, label) << c;
+    canonical.insert(c);
+  }
+  EXPECT_EQ(canonical.size(), sim::all_labels().size());
+
+  std::vector<std::string> words;
+  for (const auto& l : sim::all_labels())
+    for (const auto& p : sim::all_phrasings(l)) words.push_back(p);
+  const auto tok = models::Tokenizer::build(words);
+  AuxConfig c = tiny_config();
+  EXPECT_FALSE(caption_target_fn(c.train, tok));
+  c.train.caption_target = "canonical";
+  const auto target = caption_target_fn(c.train, tok);
+  ASSERT_TRUE(target);
+  const auto label = sim::all_labels()[7];
+  const auto want = tok.encode(canonical_phrasing(label), false, false);
+  for (const auto& p : sim::all_phrasings(label)) {
+    AuxEpisode row;
+    row.caption = tok.encode(p, false, false);
+    row.label = label;
+    EXPECT_EQ(target(row), want) << p;
+  }
+  AuxEpisode unlabelled;
+  unlabelled.caption = want;
+  EXPECT_THROW(target(unlabelled), Error);
+
+  Fixture g = make_fixture();
+  models::ClaspConfig cc;
+  cc.embed_dim = 8;
+  cc.text = {16, 1, 2, 32, 0.0};
+  cc.behaviour = {16, 1, 2, 32, 0.0};
+  cc.head_hidden = 16;
+  g.model = models::ClaspModel::create(cc, tok, g.data.episodes[0].feature_dim, 5);
+  // Each episode's caption is a random one of its phrasings, so wordings vary within a command.
+  auto geps = prepare_aux_episodes(g.model, g.data);
+  Rng rng(4);
+  for (size_t i = 0; i < geps.size(); ++i) {
+    const auto& ph = g.data.episodes[i].phrasings;
+    std::string p;
+    do p = ph[rng.below(ph.size())]; while (sim::phrasing_held_out(p));
+    geps[i].caption = tok.encode(p, false, false);
+  }
+  std::vector<std::vector<int>> corpus;
+  for (const auto& l : sim::all_labels())
+    for (const auto& p : sim::all_phrasings(l))
+      if (!sim::phrasing_held_out(p)) corpus.push_back(tok.encode(p, false, false));
+  double loss[2];
+  for (const bool canon : {false, true}) {
+    AuxConfig k = tiny_config();
+    k.train.caption_steps = 200;
+    AuxHeads h = AuxHeads::create(k, tok.size(), 8);
+    pretrain_lm(h, corpus, nullptr, false);
+    AuxTrainStats st;
+    train_caption_head(h, true, geps, &st, false, {}, canon ? target : CaptionTargetFn{});
+    loss[canon] = st.caption_loss;
+  }
+  EXPECT_LT(loss[1], loss[0]);
+
+  EXPECT_FALSE(tiny_config().to_json()["train"].contains("caption_target"));
+  EXPECT_EQ(AuxConfig::from_json(c.to_json()).train.caption_target, "canonical");
+  EXPECT_THROW(AuxConfig::from_json({{"train", {{"caption_target", "shortest"}}}}), Error);
 }
 
 // "train" holds the data's phrasings only; "grammar" every label's phrasings, held-out label
