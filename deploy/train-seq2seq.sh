@@ -18,7 +18,9 @@
 #      the lowest final training caption loss, 0.513 / 0.478 / 0.484: docs/captioning.md,
 #      "Session 14"; the heads-budget figures of sessions 10-13 are at 0.0005) + the shipped
 #      captioner's LM and mapper sizes and LM pre-training (deploy/configs/aux-seq2seq.json: 3000 LM
-#      steps on the grammar corpus), so ~230k caption rows against the shipped mapper's 8000 x 32
+#      steps on the grammar corpus), so ~230k caption rows against the shipped mapper's 8000 x 32;
+#      since session 15 it learns, as the shipped mapper, one phrasing per command
+#      (train.caption_target "canonical": docs/captioning.md, "Session 15")
 #   3. clasp-eval-aux caption on unseen, beam 5 (the beam's best: there is no text side to re-rank
 #      against)
 # Not part of train-heads.sh: it trains a model of its own (out/seq2seq/seq2seq.model).
