@@ -26,22 +26,42 @@ struct Fixture {
   models::ClaspModel model;
 };
 
+models::ClaspConfig tiny_clasp_config() {
+  models::ClaspConfig cc;
+  cc.embed_dim = 8;
+  cc.text = {16, 1, 2, 32, 0.0};
+  cc.behaviour = {16, 1, 2, 32, 0.0};
+  cc.head_hidden = 16;
+  return cc;
+}
+
 Fixture make_fixture() {
   sim::GenerateConfig gc;
   gc.episodes = 10;
   gc.seed = 3;
   gc.max_steps = 40;
   sim::Dataset data = sim::generate_dataset(gc, sim::make_true_state_features);
-  models::ClaspConfig cc;
-  cc.embed_dim = 8;
-  cc.text = {16, 1, 2, 32, 0.0};
-  cc.behaviour = {16, 1, 2, 32, 0.0};
-  cc.head_hidden = 16;
   std::vector<std::string> texts;
   for (const auto& e : data.episodes) texts.insert(texts.end(), e.phrasings.begin(), e.phrasings.end());
   auto tok = models::Tokenizer::build(texts);
-  auto model = models::ClaspModel::create(cc, tok, data.episodes[0].feature_dim, 5);
+  auto model = models::ClaspModel::create(tiny_clasp_config(), tok, data.episodes[0].feature_dim, 5);
   return {std::move(data), std::move(model)};
+}
+
+models::Tokenizer grammar_tokenizer() {  // every word of every grammar phrasing
+  std::vector<std::string> words;
+  for (const auto& l : sim::all_labels())
+    for (const auto& p : sim::all_phrasings(l)) words.push_back(p);
+  return models::Tokenizer::build(words);
+}
+
+// make_fixture's episodes with a model whose tokenizer knows every grammar word (the fixture's
+// knows only its 10 episodes' words).
+Fixture make_grammar_fixture() {
+  Fixture g = make_fixture();
+  g.model = models::ClaspModel::create(tiny_clasp_config(), grammar_tokenizer(),
+                                       g.data.episodes[0].feature_dim, 5);
+  return g;
 }
 
 AuxConfig tiny_config() {
@@ -249,18 +269,7 @@ TEST(AuxHeads, CaptionHeadTrainsOnTextEmbeddings) {
   EXPECT_TRUE(prepare_caption_texts(f.model, c.train).empty());  // "train": the episodes' own
   c.train.caption_text_corpus = "grammar";
   c.train.caption_noise = 0.05;
-  // The fixture's tokenizer knows only its 10 episodes' words: a tokenizer of every word.
-  std::vector<std::string> words;
-  for (const auto& l : sim::all_labels())
-    for (const auto& p : sim::all_phrasings(l)) words.push_back(p);
-  Fixture g = make_fixture();
-  models::ClaspConfig cc;
-  cc.embed_dim = 8;
-  cc.text = {16, 1, 2, 32, 0.0};
-  cc.behaviour = {16, 1, 2, 32, 0.0};
-  cc.head_hidden = 16;
-  g.model = models::ClaspModel::create(cc, models::Tokenizer::build(words),
-                                       f.data.episodes[0].feature_dim, 5);
+  const Fixture g = make_grammar_fixture();
   const auto texts = prepare_caption_texts(g.model, c.train);
   EXPECT_EQ(texts.size(), grammar_sentences().size());
   ASSERT_FALSE(texts.empty());
@@ -335,10 +344,8 @@ TEST(AuxHeads, CanonicalCaptionTargetSaysOnePhrasingPerCommand) {
   }
   EXPECT_EQ(canonical.size(), sim::all_labels().size());
 
-  std::vector<std::string> words;
-  for (const auto& l : sim::all_labels())
-    for (const auto& p : sim::all_phrasings(l)) words.push_back(p);
-  const auto tok = models::Tokenizer::build(words);
+  const Fixture g = make_grammar_fixture();
+  const auto& tok = g.model.tokenizer();
   AuxConfig c = tiny_config();
   EXPECT_FALSE(caption_target_fn(c.train, tok));
   c.train.caption_target = "canonical";
@@ -356,13 +363,6 @@ TEST(AuxHeads, CanonicalCaptionTargetSaysOnePhrasingPerCommand) {
   unlabelled.caption = want;
   EXPECT_THROW(target(unlabelled), Error);
 
-  Fixture g = make_fixture();
-  models::ClaspConfig cc;
-  cc.embed_dim = 8;
-  cc.text = {16, 1, 2, 32, 0.0};
-  cc.behaviour = {16, 1, 2, 32, 0.0};
-  cc.head_hidden = 16;
-  g.model = models::ClaspModel::create(cc, tok, g.data.episodes[0].feature_dim, 5);
   // Each episode's caption is a random one of its phrasings, so wordings vary within a command.
   auto geps = prepare_aux_episodes(g.model, g.data);
   Rng rng(4);
