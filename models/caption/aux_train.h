@@ -88,7 +88,8 @@ void train_caption_head(AuxHeads& heads, bool sample, const std::vector<AuxEpiso
                         const std::vector<AuxEpisode>& texts = {},
                         const CaptionTargetFn& target = {});
 /// The text-only caption pairs of train.caption_text_corpus "grammar" (every grammar_sentences()
-/// phrasing with its text embedding; only z_l, caption filled); empty for "train" or share 0.
+/// phrasing with its text embedding; only z_l, caption and label filled); empty for "train" or
+/// share 0.
 std::vector<AuxEpisode> prepare_caption_texts(const models::ClaspModel& model,
                                               const AuxTrainConfig& config);
 /// Stage 4 alone: the policy on L_pi from text embeddings z_l (sampled when `sample`), on the

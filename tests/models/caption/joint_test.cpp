@@ -242,6 +242,27 @@ TEST(JointTrain, LossesFallAndTheBundleRoundTrips) {
   std::remove((path + ".plain").c_str());
 }
 
+// caption_target "canonical" in joint training (the Seq2Seq baseline's): every episode's captions
+// become its command's one canonical phrasing, so the caption loss it reaches is lower than with
+// the episodes' many phrasings, on the same seeds and steps.
+TEST(JointTrain, CanonicalCaptionTargetLowersTheCaptionLoss) {
+  Tiny a = tiny_setup();
+  a.clasp.variant = "deterministic";
+  a.clasp.train.epochs = 40;
+  a.aux.train.beta_align = 0;
+  a.aux.train.beta_policy = 0;
+  double last[2];
+  for (const bool canonical : {false, true}) {
+    Tiny b = a;
+    b.aux.train.caption_target = canonical ? "canonical" : "instruction";
+    auto model = fresh_model(b);
+    std::vector<JointEpoch> epochs;
+    train_joint(model, b.aux, b.data, {"", false}, &epochs, nullptr);
+    last[canonical] = epochs.back().caption;
+  }
+  EXPECT_LT(last[1], last[0]);  // 2.96 against 3.23 at these seeds
+}
+
 TEST(JointTrain, AblationsLeaveTheirPartsUntouched) {
   const Tiny t = tiny_setup();
   // No caption term: the mapper stays at its initialisation.
