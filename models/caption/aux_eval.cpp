@@ -202,12 +202,9 @@ TextEmbedFn text_embedder(const models::ClaspModel& model) {
 
 PhrasingIndex PhrasingIndex::build(const models::ClaspModel& model) {
   PhrasingIndex ix;
-  for (const auto& label : sim::all_labels())
-    for (auto& p : sim::all_phrasings(label))
-      if (!sim::phrasing_held_out(p)) {
-        ix.sentences.push_back(std::move(p));
-        ix.labels.push_back(label);
-      }
+  auto grammar = grammar_phrasings();
+  ix.sentences = std::move(grammar.sentences);
+  ix.labels = std::move(grammar.labels);
   const auto zl = model.encode_texts(ix.sentences);
   const int D = model.embed_dim();
   ix.means.resize(static_cast<Eigen::Index>(zl.size()), D);

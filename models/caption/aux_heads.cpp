@@ -237,6 +237,8 @@ json AuxConfig::to_json() const {
                  {"dart_seed", train.dart_seed}, {"dart_idle_steps", train.dart_idle_steps},
                  {"done_steps", train.done_steps}, {"done_batch", train.done_batch},
                  {"done_lr", train.done_lr}}}};
+  if (train.caption_target != "instruction")  // written only when not the paper's, as below
+    j["train"]["caption_target"] = train.caption_target;
   if (prior_draw.any()) {  // written only when used, so other heads are written as before
     j["prior"]["resample"] = prior_draw.resample;
     j["prior"]["reject_done"] = prior_draw.reject_done;
@@ -244,8 +246,6 @@ json AuxConfig::to_json() const {
     j["prior"]["reach_steps"] = prior_draw.reach_steps;
     j["prior"]["reach_distance"] = prior_draw.reach_distance;
   }
-  if (train.caption_target != "instruction")  // likewise
-    j["train"]["caption_target"] = train.caption_target;
   if (prior_rollout.any()) {  // likewise
     j["prior"]["horizon"] = prior_rollout.horizon;
     j["prior"]["stop_threshold"] = prior_rollout.stop_threshold;

@@ -163,13 +163,18 @@ class StepSampler {
 
 }  // namespace
 
-std::vector<std::string> grammar_sentences() {
-  std::vector<std::string> out;
+GrammarPhrasings grammar_phrasings() {
+  GrammarPhrasings out;
   for (const auto& label : sim::all_labels())
     for (auto& p : sim::all_phrasings(label))
-      if (!sim::phrasing_held_out(p)) out.push_back(std::move(p));
+      if (!sim::phrasing_held_out(p)) {
+        out.sentences.push_back(std::move(p));
+        out.labels.push_back(label);
+      }
   return out;
 }
+
+std::vector<std::string> grammar_sentences() { return grammar_phrasings().sentences; }
 
 std::vector<std::vector<int>> lm_corpus(const std::string& kind, const models::Tokenizer& tokenizer,
                                         const sim::Dataset& data) {
@@ -260,10 +265,10 @@ CaptionTargetFn caption_target_fn(const AuxTrainConfig& t, const models::Tokeniz
   if (t.caption_target == "instruction") return {};
   CLASP_CHECK(t.caption_target == "canonical", "aux training: unknown caption_target \"",
               t.caption_target, "\"");
-  return [&tokenizer](const AuxEpisode& row) {
-    CLASP_CHECK(row.label.has_value(), "aux training: canonical caption target of '",
-                tokenizer.decode(row.caption), "', which carries no label");
-    return tokenizer.encode(canonical_phrasing(*row.label), false, false);
+  return [&tokenizer](const std::vector<int>& caption, const std::optional<sim::SemanticLabel>& label) {
+    CLASP_CHECK(label.has_value(), "aux training: canonical caption target of '",
+                tokenizer.decode(caption), "', which carries no label");
+    return tokenizer.encode(canonical_phrasing(*label), false, false);
   };
 }
 
@@ -309,9 +314,9 @@ void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>&
   // The sentences the rows learn (`target`), mapped once.
   std::vector<std::vector<int>> episode_says, text_says;
   if (target) {
-    for (const auto& e : episodes) episode_says.push_back(target(e));
+    for (const auto& e : episodes) episode_says.push_back(target(e.caption, e.label));
     if (with_text)
-      for (const auto& x : text_side) text_says.push_back(target(x));
+      for (const auto& x : text_side) text_says.push_back(target(x.caption, x.label));
   }
   Rng rng = Rng::stream(t.seed, 12);
   Rng extra = Rng::stream(t.seed, 16);  // text rows and noise: the paper's stream stays as it was
@@ -361,14 +366,7 @@ void train_caption_head(AuxHeads& h, bool sample, const std::vector<AuxEpisode>&
 std::vector<AuxEpisode> prepare_caption_texts(const models::ClaspModel& model,
                                               const AuxTrainConfig& t) {
   if (t.caption_text_share <= 0 || t.caption_text_corpus != "grammar") return {};
-  std::vector<std::string> sentences;  // grammar_sentences(), with the label of each
-  std::vector<sim::SemanticLabel> labels;
-  for (const auto& label : sim::all_labels())
-    for (auto& p : sim::all_phrasings(label))
-      if (!sim::phrasing_held_out(p)) {
-        sentences.push_back(std::move(p));
-        labels.push_back(label);
-      }
+  const auto [sentences, labels] = grammar_phrasings();
   const auto zl = model.encode_texts(sentences);
   std::vector<AuxEpisode> out(sentences.size());
   for (size_t i = 0; i < sentences.size(); ++i) {

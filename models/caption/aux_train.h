@@ -46,7 +46,14 @@ struct AuxTrainStats {
 };
 
 /// Every phrasing the instruction grammar gives every label (sim::all_labels), held-out label
-/// combinations included, phrasings with a held-out word left out (sim::phrasing_held_out).
+/// combinations included, phrasings with a held-out word left out (sim::phrasing_held_out), with
+/// the label each phrases (labels[i] of sentences[i]).
+struct GrammarPhrasings {
+  std::vector<std::string> sentences;
+  std::vector<sim::SemanticLabel> labels;
+};
+GrammarPhrasings grammar_phrasings();
+/// grammar_phrasings().sentences.
 std::vector<std::string> grammar_sentences();
 
 /// The LM's pre-training sentences as token ids (no BOS/EOS), by `kind` (AuxTrainConfig::lm_corpus):
@@ -72,8 +79,10 @@ void train_prior(AuxHeads& heads, bool sample, const std::vector<AuxEpisode>& ep
 /// The one phrasing of `label` a "canonical" captioner says (AuxTrainConfig::caption_target): the
 /// first of sim::all_phrasings(label) without a held-out word.
 std::string canonical_phrasing(const sim::SemanticLabel& label);
-/// What the mapper learns to say (token ids, no BOS/EOS) for a row with its own caption and label.
-using CaptionTargetFn = std::function<std::vector<int>(const AuxEpisode& row)>;
+/// What the mapper learns to say (token ids, no BOS/EOS) for a row with its own caption (token
+/// ids) and the label of its command, if known.
+using CaptionTargetFn = std::function<std::vector<int>(
+    const std::vector<int>& caption, const std::optional<sim::SemanticLabel>& label)>;
 /// train.caption_target as a CaptionTargetFn in `tokenizer`'s ids: empty for "instruction" (each
 /// row's own caption), the canonical_phrasing of the row's label for "canonical" (a row without a
 /// label -> clasp::Error when it is asked for).

@@ -99,10 +99,8 @@ AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const s
     for (const auto& p : e.phrasings) extra[i].captions.push_back(model.tokenizer().encode(p, false, false));
     if (extra[i].captions.empty())
       extra[i].captions.push_back(model.tokenizer().encode(e.instruction, false, false));
-    if (target) {  // every phrasing of the episode says its command's one canonical phrasing
-      const auto said = model.tokenizer().encode(canonical_phrasing(e.label), false, false);
-      for (auto& c : extra[i].captions) c = said;
-    }
+    if (target)
+      for (auto& c : extra[i].captions) c = target(c, e.label);
     CLASP_CHECK(extra[i].captions.size() == prepared[i].phrasings.size(),
                 "joint training: phrasings of episode ", e.id, " do not line up");
     policy::episode_pairs(e, extra[i].states, extra[i].actions);

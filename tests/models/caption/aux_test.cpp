@@ -353,15 +353,9 @@ TEST(AuxHeads, CanonicalCaptionTargetSaysOnePhrasingPerCommand) {
   ASSERT_TRUE(target);
   const auto label = sim::all_labels()[7];
   const auto want = tok.encode(canonical_phrasing(label), false, false);
-  for (const auto& p : sim::all_phrasings(label)) {
-    AuxEpisode row;
-    row.caption = tok.encode(p, false, false);
-    row.label = label;
-    EXPECT_EQ(target(row), want) << p;
-  }
-  AuxEpisode unlabelled;
-  unlabelled.caption = want;
-  EXPECT_THROW(target(unlabelled), Error);
+  for (const auto& p : sim::all_phrasings(label))
+    EXPECT_EQ(target(tok.encode(p, false, false), label), want) << p;
+  EXPECT_THROW(target(want, std::nullopt), Error);
 
   // Each episode's caption is a random one of its phrasings, so wordings vary within a command.
   auto geps = prepare_aux_episodes(g.model, g.data);
@@ -372,10 +366,7 @@ TEST(AuxHeads, CanonicalCaptionTargetSaysOnePhrasingPerCommand) {
     do p = ph[rng.below(ph.size())]; while (sim::phrasing_held_out(p));
     geps[i].caption = tok.encode(p, false, false);
   }
-  std::vector<std::vector<int>> corpus;
-  for (const auto& l : sim::all_labels())
-    for (const auto& p : sim::all_phrasings(l))
-      if (!sim::phrasing_held_out(p)) corpus.push_back(tok.encode(p, false, false));
+  const auto corpus = lm_corpus("grammar", tok, g.data);
   double loss[2];
   for (const bool canon : {false, true}) {
     AuxConfig k = tiny_config();
