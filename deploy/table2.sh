@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Table II of docs/results.md (B): caption accuracy of the distributional, deterministic and Seq2Seq
-# rows, three training seeds each, beam 5, on two sets of behaviours that no model was trained on:
+# rows, three training seeds each, on two sets of behaviours that no model was trained on:
 #   - unseen: the project's unseen split (300 episodes, seed 2002): 190 held-out label
 #     combinations and 110 seen labels in held-out words (docs/simulator.md, "Held-out ...");
 #   - fresh: 300 new episodes of the train split (seed 7007): new layouts and behaviours of the
@@ -21,12 +21,16 @@
 # their LM and mapper train exactly as in the full heads (the other heads draw from streams of
 # their own). Missing ones are trained, two at a time (~3.5 min each, 1.3 of it loading the 160k
 # episodes).
-#   bash deploy/table2.sh [OUT_DIR] [BUILD_DIR]   (defaults: out/table2, build-caption)
+# Beam width 64 since session 16: of 5 / 10 / 20 / 32 / 40 / 64 on the validation split (unseen,
+# 600 episodes, seed 5005), the widest gave the CLASP rows their best exact label on every heads
+# seed and left Seq2Seq's unchanged (docs/captioning.md, "Session 16"); beam 5 is sessions 5-15's.
+#   bash deploy/table2.sh [OUT_DIR] [BUILD_DIR] [BEAM]   (defaults: out/table2, build-caption, 64)
 # Needs out/models/default/train and out/heads/unseen (deploy/train-heads.sh writes them).
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 OUT="${1:-$ROOT/out/table2}"
 BUILD="${2:-$ROOT/build-caption}"
+BEAM="${3:-64}"
 AUX="$BUILD/models/caption/clasp-eval-aux"
 SIM="$BUILD/sim/clasp-sim"
 DATA="$ROOT/out/heads"
@@ -71,11 +75,11 @@ for p in "${pending[@]}"; do wait "$p"; done
 for set in unseen fresh; do
   for s in $SEEDS; do
     if [[ "$s" == 1 ]]; then dist_heads=(); else dist_heads=(--aux "$OUT/dist-s$s.aux"); fi
-    "$AUX" caption --model "$DIST" "${dist_heads[@]}" --data "$DATA/$set" --beam 5 \
+    "$AUX" caption --model "$DIST" "${dist_heads[@]}" --data "$DATA/$set" --beam "$BEAM" \
       --well-formed-first 1 --json 2>/dev/null > "$OUT/dist.$set.s$s.json"
-    "$AUX" caption --model "$DET" --aux "$OUT/det-s$s.aux" --data "$DATA/$set" --beam 5 \
+    "$AUX" caption --model "$DET" --aux "$OUT/det-s$s.aux" --data "$DATA/$set" --beam "$BEAM" \
       --well-formed-first 1 --json 2>/dev/null > "$OUT/det.$set.s$s.json"
-    "$AUX" caption --model "$(seq2seq_model "$s")" --data "$DATA/$set" --beam 5 --decoded --json \
+    "$AUX" caption --model "$(seq2seq_model "$s")" --data "$DATA/$set" --beam "$BEAM" --decoded --json \
       2>/dev/null > "$OUT/seq2seq.$set.s$s.json"
   done
 done
@@ -86,7 +90,7 @@ cell() {  # row set jq-path: "s1 / s2 / s3 (mean ± sd)" in percent, one decimal
   echo "$(printf '%.1f\n' "${vals[@]}" | paste -sd/ | sed 's|/| / |g') ($(printf '%s\n' "${vals[@]}" | mean_sd))"
 }
 pct() { printf '%.2f' "$(jq "$2 * 100" "$1")"; }  # file jq-path
-echo "| Table II (B), beam 5, seeds 1 / 2 / 3 (mean ± sd) | unseen: exact label | unseen: describes" \
+echo "| Table II (B), beam $BEAM, seeds 1 / 2 / 3 (mean ± sd) | unseen: exact label | unseen: describes" \
      "| unseen, held-out combinations: exact | unseen, seen labels: exact | fresh episodes: exact" \
      "| fresh episodes: describes | paper |"
 echo "|---|---|---|---|---|---|---|---|"

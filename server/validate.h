@@ -16,7 +16,7 @@ struct Limits {
   uint32_t max_steps = 1024;             // T
   uint64_t max_frame_bytes = 1u << 20;   // one encoded frame
   uint64_t max_total_frame_bytes = 64ull << 20;
-  uint32_t max_beam = 16;
+  uint32_t max_beam = 64;
   uint32_t max_n_best = 16;
   uint32_t max_caption_length = 64;      // tokens
   uint32_t max_label_bytes = 256;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <limits>
 
 namespace clasp::caption {
@@ -12,6 +14,13 @@ bool better(const Hypothesis& a, const Hypothesis& b) {
   if (a.score != b.score) return a.score > b.score;
   return a.tokens < b.tokens;
 }
+
+// One extension of a live hypothesis, before its token sequence is built.
+struct Candidate {
+  double score, log_prob;
+  uint32_t parent;  // index into the live hypotheses
+  int token;
+};
 
 void check_rows(const models::MatF& lp, size_t prefixes) {
   CLASP_CHECK(lp.rows() == static_cast<Eigen::Index>(prefixes) && lp.cols() > 0,
@@ -38,7 +47,7 @@ std::vector<Hypothesis> beam_search(const StepFn& step, const BeamOptions& o) {
   std::vector<Hypothesis> live(1), finished;  // start: one empty hypothesis
   std::vector<std::vector<int>> prefixes;
   models::MatF lp;
-  std::vector<Hypothesis> candidates;
+  std::vector<Candidate> candidates;
   for (int len = 1; len <= o.max_length && !live.empty(); ++len) {
     prefixes.clear();
     for (const auto& h : live) prefixes.push_back(h.tokens);
@@ -48,36 +57,49 @@ std::vector<Hypothesis> beam_search(const StepFn& step, const BeamOptions& o) {
       CLASP_CHECK(o.end_token < lp.cols(), "beam search: end token ", o.end_token,
                   " outside a vocabulary of ", lp.cols());
 
-    // Every one-token extension of every live hypothesis, scored at its new length.
+    // Every one-token extension of every live hypothesis, scored at its new length. Only the top
+    // `width + live.size()` can be taken below (each live hypothesis has one end-token extension,
+    // so at most that many ranks pass before `width` live ones are found): rank light-weight
+    // (parent, token) entries and copy token sequences for those alone.
+    const double norm = (o.length_penalty == 0.0) ? 1.0 : std::pow(static_cast<double>(len), o.length_penalty);
     candidates.clear();
     for (size_t b = 0; b < live.size(); ++b) {
       for (Eigen::Index v = 0; v < lp.cols(); ++v) {
         const double l = lp(static_cast<Eigen::Index>(b), v);
         CLASP_CHECK(!std::isnan(l) && l <= 1e-3, "beam search: step returned log-prob ", l,
                     " (NaN or positive) for token ", v);
-        if (l == -std::numeric_limits<double>::infinity() || !std::isfinite(l)) continue;
-        Hypothesis c;
-        c.log_prob = live[b].log_prob + l;
-        c.score = length_normalised(c.log_prob, len, o.length_penalty);
-        c.finished = static_cast<int>(v) == o.end_token;
-        c.tokens.reserve(static_cast<size_t>(len));
-        c.tokens = live[b].tokens;
-        c.tokens.push_back(static_cast<int>(v));
-        candidates.push_back(std::move(c));
+        if (!std::isfinite(l)) continue;
+        const double log_prob = live[b].log_prob + l;
+        candidates.push_back({o.length_penalty == 0.0 ? log_prob : log_prob / norm, log_prob,
+                              static_cast<uint32_t>(b), static_cast<int>(v)});
       }
     }
-    std::sort(candidates.begin(), candidates.end(), better);
+    // Best score first; ties on the token sequence, i.e. the parent's tokens, then the new token.
+    const auto ranks_before = [&live](const Candidate& a, const Candidate& c) {
+      if (a.score != c.score) return a.score > c.score;
+      if (a.parent != c.parent) return live[a.parent].tokens < live[c.parent].tokens;
+      return a.token < c.token;
+    };
+    const size_t keep = std::min(candidates.size(), width + live.size());
+    std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(keep),
+                      candidates.end(), ranks_before);
 
     // Top-`width` candidates by rank: finished ones retire to the pool; live ones are kept until
     // `width` live hypotheses exist (the next-ranked live candidates replace retired ones, so the
     // beam stays full while there is anything to extend).
     std::vector<Hypothesis> next;
-    for (size_t r = 0; r < candidates.size() && next.size() < width; ++r) {
-      if (candidates[r].finished) {
-        if (r < width) finished.push_back(std::move(candidates[r]));
-      } else {
-        next.push_back(std::move(candidates[r]));
-      }
+    for (size_t r = 0; r < keep && next.size() < width; ++r) {
+      const Candidate& c = candidates[r];
+      const bool finished_now = c.token == o.end_token;
+      if (finished_now && r >= width) continue;
+      Hypothesis h;
+      h.log_prob = c.log_prob;
+      h.score = c.score;
+      h.finished = finished_now;
+      h.tokens.reserve(static_cast<size_t>(len));
+      h.tokens = live[c.parent].tokens;
+      h.tokens.push_back(c.token);
+      (finished_now ? finished : next).push_back(std::move(h));
     }
     live = std::move(next);
 

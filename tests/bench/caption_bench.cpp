@@ -41,10 +41,11 @@ void BM_CaptionBeam(benchmark::State& state) {
 BENCHMARK(BM_CaptionBeam)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond);
 
 // What the daemon serves on the shipped file (deploy/data/clasp-default.model, its own text
-// encoder): beam 5, n-best 3, in the beam's order (arg 0), re-ranked in the aligned space (arg 1:
-// caption_nbest embeds all 5 captions with the text encoder), or re-ranked with instructions of
-// the grammar first (arg 2: the shipped heads' order since session 11, one parse per caption).
-// Skipped without the file.
+// encoder): n-best 3 of beam width arg 1, in the beam's order (arg 0 = 0), re-ranked in the aligned
+// space (arg 0 = 1: caption_nbest embeds every caption of the beam with the text encoder), or
+// re-ranked with instructions of the grammar first (arg 0 = 2: the shipped heads' order since
+// session 11, one parse per caption). Beam 64 is Table II's width since session 16. Skipped
+// without the file.
 void BM_CaptionServed(benchmark::State& state) {
   static const std::string path = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";
   if (!std::filesystem::exists(path)) {
@@ -55,7 +56,7 @@ void BM_CaptionServed(benchmark::State& state) {
   static const caption::AuxHeads shipped = caption::AuxHeads::load(path);
   const caption::TextEmbedFn embed = caption::text_embedder(model);
   caption::BeamOptions o;
-  o.beam_width = 5;
+  o.beam_width = static_cast<int>(state.range(1));
   o.n_best = 3;
   o.max_length = 24;
   const caption::CaptionRerank rerank{state.range(0) >= 1, 0.0, state.range(0) == 2};
@@ -66,7 +67,13 @@ void BM_CaptionServed(benchmark::State& state) {
     benchmark::DoNotOptimize(caption::caption_nbest(shipped.lm, shipped.mapper, z, o, rerank, embed, parses));
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_CaptionServed)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CaptionServed)
+    ->Args({0, 5})
+    ->Args({1, 5})
+    ->Args({2, 5})
+    ->Args({2, 16})
+    ->Args({2, 64})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_CaptionGreedy(benchmark::State& state) {
   auto& h = heads();

@@ -102,6 +102,10 @@ TEST(Validate, CaptionRanges) {
   EXPECT_NO_THROW(validate(c, l, 4));
   c.beam = 0;
   EXPECT_NE(invalid_message([&] { validate(c, l, 4); }).find("beam"), std::string::npos);
+  c.beam = 64;  // Table II's width (docs/captioning.md, "Session 16") is served by default
+  EXPECT_NO_THROW(validate(c, l, 4));
+  c.beam = l.max_beam + 1;
+  EXPECT_NE(invalid_message([&] { validate(c, l, 4); }).find("beam"), std::string::npos);
   c.beam = 2;
   c.n_best = 3;
   EXPECT_NE(invalid_message([&] { validate(c, l, 4); }).find("n_best"), std::string::npos);
