@@ -8,10 +8,12 @@
 #include <spdlog/spdlog.h>
 
 #include "common/error.h"
+#include "common/heap.h"
 #include "server/config.h"
 #include "server/daemon.h"
 
 int main(int argc, char** argv) {
+  clasp::keep_freed_memory_for_reuse();  // before the workers start: common/heap.h
   CLI::App app{"clasp-server: CLASP retrieval, captioning and ingest over Fast DDS (loopback by default)"};
   std::string config_path, profile, model, captioner, index_dir, server_id, log_level;
   int domain = -2, shard = -1, num_shards = -1, workers = -1, queue = -1;

@@ -85,11 +85,16 @@ StepFn cached_prefix_step(const CausalLm& lm, const models::MatF& prefix) {
       if (!p.empty()) ++uses[std::vector<int>(p.begin(), p.end() - 1)];
     std::map<std::vector<int>, CausalLm::DecodeState> next;
     out.resize(static_cast<Eigen::Index>(prefixes.size()), memo->root_logits.cols());
+    // Each non-empty prefix's parent state (taken over on its last use, copied before), then one
+    // batched step appends every prefix's last token.
+    std::vector<CausalLm::DecodeState> states;
+    std::vector<size_t> rows;  // prefixes[rows[i]] is continued by states[i]
+    std::vector<int> last_tokens;
+    states.reserve(prefixes.size());
     for (size_t b = 0; b < prefixes.size(); ++b) {
       const auto& p = prefixes[b];
-      const auto r = static_cast<Eigen::Index>(b);
       if (p.empty()) {
-        log_softmax_row(memo->root_logits, 0, out, r);
+        log_softmax_row(memo->root_logits, 0, out, static_cast<Eigen::Index>(b));
         next.emplace(p, memo->root);
         continue;
       }
@@ -106,10 +111,19 @@ StepFn cached_prefix_step(const CausalLm& lm, const models::MatF& prefix) {
           lm.forward_append(x, state, logits);
         }
       }
-      lm.embed(std::span<const int>(&p.back(), 1), x);
-      lm.forward_append(x, state, logits);
-      log_softmax_row(logits, 0, out, r);
-      next.insert_or_assign(p, std::move(state));
+      states.push_back(std::move(state));
+      rows.push_back(b);
+      last_tokens.push_back(p.back());
+    }
+    if (!states.empty()) {
+      std::vector<CausalLm::DecodeState*> batch;
+      for (auto& st : states) batch.push_back(&st);
+      lm.embed(last_tokens, x);
+      lm.forward_append_rows(x, batch, logits);
+      for (size_t i = 0; i < rows.size(); ++i) {
+        log_softmax_row(logits, static_cast<Eigen::Index>(i), out, static_cast<Eigen::Index>(rows[i]));
+        next.insert_or_assign(prefixes[rows[i]], std::move(states[i]));
+      }
     }
     memo->last = std::move(next);
   };

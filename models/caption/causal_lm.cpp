@@ -62,22 +62,27 @@ void CausalLmT<S>::forward(const Mat<S>& x, const models::SeqLayout& layout, Mat
 }
 
 template <typename S>
-void CausalLmT<S>::forward_append(const Mat<S>& x, DecodeState& state, Mat<S>& logits) const {
-  const int m = static_cast<int>(x.rows());
-  CLASP_CHECK(m >= 1 && x.cols() == config_.dim, "causal LM: appending ", x.rows(), "x", x.cols(),
-              " to a decoder of width ", config_.dim);
+void CausalLmT<S>::prepare(DecodeState& state, int m) const {
   CLASP_CHECK(state.len >= 0 && state.len + m <= config_.max_len, "causal LM: sequence of ",
               state.len + m, " tokens exceeds max_len ", config_.max_len);
-  CLASP_CHECK(x.allFinite(), "causal LM: non-finite input embedding");
   if (state.layers.empty()) {
     state.layers.resize(blocks_.size());
-    for (auto& kv : state.layers) {  // room for a whole sequence: no regrowth while decoding
+    for (auto& kv : state.layers) {
       kv.k.resize(config_.max_len, config_.dim);
       kv.v.resize(config_.max_len, config_.dim);
     }
   }
   CLASP_CHECK(state.layers.size() == blocks_.size(), "causal LM: decode state of ", state.layers.size(),
               " layers for a decoder of ", blocks_.size());
+}
+
+template <typename S>
+void CausalLmT<S>::forward_append(const Mat<S>& x, DecodeState& state, Mat<S>& logits) const {
+  const int m = static_cast<int>(x.rows());
+  CLASP_CHECK(m >= 1 && x.cols() == config_.dim, "causal LM: appending ", x.rows(), "x", x.cols(),
+              " to a decoder of width ", config_.dim);
+  CLASP_CHECK(x.allFinite(), "causal LM: non-finite input embedding");
+  prepare(state, m);
   std::vector<int> pos(static_cast<size_t>(m));
   for (int i = 0; i < m; ++i) pos[static_cast<size_t>(i)] = state.len + i;
   typename models::EmbeddingT<S>::Cache unused;
@@ -92,6 +97,36 @@ void CausalLmT<S>::forward_append(const Mat<S>& x, DecodeState& state, Mat<S>& l
   ln_f_.forward(h, y, ln);
   head_.apply(y, logits);
   state.len += m;
+}
+
+template <typename S>
+void CausalLmT<S>::forward_append_rows(const Mat<S>& x, const std::vector<DecodeState*>& states,
+                                       Mat<S>& logits) const {
+  const size_t B = states.size();
+  CLASP_CHECK(B >= 1 && x.rows() == static_cast<Eigen::Index>(B) && x.cols() == config_.dim,
+              "causal LM: appending ", x.rows(), "x", x.cols(), " rows to ", B,
+              " sequences of a decoder of width ", config_.dim);
+  CLASP_CHECK(x.allFinite(), "causal LM: non-finite input embedding");
+  std::vector<int> pos(B);
+  for (size_t b = 0; b < B; ++b) {
+    CLASP_CHECK(states[b] != nullptr, "causal LM: null decode state");
+    prepare(*states[b], 1);
+    pos[b] = states[b]->len;
+  }
+  typename models::EmbeddingT<S>::Cache unused;
+  Mat<S> h, y;
+  positions_.forward(pos, h, unused);
+  h += x;
+  std::vector<typename models::MultiHeadAttentionT<S>::KvCache*> kvs(B);
+  for (size_t l = 0; l < blocks_.size(); ++l) {
+    for (size_t b = 0; b < B; ++b) kvs[b] = &states[b]->layers[l];
+    blocks_[l].forward_append_rows(h, kvs, y);
+    h.swap(y);
+  }
+  typename models::LayerNormT<S>::Cache ln;
+  ln_f_.forward(h, y, ln);
+  head_.apply(y, logits);
+  for (DecodeState* state : states) ++state->len;
 }
 
 template <typename S>

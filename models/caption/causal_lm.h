@@ -71,6 +71,10 @@ class CausalLmT {
   /// their logits (m, V), equal to the matching rows of forward() over the whole sequence, and
   /// appends them to the state. Each step costs O(m) rows instead of recomputing the prefix.
   void forward_append(const Mat<S>& x, DecodeState& state, Mat<S>& logits) const;
+  /// Inference, one position of each of B sequences: row b of x (B, C) is the next input
+  /// embedding of the sequence in *states[b]; writes logits (B, V), row b equal to forward_append
+  /// of that row alone, in one (B, C) product per projection (a beam search step).
+  void forward_append_rows(const Mat<S>& x, const std::vector<DecodeState*>& states, Mat<S>& logits) const;
   /// dlogits (B*T, V) -> dx (B*T, C); accumulates into every decoder parameter (a frozen
   /// decoder's gradients are simply never applied).
   void backward(const Cache& cache, const Mat<S>& dlogits, Mat<S>& dx);
@@ -81,6 +85,10 @@ class CausalLmT {
   const CausalLmConfig& config() const { return config_; }
 
  private:
+  // Sizes an empty state's caches for a whole sequence (no regrowth while decoding) and checks a
+  // used one belongs to this decoder and has room for `m` more positions.
+  void prepare(DecodeState& state, int m) const;
+
   CausalLmConfig config_;
   models::EmbeddingT<S> tokens_, positions_;
   std::vector<models::TransformerBlockT<S>> blocks_;

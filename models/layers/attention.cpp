@@ -8,6 +8,25 @@ namespace clasp::models {
 
 namespace {
 constexpr double kParallelWork = 1 << 16;  // multiply-adds below which OpenMP costs more
+
+// Row i of p becomes the softmax of its first `visible` entries; the rest (masked keys) are 0.
+template <typename S>
+void masked_softmax_row(Mat<S>& p, int i, int visible) {
+  const S mx = p.row(i).head(visible).maxCoeff();
+  S sum = 0;
+  for (int j = 0; j < visible; ++j) sum += (p(i, j) = std::exp(p(i, j) - mx));
+  p.row(i).head(visible) /= sum;
+  p.row(i).tail(p.cols() - visible).setZero();
+}
+
+// Room for `n` cached positions, keeping the cached rows (grown geometrically).
+template <typename S>
+void reserve_rows(typename MultiHeadAttentionT<S>::KvCache& kv, int n, int dim) {
+  if (kv.k.rows() >= n) return;
+  const int cap = std::max(n, 2 * static_cast<int>(kv.k.rows()));
+  kv.k.conservativeResize(cap, dim);
+  kv.v.conservativeResize(cap, dim);
+}
 }  // namespace
 
 template <typename S>
@@ -62,11 +81,7 @@ void MultiHeadAttentionT<S>::forward_append(const Mat<S>& x, KvCache& kv, Mat<S>
   CLASP_CHECK(kv.len >= 0 && kv.len <= kv.k.rows() && kv.k.rows() == kv.v.rows(), "attention: inconsistent KV cache");
   const int m = static_cast<int>(x.rows()), n = kv.len + m, H = heads_, dh = dim_ / heads_;
   const S scale = static_cast<S>(1.0 / std::sqrt(static_cast<double>(dh)));
-  if (kv.k.rows() < n) {  // grow geometrically, keeping the cached rows
-    const int cap = std::max(n, 2 * static_cast<int>(kv.k.rows()));
-    kv.k.conservativeResize(cap, dim_);
-    kv.v.conservativeResize(cap, dim_);
-  }
+  reserve_rows<S>(kv, n, dim_);
   Mat<S> qkv;
   qkv_.apply(x, qkv);
   kv.k.middleRows(kv.len, m) = qkv.middleCols(dim_, dim_);
@@ -77,17 +92,41 @@ void MultiHeadAttentionT<S>::forward_append(const Mat<S>& x, KvCache& kv, Mat<S>
     const auto k = kv.k.block(0, h * dh, n, dh);
     const auto v = kv.v.block(0, h * dh, n, dh);
     p.noalias() = (q * k.transpose()) * scale;
-    for (int i = 0; i < m; ++i) {  // the same softmax as forward(): position len + i sees keys [0, len + i]
-      const int visible = kv.len + i + 1;
-      const S mx = p.row(i).head(visible).maxCoeff();
-      S sum = 0;
-      for (int j = 0; j < visible; ++j) sum += (p(i, j) = std::exp(p(i, j) - mx));
-      p.row(i).head(visible) /= sum;
-      p.row(i).tail(n - visible).setZero();
-    }
+    // The same softmax as forward(): position len + i sees keys [0, len + i].
+    for (int i = 0; i < m; ++i) masked_softmax_row(p, i, kv.len + i + 1);
     att.block(0, h * dh, m, dh).noalias() = p * v;
   }
   kv.len = n;
+  out_.apply(att, y);
+}
+
+template <typename S>
+void MultiHeadAttentionT<S>::forward_append_rows(const Mat<S>& x, const std::vector<KvCache*>& kvs,
+                                                 Mat<S>& y) const {
+  CLASP_CHECK(x.cols() == dim_ && x.rows() == static_cast<Eigen::Index>(kvs.size()) && !kvs.empty(),
+              "attention: appending ", x.rows(), "x", x.cols(), " rows to ", kvs.size(),
+              " caches of width ", dim_);
+  const int H = heads_, dh = dim_ / heads_;
+  const S scale = static_cast<S>(1.0 / std::sqrt(static_cast<double>(dh)));
+  Mat<S> qkv;
+  qkv_.apply(x, qkv);
+  Mat<S> att(x.rows(), dim_), p;
+  for (Eigen::Index b = 0; b < x.rows(); ++b) {
+    KvCache& kv = *kvs[static_cast<size_t>(b)];
+    CLASP_CHECK(kv.len >= 0 && kv.len <= kv.k.rows() && kv.k.rows() == kv.v.rows(),
+                "attention: inconsistent KV cache");
+    const int n = kv.len + 1;
+    reserve_rows<S>(kv, n, dim_);
+    kv.k.row(kv.len) = qkv.row(b).segment(dim_, dim_);
+    kv.v.row(kv.len) = qkv.row(b).tail(dim_);
+    p.resize(1, n);
+    for (int h = 0; h < H; ++h) {
+      p.noalias() = (qkv.row(b).segment(h * dh, dh) * kv.k.block(0, h * dh, n, dh).transpose()) * scale;
+      masked_softmax_row(p, 0, n);
+      att.row(b).segment(h * dh, dh).noalias() = p * kv.v.block(0, h * dh, n, dh);
+    }
+    kv.len = n;
+  }
   out_.apply(att, y);
 }
 

@@ -43,6 +43,11 @@ class MultiHeadAttentionT {
   /// to kv (grown as needed). y (m, C) equals rows [len, len + m) of a causal forward() over the
   /// whole sequence, at O(m * (len + m)) attention cost instead of recomputing every position.
   void forward_append(const Mat<S>& x, KvCache& kv, Mat<S>& y) const;
+  /// Inference, causal, many sequences one position each: row b of x (B, C) is the next position
+  /// of the sequence cached in *kvs[b]; it attends to that cache and itself, and is appended to
+  /// it. Row b of y equals forward_append of that row alone; the projections run as one (B, C)
+  /// product instead of B matrix-vector ones (beam search's step over its hypotheses).
+  void forward_append_rows(const Mat<S>& x, const std::vector<KvCache*>& kvs, Mat<S>& y) const;
   /// dy (B*T, C) -> dx (B*T, C); accumulates into Wqkv, bqkv, Wo, bo.
   void backward(const Cache& cache, const Mat<S>& dy, Mat<S>& dx);
 

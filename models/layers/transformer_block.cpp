@@ -26,18 +26,30 @@ void TransformerBlockT<S>::forward(const Mat<S>& x, const SeqLayout& layout, boo
 }
 
 template <typename S>
-void TransformerBlockT<S>::forward_append(const Mat<S>& x, typename MultiHeadAttentionT<S>::KvCache& kv,
-                                          Mat<S>& y) const {
+template <typename Attend>
+void TransformerBlockT<S>::append_step(const Mat<S>& x, Attend&& attend, Mat<S>& y) const {
   typename LayerNormT<S>::Cache ln;  // scratch: nothing is kept for a backward pass
   Mat<S> t, u;
   ln1_.forward(x, t, ln);
-  attn_.forward_append(t, kv, u);
+  attend(t, u);
   Mat<S> h = x + u;
   ln2_.forward(h, t, ln);
   fc1_.apply(t, u);
   activation_forward(Activation::kGelu, u, t);
   fc2_.apply(t, u);
   y = h + u;
+}
+
+template <typename S>
+void TransformerBlockT<S>::forward_append(const Mat<S>& x, typename MultiHeadAttentionT<S>::KvCache& kv,
+                                          Mat<S>& y) const {
+  append_step(x, [&](const Mat<S>& t, Mat<S>& u) { attn_.forward_append(t, kv, u); }, y);
+}
+
+template <typename S>
+void TransformerBlockT<S>::forward_append_rows(
+    const Mat<S>& x, const std::vector<typename MultiHeadAttentionT<S>::KvCache*>& kvs, Mat<S>& y) const {
+  append_step(x, [&](const Mat<S>& t, Mat<S>& u) { attn_.forward_append_rows(t, kvs, u); }, y);
 }
 
 template <typename S>

@@ -37,10 +37,18 @@ class TransformerBlockT {
   /// the earlier ones (MultiHeadAttentionT::forward_append); y (m, C) equals the matching rows of
   /// forward(causal = true, rng = nullptr) over the whole sequence.
   void forward_append(const Mat<S>& x, typename MultiHeadAttentionT<S>::KvCache& kv, Mat<S>& y) const;
+  /// Inference, causal, one position of each of B sequences: row b of x (B, C) continues the
+  /// sequence whose cache for this block is *kvs[b] (MultiHeadAttentionT::forward_append_rows).
+  void forward_append_rows(const Mat<S>& x, const std::vector<typename MultiHeadAttentionT<S>::KvCache*>& kvs,
+                           Mat<S>& y) const;
   void backward(const Cache& cache, const Mat<S>& dy, Mat<S>& dx);
   void collect(ParamList<S>& out);
 
  private:
+  // The pre-norm residual step around any attention `attend(t, u)` (u = attention of t).
+  template <typename Attend>
+  void append_step(const Mat<S>& x, Attend&& attend, Mat<S>& y) const;
+
   LayerNormT<S> ln1_, ln2_;
   MultiHeadAttentionT<S> attn_;
   LinearT<S> fc1_, fc2_;

@@ -3,10 +3,15 @@
 //   ./build-caption/tests/bench/caption_bench --benchmark_min_time=0.5
 // Compare beam widths as ratios measured in the same run (the machine is shared).
 // BM_CaptionServed: the shipped file's captioner as the daemon runs it (beam order vs re-ranked).
+// The allocator is set as the daemon sets it (common/heap.h); `--default-heap` leaves glibc's
+// defaults, to measure what that setting saves.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include "common/heap.h"
 
 #include "models/caption/aux_eval.h"
 #include "models/caption/aux_heads.h"
@@ -119,4 +124,17 @@ BENCHMARK(BM_PolicyStep)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  std::vector<char*> args;
+  bool default_heap = false;
+  for (int i = 0; i < argc; ++i) {
+    if (std::string(argv[i]) == "--default-heap") default_heap = true;
+    else args.push_back(argv[i]);
+  }
+  if (!default_heap) clasp::keep_freed_memory_for_reuse();
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

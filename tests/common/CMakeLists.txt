@@ -1,3 +1,3 @@
 clasp_test(common_test
-  SOURCES checksum_test.cpp binary_io_test.cpp rng_test.cpp
+  SOURCES checksum_test.cpp binary_io_test.cpp rng_test.cpp heap_test.cpp
   LIBS clasp_common)

@@ -36,6 +36,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "common/heap.h"
 #include "models/caption/aux_eval.h"
 #include "models/caption/aux_train.h"
 #include "models/caption/joint_train.h"
@@ -85,6 +86,7 @@ void write_traces(const std::string& path, const models::ClaspModel* model,
 }  // namespace
 
 int main(int argc, char** argv) {
+  clasp::keep_freed_memory_for_reuse();  // caption and encode loops reuse their temporaries
   // Logs go to stderr, so that --json output on stdout stays parseable whatever is logged.
   spdlog::set_default_logger(spdlog::stderr_color_mt("clasp-eval-aux"));
   CLI::App app{"CLASP auxiliary heads: captioner, behaviour generator, behaviour prior"};

@@ -65,6 +65,55 @@ void expect_append_equals_forward(double tol) {
 TEST(IncrementalDecode, AppendEqualsFullForwardDouble) { expect_append_equals_forward<double>(1e-10); }
 TEST(IncrementalDecode, AppendEqualsFullForwardFloat) { expect_append_equals_forward<float>(1e-5); }
 
+// One batched step over sequences of different lengths gives each row what appending it alone
+// gives, and advances every state as that would.
+template <typename S>
+void expect_rows_equal_one_by_one(double tol) {
+  Rng rng(13);
+  const CausalLmT<S> lm("lm", lm_config(), rng);
+  const int C = lm_config().dim;
+  std::vector<typename CausalLmT<S>::DecodeState> batched(3), alone(3);
+  Mat<S> logits;
+  for (int b = 0; b < 3; ++b) {  // histories of 2, 5 and 9 positions
+    const Mat<S> history = random_rows<S>(2 + b * 3 + (b == 2), C, rng);
+    lm.forward_append(history, batched[static_cast<size_t>(b)], logits);
+    lm.forward_append(history, alone[static_cast<size_t>(b)], logits);
+  }
+  for (int step = 0; step < 2; ++step) {
+    const Mat<S> x = random_rows<S>(3, C, rng);
+    std::vector<typename CausalLmT<S>::DecodeState*> states;
+    for (auto& st : batched) states.push_back(&st);
+    Mat<S> rows;
+    lm.forward_append_rows(x, states, rows);
+    ASSERT_EQ(rows.rows(), 3);
+    for (int b = 0; b < 3; ++b) {
+      Mat<S> one;
+      lm.forward_append(x.row(b), alone[static_cast<size_t>(b)], one);
+      EXPECT_LE((rows.row(b) - one.row(0)).cwiseAbs().maxCoeff(), tol) << "step " << step << " row " << b;
+      EXPECT_EQ(batched[static_cast<size_t>(b)].len, alone[static_cast<size_t>(b)].len);
+    }
+  }
+}
+
+TEST(IncrementalDecode, BatchedRowsEqualOneByOneDouble) { expect_rows_equal_one_by_one<double>(1e-10); }
+TEST(IncrementalDecode, BatchedRowsEqualOneByOneFloat) { expect_rows_equal_one_by_one<float>(1e-5); }
+
+TEST(IncrementalDecode, BatchedRowsRejectBadInput) {
+  Rng rng(3);
+  const CausalLm lm("lm", lm_config(), rng);
+  CausalLm::DecodeState a, b;
+  models::MatF logits;
+  std::vector<CausalLm::DecodeState*> states{&a, &b};
+  EXPECT_THROW(lm.forward_append_rows(models::MatF::Zero(3, 16), states, logits), Error);  // 3 rows, 2 states
+  EXPECT_THROW(lm.forward_append_rows(models::MatF::Zero(2, 15), states, logits), Error);  // wrong width
+  models::MatF bad = models::MatF::Zero(2, 16);
+  bad(1, 0) = std::numeric_limits<float>::infinity();
+  EXPECT_THROW(lm.forward_append_rows(bad, states, logits), Error);
+  lm.forward_append(models::MatF::Zero(20, 16), b, logits);  // b is full (max_len 20)
+  EXPECT_THROW(lm.forward_append_rows(models::MatF::Zero(2, 16), states, logits), Error);
+  EXPECT_EQ(a.len, 0);  // a refused step appends nothing
+}
+
 TEST(IncrementalDecode, AppendRejectsBadInput) {
   Rng rng(2);
   const CausalLm lm("lm", lm_config(), rng);
