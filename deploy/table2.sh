@@ -15,8 +15,13 @@
 #     its frozen encoder;
 #   deterministic: caption-only heads of seeds 1-3 on out/models/default/clasp-deterministic.model
 #     (deploy/train-default.sh);
-#   Seq2Seq: out/seq2seq/seq2seq160k[-sN].model (bash deploy/train-seq2seq.sh BUILD N encoder,
-#     ~30 min per seed; the script stops if one is missing).
+#   Seq2Seq: out/seq2seq/seq2seq160k-e24[-sN].model (bash deploy/train-seq2seq.sh BUILD N
+#     encoder24, 25-40 min per seed; since session 16, 24 epochs instead of 12; the script stops
+#     if one is missing);
+#   joint (since session 16): out/joint/joint160k[-sN].model, CLASP and its captioner and policy
+#     trained together by the paper's total loss at the shipped encoder's budget (bash
+#     deploy/train-joint.sh BUILD N, 15-25 min per seed), captioning with its own jointly trained
+#     mapper in the daemon's order.
 # Caption-only heads are deploy/configs/aux-default.json with the generator, prior and done head off;
 # their LM and mapper train exactly as in the full heads (the other heads draw from streams of
 # their own). Missing ones are trained, two at a time (~3.5 min each, 1.3 of it loading the 160k
@@ -46,11 +51,15 @@ mkdir -p "$OUT"
 [[ -f "$TRAIN/episodes.bin" && -f "$DATA/unseen/episodes.bin" ]] ||
   { echo "table2.sh: run deploy/train-heads.sh first (it generates $TRAIN and $DATA/unseen)" >&2; exit 1; }
 [[ -f "$DET" ]] || { echo "table2.sh: $DET missing (deploy/train-default.sh trains it)" >&2; exit 1; }
-seq2seq_model() { [[ "$1" == 1 ]] && echo "$ROOT/out/seq2seq/seq2seq160k.model" ||
-                    echo "$ROOT/out/seq2seq/seq2seq160k-s$1.model"; }
+seq2seq_model() { [[ "$1" == 1 ]] && echo "$ROOT/out/seq2seq/seq2seq160k-e24.model" ||
+                    echo "$ROOT/out/seq2seq/seq2seq160k-e24-s$1.model"; }
+joint_model() { [[ "$1" == 1 ]] && echo "$ROOT/out/joint/joint160k.model" ||
+                  echo "$ROOT/out/joint/joint160k-s$1.model"; }
 for s in $SEEDS; do
   [[ -f "$(seq2seq_model "$s")" ]] || { echo "table2.sh: $(seq2seq_model "$s") missing:" \
-    "bash deploy/train-seq2seq.sh build-caption $s encoder" >&2; exit 1; }
+    "bash deploy/train-seq2seq.sh build-caption $s encoder24" >&2; exit 1; }
+  [[ -f "$(joint_model "$s")" ]] || { echo "table2.sh: $(joint_model "$s") missing:" \
+    "bash deploy/train-joint.sh build-caption $s" >&2; exit 1; }
 done
 [[ -f "$DATA/fresh/episodes.bin" ]] ||
   "$SIM" generate --split train --episodes 300 --seed 7007 --out "$DATA/fresh" --threads 2
@@ -81,6 +90,8 @@ for set in unseen fresh; do
       --well-formed-first 1 --json 2>/dev/null > "$OUT/det.$set.s$s.json"
     "$AUX" caption --model "$(seq2seq_model "$s")" --data "$DATA/$set" --beam "$BEAM" --decoded --json \
       2>/dev/null > "$OUT/seq2seq.$set.s$s.json"
+    "$AUX" caption --model "$(joint_model "$s")" --data "$DATA/$set" --beam "$BEAM" --json \
+      2>/dev/null > "$OUT/joint.$set.s$s.json"
   done
 done
 
@@ -94,7 +105,7 @@ echo "| Table II (B), beam $BEAM, seeds 1 / 2 / 3 (mean ± sd) | unseen: exact l
      "| unseen, held-out combinations: exact | unseen, seen labels: exact | fresh episodes: exact" \
      "| fresh episodes: describes | paper |"
 echo "|---|---|---|---|---|---|---|---|"
-for row in dist:distributional:46.6 det:deterministic:40.0 seq2seq:Seq2Seq:26.6; do
+for row in dist:distributional:46.6 det:deterministic:40.0 seq2seq:Seq2Seq:26.6 joint:"distributional, joint":46.6; do
   IFS=: read -r key name paper <<< "$row"
   echo "| $name | $(cell "$key" unseen .accuracy) | $(cell "$key" unseen .describes)" \
        "| $(cell "$key" unseen .by_subgroup.held_out_label.accuracy)" \

@@ -9,6 +9,10 @@
 #   BUDGET "encoder" (session 11): the CLASP encoders' own data and steps instead, the 160000
 #     train-split episodes of deploy/train-default.sh (out/models/default/train) x 12 epochs =
 #     14.9k steps of 128, 15-30 min per seed on one thread; writes out/seq2seq/seq2seq160k[-sN].model
+#   BUDGET "encoder24" (session 16, Table II's Seq2Seq row): the same data x 24 epochs = 29.7k
+#     steps, twice the CLASP encoders' (the caption loss was still falling at epoch 12 on every
+#     seed; docs/captioning.md, "Session 16"), 25-40 min per seed; writes
+#     out/seq2seq/seq2seq160k-e24[-sN].model
 # Steps (seeds fixed, one thread, so the run is bit-reproducible):
 #   1. clasp-sim generate: that train set (20000 episodes, seed 1001) and unseen (300,
 #      seed 2002) splits, unless present
@@ -33,8 +37,9 @@ HEADS="$ROOT/out/heads"
 OUT="$ROOT/out/seq2seq"
 case "$BUDGET" in
   heads) TRAIN="$HEADS/train"; NAME="seq2seq" ;;
-  encoder) TRAIN="$ROOT/out/models/default/train"; NAME="seq2seq160k" ;;
-  *) echo "train-seq2seq.sh: BUDGET must be heads or encoder, got '$BUDGET'" >&2; exit 2 ;;
+  encoder) TRAIN="$ROOT/out/models/default/train"; NAME="seq2seq160k"; EPOCHS=12 ;;
+  encoder24) TRAIN="$ROOT/out/models/default/train"; NAME="seq2seq160k-e24"; EPOCHS=24 ;;
+  *) echo "train-seq2seq.sh: BUDGET must be heads, encoder or encoder24, got '$BUDGET'" >&2; exit 2 ;;
 esac
 [[ "$SEED" == 1 ]] || NAME="$NAME-s$SEED"
 AUX="$BUILD/models/caption/clasp-eval-aux"
@@ -52,7 +57,8 @@ fi
 unseen_split "$SIM" "$HEADS/unseen"
 # Seq2Seq has no text side, so the deterministic config's near-miss text negatives (and their
 # curriculum) do not apply.
-jq 'del(.train.text_negatives, .train.text_negatives_after) | .train.lr = 0.001' \
+jq --argjson epochs "${EPOCHS:-12}" \
+  'del(.train.text_negatives, .train.text_negatives_after) | .train.lr = 0.001 | .train.epochs = $epochs' \
   "$ROOT/deploy/configs/clasp-deterministic.json" > "$OUT/$NAME.encoder.json"
 "$AUX" joint --config "$OUT/$NAME.encoder.json" \
   --aux-config "$ROOT/deploy/configs/aux-seq2seq.json" --data "$TRAIN" --out "$OUT/$NAME.model" --seed "$SEED"

@@ -72,8 +72,9 @@ class CausalLmT {
   /// appends them to the state. Each step costs O(m) rows instead of recomputing the prefix.
   void forward_append(const Mat<S>& x, DecodeState& state, Mat<S>& logits) const;
   /// Inference, one position of each of B sequences: row b of x (B, C) is the next input
-  /// embedding of the sequence in *states[b]; writes logits (B, V), row b equal to forward_append
-  /// of that row alone, in one (B, C) product per projection (a beam search step).
+  /// embedding of the sequence in *states[b] (B distinct states); writes logits (B, V), row b
+  /// equal to forward_append of that row alone, in one (B, C) product per projection (a beam
+  /// search step).
   void forward_append_rows(const Mat<S>& x, const std::vector<DecodeState*>& states, Mat<S>& logits) const;
   /// dlogits (B*T, V) -> dx (B*T, C); accumulates into every decoder parameter (a frozen
   /// decoder's gradients are simply never applied).
