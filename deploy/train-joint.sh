@@ -16,11 +16,8 @@ SEED="${2:-1}"
 OUT="$ROOT/out/joint"
 NAME="joint160k"
 [[ "$SEED" == 1 ]] || NAME="$NAME-s$SEED"
-AUX="$BUILD/models/caption/clasp-eval-aux"
-SIM="$BUILD/sim/clasp-sim"
 source "$ROOT/deploy/build-tools.sh"
-build_tools "$BUILD" ON clasp-sim clasp-eval-aux
-export OMP_NUM_THREADS=1
+aux_tools "$BUILD"
 source "$ROOT/deploy/splits.sh"
 TRAIN="$ROOT/out/models/default/train"
 mkdir -p "$OUT" "$ROOT/out/heads"

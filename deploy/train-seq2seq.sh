@@ -42,11 +42,8 @@ case "$BUDGET" in
   *) echo "train-seq2seq.sh: BUDGET must be heads, encoder or encoder24, got '$BUDGET'" >&2; exit 2 ;;
 esac
 [[ "$SEED" == 1 ]] || NAME="$NAME-s$SEED"
-AUX="$BUILD/models/caption/clasp-eval-aux"
-SIM="$BUILD/sim/clasp-sim"
 source "$ROOT/deploy/build-tools.sh"
-build_tools "$BUILD" ON clasp-sim clasp-eval-aux
-export OMP_NUM_THREADS=1
+aux_tools "$BUILD"
 source "$ROOT/deploy/splits.sh"
 mkdir -p "$OUT" "$HEADS"
 if [[ "$BUDGET" == heads ]]; then  # the old 20k heads set: a prefix of the 160k split
