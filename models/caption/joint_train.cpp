@@ -11,6 +11,7 @@
 #include "models/optim/adamw.h"
 #include "models/policy/rollout.h"
 #include "models/train/episode_data.h"
+#include "models/train/text_negatives.h"
 
 namespace clasp::caption {
 
@@ -76,8 +77,6 @@ struct BatchTerms {
 AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const sim::Dataset& data,
                      const JointRun& run, std::vector<JointEpoch>* epochs, AuxTrainStats* stats) {
   const models::TrainConfig& tc = model.config().train;
-  CLASP_CHECK(tc.text_negatives == 0, "joint training draws no near-miss text negatives: "
-              "train.text_negatives must be 0 in its CLASP config, got ", tc.text_negatives);
   const AuxTrainConfig& t = config.train;
   CLASP_CHECK(data.episodes.size() >= 2, "joint training needs at least 2 episodes");
   CLASP_CHECK(t.beta_align > 0 || t.beta_caption > 0 || t.beta_policy > 0,
@@ -92,6 +91,10 @@ AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const s
   pretrain_lm(h, lm_corpus(t.lm_corpus, model.tokenizer(), data), &st, run.progress);
 
   const auto prepared = models::prepare_episodes(model, data);
+  // Near-miss text negatives (train.text_negatives, docs/models.md "Session 12") as the models
+  // trainer draws them: from epoch train.text_negatives_after on, from a stream of their own.
+  std::optional<models::TextNegatives> negatives;
+  if (tc.text_negatives > 0) negatives.emplace(model);
   std::vector<JointEpisode> extra(data.episodes.size());
   const CaptionTargetFn target = caption_target_fn(t, model.tokenizer());
   for (size_t i = 0; i < data.episodes.size(); ++i) {
@@ -143,6 +146,8 @@ AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const s
   JointEpoch last;
   for (int epoch = 0; epoch < tc.epochs; ++epoch) {
     Rng rng = Rng::stream(tc.seed ^ (t.seed * 0x9E3779B97F4A7C15ull), static_cast<uint64_t>(epoch));
+    Rng negative_rng = Rng::stream(tc.seed + 0x6e65676174697665ull, static_cast<uint64_t>(epoch));
+    const bool draw_negatives = negatives && epoch >= tc.text_negatives_after;
     std::vector<size_t> order = kept;
     rng.shuffle(order);
     JointEpoch je;
@@ -160,6 +165,8 @@ AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const s
         const size_t ph = rng.below(prepared[i].phrasings.size());
         batch.tokens.push_back(prepared[i].phrasings[ph]);
         terms.captions.push_back(extra[i].captions[ph]);
+        if (draw_negatives)
+          negatives->draw(prepared[i].near_misses, tc.text_negatives, negative_rng, batch.negative_tokens);
         steps.push_back(&prepared[i].steps);
         for (Eigen::Index p = 0; p < pairs; ++p) {
           const auto r = static_cast<Eigen::Index>(rng.below(static_cast<uint64_t>(extra[i].states.rows())));

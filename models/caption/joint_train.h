@@ -7,7 +7,8 @@
 //      step the CLASP net computes L_align on the batch, and through its AuxLoss hook the caption
 //      loss on the behaviour samples z_b (target: the sampled phrasing) and the policy loss on the
 //      text samples z_l (policy_pairs state-action pairs of each episode); one AdamW step updates
-//      both encoders, the temperature, the mapper and the policy;
+//      both encoders, the temperature, the mapper and the policy; with the CLASP config's
+//      train.text_negatives, L_align also gets the models trainer's near-miss text negatives;
 //   3. the RealNVP prior is fitted on the final model's behaviour embeddings (it is not part of
 //      the paper's total loss).
 // b1 = 0, b3 = 0 on the deterministic variant is the Seq2Seq baseline: the behaviour encoder

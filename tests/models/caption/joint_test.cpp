@@ -4,6 +4,8 @@
 // the Seq2Seq setting never touches the text encoder); the one-file bundle.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "models/caption/aux_eval.h"
@@ -261,6 +263,27 @@ TEST(JointTrain, CanonicalCaptionTargetLowersTheCaptionLoss) {
     last[canonical] = epochs.back().caption;
   }
   EXPECT_LT(last[1], last[0]);  // 2.96 against 3.23 at these seeds
+}
+
+// train.text_negatives in joint training: each episode's near-miss commands join L_align as
+// extra text negatives, as in the models trainer, so the same seeds give a higher align loss.
+TEST(JointTrain, NearMissNegativesJoinTheAlignLoss) {
+  Tiny a = tiny_setup();
+  a.clasp.train.epochs = 2;
+  std::vector<JointEpoch> plain, with;
+  {
+    auto model = fresh_model(a);
+    train_joint(model, a.aux, a.data, {"", false}, &plain, nullptr);
+  }
+  a.clasp.train.text_negatives = 2;
+  auto model = fresh_model(a);
+  const auto prepared = models::prepare_episodes(model, a.data);
+  ASSERT_TRUE(std::any_of(prepared.begin(), prepared.end(), [](const auto& e) { return !e.near_misses.empty(); }));
+  train_joint(model, a.aux, a.data, {"", false}, &with, nullptr);
+  ASSERT_EQ(with.size(), 2u);
+  // More negatives in the softmax over texts: a higher contrastive loss on the first epoch.
+  EXPECT_GT(with[0].align, plain[0].align);
+  EXPECT_TRUE(std::isfinite(with[1].align));
 }
 
 TEST(JointTrain, AblationsLeaveTheirPartsUntouched) {
