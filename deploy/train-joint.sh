@@ -2,21 +2,21 @@
 # CLASP trained jointly with its heads by the paper's total loss b1 L_align + b2 L_caption + b3 L_pi
 # (1, 1, 1) at the shipped encoder's budget (session 16; docs/captioning.md, "Session 16"): the
 # distributional recipe (deploy/configs/clasp-distributional.json: the 160000 train-split episodes
-# x 12 epochs = 14.9k steps of 128), by default without its near-miss text negatives, and the
-# shipped heads' LM, mapper and policy sizes (deploy/configs/aux-default.json, its
+# x 12 epochs = 14.9k steps of 128) with its near-miss text negatives (NEGATIVES "plain": without),
+# and the shipped heads' LM, mapper and policy sizes (deploy/configs/aux-default.json, its
 # prior and done head off). Table (A) of docs/results.md gives such runs 775 steps; this is the
 # encoders' own budget, 15-25 min per seed on one thread.
-#   bash deploy/train-joint.sh [BUILD_DIR] [SEED] [NEGATIVES]   (defaults: build-caption, 1, plain)
-# Writes out/joint/joint160k[-sN].model (encoder + captioner + policy) and its epoch log, then
-# prints its captions on the unseen split at Table II's beam (64). NEGATIVES "negatives": the
-# distributional recipe's 2 near-miss text negatives per episode in L_align too (the shipped
-# encoder's), writing out/joint/joint160k-neg[-sN].model.
+#   bash deploy/train-joint.sh [BUILD_DIR] [SEED] [NEGATIVES]   (defaults: build-caption, 1, negatives)
+# Writes out/joint/joint160k-neg[-sN].model (encoder + captioner + policy; Table II's joint row)
+# and its epoch log, then prints its captions on the unseen split at Table II's beam (64).
+# NEGATIVES "plain": no near-miss negatives (chosen against on the validation split: docs/
+# captioning.md, "Session 16"), writing out/joint/joint160k[-sN].model.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${1:-$ROOT/build-caption}"
 SEED="${2:-1}"
 OUT="$ROOT/out/joint"
-NEGATIVES="${3:-plain}"
+NEGATIVES="${3:-negatives}"
 case "$NEGATIVES" in
   plain) NAME="joint160k"; PATCH='.train.text_negatives = 0 | .train.text_negatives_after = 0' ;;
   negatives) NAME="joint160k-neg"; PATCH='.' ;;
