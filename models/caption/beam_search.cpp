@@ -28,11 +28,16 @@ void check_rows(const models::MatF& lp, size_t prefixes) {
               prefixes, " prefixes");
 }
 
+// length^alpha, the divisor of a hypothesis' score; 1 for alpha = 0 (x / 1 is exactly x).
+double length_divisor(int length, double length_penalty) {
+  if (length_penalty == 0.0 || length <= 0) return 1.0;
+  return std::pow(static_cast<double>(length), length_penalty);
+}
+
 }  // namespace
 
 double length_normalised(double log_prob, int length, double length_penalty) {
-  if (length_penalty == 0.0 || length <= 0) return log_prob;
-  return log_prob / std::pow(static_cast<double>(length), length_penalty);
+  return log_prob / length_divisor(length, length_penalty);
 }
 
 std::vector<Hypothesis> beam_search(const StepFn& step, const BeamOptions& o) {
@@ -61,7 +66,7 @@ std::vector<Hypothesis> beam_search(const StepFn& step, const BeamOptions& o) {
     // `width + live.size()` can be taken below (each live hypothesis has one end-token extension,
     // so at most that many ranks pass before `width` live ones are found): rank light-weight
     // (parent, token) entries and copy token sequences for those alone.
-    const double norm = (o.length_penalty == 0.0) ? 1.0 : std::pow(static_cast<double>(len), o.length_penalty);
+    const double divisor = length_divisor(len, o.length_penalty);  // one pow per step, not per candidate
     candidates.clear();
     for (size_t b = 0; b < live.size(); ++b) {
       for (Eigen::Index v = 0; v < lp.cols(); ++v) {
@@ -70,7 +75,7 @@ std::vector<Hypothesis> beam_search(const StepFn& step, const BeamOptions& o) {
                     " (NaN or positive) for token ", v);
         if (!std::isfinite(l)) continue;
         const double log_prob = live[b].log_prob + l;
-        candidates.push_back({o.length_penalty == 0.0 ? log_prob : log_prob / norm, log_prob,
+        candidates.push_back({log_prob / divisor, log_prob,
                               static_cast<uint32_t>(b), static_cast<int>(v)});
       }
     }
