@@ -10,7 +10,9 @@
 # Writes out/joint/joint160k-neg[-sN].model (encoder + captioner + policy; Table II's joint row)
 # and its epoch log, then prints its captions on the unseen split at Table II's beam (64).
 # NEGATIVES "plain": no near-miss negatives (chosen against on the validation split: docs/
-# captioning.md, "Session 16"), writing out/joint/joint160k[-sN].model.
+# captioning.md, "Session 16"), writing out/joint/joint160k[-sN].model; "curriculum": the
+# negatives from epoch 7 on, after 6 plain epochs (as clasp-deterministic.json does), writing
+# out/joint/joint160k-cur[-sN].model.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${1:-$ROOT/build-caption}"
@@ -20,7 +22,9 @@ NEGATIVES="${3:-negatives}"
 case "$NEGATIVES" in
   plain) NAME="joint160k"; PATCH='.train.text_negatives = 0 | .train.text_negatives_after = 0' ;;
   negatives) NAME="joint160k-neg"; PATCH='.' ;;
-  *) echo "train-joint.sh: NEGATIVES must be plain or negatives, got '$NEGATIVES'" >&2; exit 2 ;;
+  curriculum) NAME="joint160k-cur"; PATCH='.train.text_negatives_after = 6' ;;
+  *) echo "train-joint.sh: NEGATIVES must be plain, negatives or curriculum, got '$NEGATIVES'" >&2
+     exit 2 ;;
 esac
 [[ "$SEED" == 1 ]] || NAME="$NAME-s$SEED"
 source "$ROOT/deploy/build-tools.sh"
