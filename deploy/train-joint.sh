@@ -9,6 +9,7 @@
 #   bash deploy/train-joint.sh [BUILD_DIR] [SEED] [NEGATIVES]   (defaults: build-caption, 1, negatives)
 # Writes out/joint/joint160k-neg[-sN].model (encoder + captioner + policy; Table II's joint row)
 # and its epoch log, then prints its captions on the unseen split at Table II's beam (64).
+# Table III needs a prior and a done head on top: bash deploy/joint-heads.sh MODEL.
 # NEGATIVES "plain": no near-miss negatives (chosen against on the validation split: docs/
 # captioning.md, "Session 16"), writing out/joint/joint160k[-sN].model; "curriculum": the
 # negatives from epoch 7 on, after 6 plain epochs (as clasp-deterministic.json does), writing
