@@ -6,8 +6,9 @@
 # own captioner and policy are kept as they are.
 #   bash deploy/joint-heads.sh MODEL [BUILD_DIR]   (default build dir: build-caption)
 # Writes MODEL without its ".model" suffix + ".full.model" (encoder + captioner + policy + prior +
-# done head; ~4 min, most of it embedding the 160k training episodes twice). Table III on it:
-# bash deploy/table3.sh FULL_MODEL OUT_DIR (deploy/results.sh runs it for Table III's joint row).
+# done head; 2-4 min, most of it embedding the 160k training episodes twice). deploy/results.sh
+# measures Table III's joint row on the three seeds' files; bash deploy/table3.sh FULL_MODEL
+# OUT_DIR gives every Table III cell for one of them.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 MODEL="${1:?usage: joint-heads.sh MODEL [BUILD_DIR]}"

@@ -4,7 +4,7 @@
 # docs/tables.md, with the contact sheets in docs/images/. Every model comes from the shipped
 # configs and seeds; one that is missing is first trained by its own script (hours on the 2-core
 # machine: deploy/train-default.sh, train-seq2seq.sh and train-joint.sh for three seeds each,
-# joint-heads.sh, heads-seeds.sh); once they all exist the evaluation takes ~15 min.
+# joint-heads.sh, heads-seeds.sh); once they all exist the evaluation takes ~4-6 min.
 #   bash deploy/results.sh [OUT_DIR] [DOC]   (defaults: out/results, docs/tables.md)
 # Rows (docs/results.md says how each recipe was chosen):
 #   Table I    gallery 15 x 200, ip, strict, on the unseen split (300 episodes, seed 2002): the
@@ -35,6 +35,7 @@ mkdir -p "$OUT"
 
 suffix() { [[ "$1" == 1 ]] || echo "-s$1"; }  # a seed's file-name suffix
 joint_model() { echo "$ROOT/out/joint/joint160k-neg$(suffix "$1").model"; }  # Table II's joint row
+joint_full() { local m; m="$(joint_model "$1")"; echo "${m%.model}.full.model"; }  # + prior, done head
 seq2seq_model() { echo "$ROOT/out/seq2seq/seq2seq160k-e24$(suffix "$1").model"; }
 
 # 1. Models: whatever is missing, by its own script.
@@ -45,17 +46,13 @@ seq2seq_model() { echo "$ROOT/out/seq2seq/seq2seq160k-e24$(suffix "$1").model"; 
 for s in $SEEDS; do
   [[ -f "$(seq2seq_model "$s")" ]] || bash "$ROOT/deploy/train-seq2seq.sh" "$CAPTION_BUILD" "$s" encoder24
   [[ -f "$(joint_model "$s")" ]] || bash "$ROOT/deploy/train-joint.sh" "$CAPTION_BUILD" "$s" negatives
-  full="$(joint_model "$s")"; full="${full%.model}.full.model"
-  [[ -f "$full" ]] || bash "$ROOT/deploy/joint-heads.sh" "$(joint_model "$s")" "$CAPTION_BUILD"
+  [[ -f "$(joint_full "$s")" ]] || bash "$ROOT/deploy/joint-heads.sh" "$(joint_model "$s")" "$CAPTION_BUILD"
 done
 # heads-seeds.sh evaluates OUT_DIR/s<seed>.model for seeds 1-3, training only the missing ones:
 # the shipped file is heads seed 1; the joint set is complete.
 mkdir -p "$OUT/heads-seeds" "$OUT/joint-seeds"
 ln -sf "$SHIPPED" "$OUT/heads-seeds/s1.model"
-for s in $SEEDS; do
-  full="$(joint_model "$s")"
-  ln -sf "${full%.model}.full.model" "$OUT/joint-seeds/s$s.model"
-done
+for s in $SEEDS; do ln -sf "$(joint_full "$s")" "$OUT/joint-seeds/s$s.model"; done
 
 # 2. Table I.
 for m in shipped:"$SHIPPED" det:"$DET"; do
