@@ -34,7 +34,7 @@ EVAL="$MODELS_BUILD/models/clasp-eval"
 mkdir -p "$OUT"
 
 suffix() { [[ "$1" == 1 ]] || echo "-s$1"; }  # a seed's file-name suffix
-joint_model() { echo "$ROOT/out/joint/joint160k-neg$(suffix "$1").model"; }  # Table II's joint row
+joint_model() { echo "$ROOT/out/joint/joint160k-cur18$(suffix "$1").model"; }  # Table II's joint row
 joint_full() { local m; m="$(joint_model "$1")"; echo "${m%.model}.full.model"; }  # + prior, done head
 seq2seq_model() { echo "$ROOT/out/seq2seq/seq2seq160k-e24$(suffix "$1").model"; }
 
@@ -45,7 +45,7 @@ seq2seq_model() { echo "$ROOT/out/seq2seq/seq2seq160k-e24$(suffix "$1").model"; 
   bash "$ROOT/deploy/train-heads.sh" "$CAPTION_BUILD"
 for s in $SEEDS; do
   [[ -f "$(seq2seq_model "$s")" ]] || bash "$ROOT/deploy/train-seq2seq.sh" "$CAPTION_BUILD" "$s" encoder24
-  [[ -f "$(joint_model "$s")" ]] || bash "$ROOT/deploy/train-joint.sh" "$CAPTION_BUILD" "$s" negatives
+  [[ -f "$(joint_model "$s")" ]] || bash "$ROOT/deploy/train-joint.sh" "$CAPTION_BUILD" "$s" curriculum18
   [[ -f "$(joint_full "$s")" ]] || bash "$ROOT/deploy/joint-heads.sh" "$(joint_model "$s")" "$CAPTION_BUILD"
 done
 # heads-seeds.sh evaluates OUT_DIR/s<seed>.model for seeds 1-3, training only the missing ones:
@@ -115,7 +115,7 @@ eval_seeds() { jq -s '[.[] | '"$2"' * 100]' "$OUT"/h25-"$1".e*.json | jq -r '.[]
   echo "|---|---|---|---|---|---|"
   table1_row "distributional, shipped (alignment only, training seed 1)" "73.3 / 93.3, 66.7 / 100" "$OUT/table1.shipped.json"
   table1_row "deterministic (alignment only, training seed 1)" "40.0 / 73.3, 86.7 / 100" "$OUT/table1.det.json"
-  table1_row "distributional, joint (the paper's total loss + near-miss negatives)" "73.3 / 93.3, 66.7 / 100" \
+  table1_row "distributional, joint (the paper's total loss; near-miss negatives after 6 of 18 epochs)" "73.3 / 93.3, 66.7 / 100" \
     "$OUT"/table1.joint.s{1,2,3}.json
   echo
   echo "## Table II: caption accuracy (beam 64)"

@@ -18,10 +18,11 @@
 #   Seq2Seq: out/seq2seq/seq2seq160k-e24[-sN].model (bash deploy/train-seq2seq.sh BUILD N
 #     encoder24, 25-40 min per seed; since session 16, 24 epochs instead of 12; the script stops
 #     if one is missing);
-#   joint (since session 16): out/joint/joint160k-neg[-sN].model, CLASP and its captioner and
-#     policy trained together by the paper's total loss at the shipped encoder's budget, with the
-#     distributional recipe's near-miss negatives (bash deploy/train-joint.sh BUILD N, 15-25 min
-#     per seed), captioning with its own jointly trained mapper in the daemon's order.
+#   joint (since session 16): CLASP and its captioner and policy trained together by the paper's
+#     total loss, captioning with its own jointly trained mapper in the daemon's order; since
+#     session 17 out/joint/joint160k-cur18[-sN].model: 6 plain epochs, then 12 with the
+#     distributional recipe's near-miss negatives (bash deploy/train-joint.sh BUILD N, 25-40 min
+#     per seed; session 16: out/joint/joint160k-neg[-sN].model, 12 epochs with the negatives).
 # Caption-only heads are deploy/configs/aux-default.json with the generator, prior and done head off;
 # their LM and mapper train exactly as in the full heads (the other heads draw from streams of
 # their own). Missing ones are trained, two at a time (~3.5 min each, 1.3 of it loading the 160k
@@ -53,13 +54,13 @@ mkdir -p "$OUT"
 [[ -f "$DET" ]] || { echo "table2.sh: $DET missing (deploy/train-default.sh trains it)" >&2; exit 1; }
 seq2seq_model() { [[ "$1" == 1 ]] && echo "$ROOT/out/seq2seq/seq2seq160k-e24.model" ||
                     echo "$ROOT/out/seq2seq/seq2seq160k-e24-s$1.model"; }
-joint_model() { [[ "$1" == 1 ]] && echo "$ROOT/out/joint/joint160k-neg.model" ||
-                  echo "$ROOT/out/joint/joint160k-neg-s$1.model"; }
+joint_model() { [[ "$1" == 1 ]] && echo "$ROOT/out/joint/joint160k-cur18.model" ||
+                  echo "$ROOT/out/joint/joint160k-cur18-s$1.model"; }
 for s in $SEEDS; do
   [[ -f "$(seq2seq_model "$s")" ]] || { echo "table2.sh: $(seq2seq_model "$s") missing:" \
     "bash deploy/train-seq2seq.sh build-caption $s encoder24" >&2; exit 1; }
   [[ -f "$(joint_model "$s")" ]] || { echo "table2.sh: $(joint_model "$s") missing:" \
-    "bash deploy/train-joint.sh build-caption $s negatives" >&2; exit 1; }
+    "bash deploy/train-joint.sh build-caption $s curriculum18" >&2; exit 1; }
 done
 [[ -f "$DATA/fresh/episodes.bin" ]] ||
   "$SIM" generate --split train --episodes 300 --seed 7007 --out "$DATA/fresh" --threads 2

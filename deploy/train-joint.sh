@@ -1,30 +1,32 @@
 #!/usr/bin/env bash
 # CLASP trained jointly with its heads by the paper's total loss b1 L_align + b2 L_caption + b3 L_pi
-# (1, 1, 1) at the shipped encoder's budget (session 16; docs/captioning.md, "Session 16"): the
-# distributional recipe (deploy/configs/clasp-distributional.json: the 160000 train-split episodes
-# x 12 epochs = 14.9k steps of 128) with its near-miss text negatives (NEGATIVES "plain": without),
-# and the shipped heads' LM, mapper and policy sizes (deploy/configs/aux-default.json, its
-# prior and done head off). Table (A) of docs/results.md gives such runs 775 steps; this is the
-# encoders' own budget, 15-25 min per seed on one thread.
-#   bash deploy/train-joint.sh [BUILD_DIR] [SEED] [NEGATIVES]   (defaults: build-caption, 1, negatives)
-# Writes out/joint/joint160k-neg[-sN].model (encoder + captioner + policy; Table II's joint row)
-# and its epoch log, then prints its captions on the unseen split at Table II's beam (64).
-# Table III needs a prior and a done head on top: bash deploy/joint-heads.sh MODEL.
-# NEGATIVES "plain": no near-miss negatives (chosen against on the validation split: docs/
-# captioning.md, "Session 16"), writing out/joint/joint160k[-sN].model; "curriculum": the
-# negatives from epoch 7 on, after 6 plain epochs (as clasp-deterministic.json does), writing
-# out/joint/joint160k-cur[-sN].model.
+# (1, 1, 1) (sessions 16-17; docs/captioning.md, "Session 16", "Session 17"): the distributional
+# recipe (deploy/configs/clasp-distributional.json: the 160000 train-split episodes, batch 128) and
+# the shipped heads' LM, mapper and policy sizes (deploy/configs/aux-default.json, its prior and
+# done head off). Table (A) of docs/results.md gives such runs 775 steps; these have 14.9k-22.3k.
+#   bash deploy/train-joint.sh [BUILD_DIR] [SEED] [VARIANT]   (defaults: build-caption, 1, curriculum18)
+# VARIANT, each writing out/joint/<name>[-sN].model (encoder + captioner + policy) and its epoch log:
+#   curriculum18  Table II's joint row since session 17 (chosen on the validation split): 6 plain
+#                 epochs, then 12 with the recipe's near-miss text negatives (22.3k steps, 25-40
+#                 min per seed on one thread); joint160k-cur18
+#   negatives     the recipe's 12 epochs with the negatives from the start (session 16's row); joint160k-neg
+#   curriculum    12 epochs, the negatives after 6 plain ones; joint160k-cur
+#   plain         12 epochs without negatives; joint160k
+# then prints its captions on the unseen split at Table II's beam (64). Table III needs a prior
+# and a done head on top: bash deploy/joint-heads.sh MODEL.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${1:-$ROOT/build-caption}"
 SEED="${2:-1}"
 OUT="$ROOT/out/joint"
-NEGATIVES="${3:-negatives}"
-case "$NEGATIVES" in
+VARIANT="${3:-curriculum18}"
+case "$VARIANT" in
   plain) NAME="joint160k"; PATCH='.train.text_negatives = 0 | .train.text_negatives_after = 0' ;;
   negatives) NAME="joint160k-neg"; PATCH='.' ;;
   curriculum) NAME="joint160k-cur"; PATCH='.train.text_negatives_after = 6' ;;
-  *) echo "train-joint.sh: NEGATIVES must be plain, negatives or curriculum, got '$NEGATIVES'" >&2
+  curriculum18) NAME="joint160k-cur18"; PATCH='.train.text_negatives_after = 6 | .train.epochs = 18' ;;
+  *) echo "train-joint.sh: VARIANT must be curriculum18, negatives, curriculum or plain," \
+          "got '$VARIANT'" >&2
      exit 2 ;;
 esac
 [[ "$SEED" == 1 ]] || NAME="$NAME-s$SEED"
