@@ -21,7 +21,7 @@
 #   joint (since session 16): CLASP and its captioner and policy trained together by the paper's
 #     total loss, captioning with its own jointly trained mapper in the daemon's order; since
 #     session 17 out/joint/joint160k-cur18[-sN].model: 6 plain epochs, then 12 with the
-#     distributional recipe's near-miss negatives (bash deploy/train-joint.sh BUILD N, 25-40 min
+#     distributional recipe's near-miss negatives (bash deploy/train-joint.sh BUILD N, 35-45 min
 #     per seed; session 16: out/joint/joint160k-neg[-sN].model, 12 epochs with the negatives).
 # Caption-only heads are deploy/configs/aux-default.json with the generator, prior and done head off;
 # their LM and mapper train exactly as in the full heads (the other heads draw from streams of

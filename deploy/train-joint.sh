@@ -7,7 +7,7 @@
 #   bash deploy/train-joint.sh [BUILD_DIR] [SEED] [VARIANT]   (defaults: build-caption, 1, curriculum18)
 # VARIANT, each writing out/joint/<name>[-sN].model (encoder + captioner + policy) and its epoch log:
 #   curriculum18  Table II's joint row since session 17 (chosen on the validation split): 6 plain
-#                 epochs, then 12 with the recipe's near-miss text negatives (22.3k steps, 25-40
+#                 epochs, then 12 with the recipe's near-miss text negatives (22.3k steps, 35-45
 #                 min per seed on one thread); joint160k-cur18
 #   negatives     the recipe's 12 epochs with the negatives from the start (session 16's row); joint160k-neg
 #   curriculum    12 epochs, the negatives after 6 plain ones; joint160k-cur
