@@ -6,7 +6,7 @@
 # own captioner and policy are kept as they are.
 #   bash deploy/joint-heads.sh MODEL [BUILD_DIR]   (default build dir: build-caption)
 # Writes MODEL without its ".model" suffix + ".full.model" (encoder + captioner + policy + prior +
-# done head; 2-4 min, most of it embedding the 160k training episodes twice). deploy/results.sh
+# done head; 1-2 min, most of it embedding the 160k training episodes). deploy/results.sh
 # measures Table III's joint row on the three seeds' files; bash deploy/table3.sh FULL_MODEL
 # OUT_DIR gives every Table III cell for one of them.
 set -euo pipefail
@@ -20,9 +20,7 @@ source "$ROOT/deploy/build-tools.sh"
 aux_tools "$BUILD"
 TRAIN="$ROOT/out/models/default/train"
 # The done head first: the prior's stop rule (prior.stop_threshold) needs one.
-"$AUX" train --model "$MODEL" --data "$TRAIN" --config "$CONFIG" --init "$MODEL" --only done \
-  --out "$BASE.done.aux"
-"$AUX" train --model "$MODEL" --data "$TRAIN" --config "$CONFIG" --init "$BASE.done.aux" \
-  --only prior --out "$BASE.full.aux"
+"$AUX" train --model "$MODEL" --data "$TRAIN" --config "$CONFIG" --init "$MODEL" --only done,prior \
+  --out "$BASE.full.aux"
 "$AUX" bundle --model "$MODEL" --aux "$BASE.full.aux" --out "$BASE.full.model.tmp"
 mv "$BASE.full.model.tmp" "$BASE.full.model"

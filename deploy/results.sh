@@ -33,10 +33,7 @@ build_tools "$MODELS_BUILD" OFF clasp-eval
 EVAL="$MODELS_BUILD/models/clasp-eval"
 mkdir -p "$OUT"
 
-suffix() { [[ "$1" == 1 ]] || echo "-s$1"; }  # a seed's file-name suffix
-joint_model() { echo "$ROOT/out/joint/joint160k-cur18$(suffix "$1").model"; }  # Table II's joint row
-joint_full() { local m; m="$(joint_model "$1")"; echo "${m%.model}.full.model"; }  # + prior, done head
-seq2seq_model() { echo "$ROOT/out/seq2seq/seq2seq160k-e24$(suffix "$1").model"; }
+source "$ROOT/deploy/rows.sh"
 
 # 1. Models: whatever is missing, by its own script.
 [[ -f "$SHIPPED" ]] || { echo "results.sh: $SHIPPED missing (it is in git)" >&2; exit 1; }
@@ -44,8 +41,8 @@ seq2seq_model() { echo "$ROOT/out/seq2seq/seq2seq160k-e24$(suffix "$1").model"; 
 [[ -f "$ROOT/out/models/default/train/episodes.bin" && -f "$UNSEEN/episodes.bin" ]] ||
   bash "$ROOT/deploy/train-heads.sh" "$CAPTION_BUILD"
 for s in $SEEDS; do
-  [[ -f "$(seq2seq_model "$s")" ]] || bash "$ROOT/deploy/train-seq2seq.sh" "$CAPTION_BUILD" "$s" encoder24
-  [[ -f "$(joint_model "$s")" ]] || bash "$ROOT/deploy/train-joint.sh" "$CAPTION_BUILD" "$s" curriculum18
+  [[ -f "$(seq2seq_model "$s")" ]] || (cd "$ROOT" && eval "$(seq2seq_train_command "$s")")
+  [[ -f "$(joint_model "$s")" ]] || (cd "$ROOT" && eval "$(joint_train_command "$s")")
   [[ -f "$(joint_full "$s")" ]] || bash "$ROOT/deploy/joint-heads.sh" "$(joint_model "$s")" "$CAPTION_BUILD"
 done
 # heads-seeds.sh evaluates OUT_DIR/s<seed>.model for seeds 1-3, training only the missing ones:

@@ -52,15 +52,12 @@ mkdir -p "$OUT"
 [[ -f "$TRAIN/episodes.bin" && -f "$DATA/unseen/episodes.bin" ]] ||
   { echo "table2.sh: run deploy/train-heads.sh first (it generates $TRAIN and $DATA/unseen)" >&2; exit 1; }
 [[ -f "$DET" ]] || { echo "table2.sh: $DET missing (deploy/train-default.sh trains it)" >&2; exit 1; }
-seq2seq_model() { [[ "$1" == 1 ]] && echo "$ROOT/out/seq2seq/seq2seq160k-e24.model" ||
-                    echo "$ROOT/out/seq2seq/seq2seq160k-e24-s$1.model"; }
-joint_model() { [[ "$1" == 1 ]] && echo "$ROOT/out/joint/joint160k-cur18.model" ||
-                  echo "$ROOT/out/joint/joint160k-cur18-s$1.model"; }
+source "$ROOT/deploy/rows.sh"
 for s in $SEEDS; do
-  [[ -f "$(seq2seq_model "$s")" ]] || { echo "table2.sh: $(seq2seq_model "$s") missing:" \
-    "bash deploy/train-seq2seq.sh build-caption $s encoder24" >&2; exit 1; }
-  [[ -f "$(joint_model "$s")" ]] || { echo "table2.sh: $(joint_model "$s") missing:" \
-    "bash deploy/train-joint.sh build-caption $s curriculum18" >&2; exit 1; }
+  [[ -f "$(seq2seq_model "$s")" ]] ||
+    { echo "table2.sh: $(seq2seq_model "$s") missing: $(seq2seq_train_command "$s")" >&2; exit 1; }
+  [[ -f "$(joint_model "$s")" ]] ||
+    { echo "table2.sh: $(joint_model "$s") missing: $(joint_train_command "$s")" >&2; exit 1; }
 done
 [[ -f "$DATA/fresh/episodes.bin" ]] ||
   "$SIM" generate --split train --episodes 300 --seed 7007 --out "$DATA/fresh" --threads 2

@@ -146,7 +146,7 @@ AuxHeads train_joint(models::ClaspModel& model, const AuxConfig& config, const s
   JointEpoch last;
   for (int epoch = 0; epoch < tc.epochs; ++epoch) {
     Rng rng = Rng::stream(tc.seed ^ (t.seed * 0x9E3779B97F4A7C15ull), static_cast<uint64_t>(epoch));
-    Rng negative_rng = Rng::stream(tc.seed + 0x6e65676174697665ull, static_cast<uint64_t>(epoch));
+    Rng negative_rng = models::TextNegatives::epoch_stream(tc.seed, epoch);
     const bool draw_negatives = negatives && epoch >= tc.text_negatives_after;
     std::vector<size_t> order = kept;
     rng.shuffle(order);

@@ -33,6 +33,12 @@ class TextNegatives {
   void draw(const std::vector<uint16_t>& near, int k, Rng& rng,
             std::vector<std::vector<int>>& out) const;
 
+  /// The draws' random stream for `epoch` of a run seeded `seed` (train.seed): a stream of its
+  /// own, so that runs without negatives keep every other draw, and the same in every trainer.
+  static Rng epoch_stream(uint64_t seed, int epoch) {
+    return Rng::stream(seed + 0x6e65676174697665ull, static_cast<uint64_t>(epoch));
+  }
+
  private:
   std::vector<std::vector<std::vector<int>>> phrasings_;  // per label; empty when held out
 };

@@ -120,8 +120,7 @@ std::vector<EpochStats> train_clasp(ClaspModel& model, const std::vector<Prepare
   for (int epoch = start_epoch; epoch < tc.epochs; ++epoch) {
     if (run.stop_after_epochs > 0 && epoch - start_epoch >= run.stop_after_epochs) break;
     Rng rng = Rng::stream(tc.seed, static_cast<uint64_t>(epoch));
-    // A stream of its own, so that runs without negatives keep every other draw.
-    Rng negative_rng = Rng::stream(tc.seed + 0x6e65676174697665ull, static_cast<uint64_t>(epoch));
+    Rng negative_rng = TextNegatives::epoch_stream(tc.seed, epoch);
     const std::vector<size_t> order =
         epoch_order(train, {bs, tc.length_buckets, tc.hard_negative_group}, rng);
     std::vector<size_t> phrasing(train.size());

@@ -1,7 +1,7 @@
 // clasp-eval-aux: trains the auxiliary heads on a frozen CLASP model and measures them.
 //   clasp-eval-aux train    --model M --data DIR --out AUX [--config FILE] [--seed N]
-//                           [--init HEADS --only done|prior|policy]   (keep HEADS, retrain one
-//                           head; policy: the policy and the done head)
+//                           [--init HEADS --only done|prior|policy[,...]]   (keep HEADS, retrain
+//                           the heads named, in order; policy: the policy and the done head)
 //   clasp-eval-aux joint    --config CLASP.json --data DIR --out MODEL [--aux-config FILE] [--seed N]
 //   clasp-eval-aux all      --spec deploy/configs/tables.json --out DIR [--no-reuse] [--threads N]
 //   clasp-eval-aux bundle   --model M --aux AUX --out MODEL
@@ -104,10 +104,13 @@ int main(int argc, char** argv) {
   train->add_option("--config", config_path, "aux config JSON (defaults if omitted)");
   train->add_option("--seed", seed, "training seed (overrides the config)")
       ->each([&](const std::string&) { seed_given = true; });
-  std::string init_path, only_stage = "done";
+  std::string init_path;
+  std::vector<std::string> only_stages{"done"};
   train->add_option("--init", init_path,
-                    "trained heads (or a bundle) to keep but for the head named by --only");
-  train->add_option("--only", only_stage, "with --init: the head to (re)train from the config")
+                    "trained heads (or a bundle) to keep but for the heads named by --only");
+  train->add_option("--only", only_stages,
+                    "with --init: the heads to (re)train from the config, in order (e.g. done,prior)")
+      ->delimiter(',')
       ->check(CLI::IsMember({"done", "prior", "policy"}));
 
   std::string clasp_config_path;
@@ -335,7 +338,8 @@ int main(int argc, char** argv) {
         heads = caption::train_aux(cfg, model, eps, corpus, &st, true);
       } else {
         heads = caption::AuxHeads::load(init_path);
-        caption::retrain_heads(heads, cfg, only_stage, model, eps, &st, true);
+        // One embedding pass for every stage named.
+        for (const auto& stage : only_stages) caption::retrain_heads(heads, cfg, stage, model, eps, &st, true);
       }
       heads.save(out_path);
       spdlog::info("lm {:.3f} -> {:.3f}, caption {:.3f} -> {:.3f}, prior nll {:.3f} -> {:.3f}, "

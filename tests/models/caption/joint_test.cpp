@@ -286,6 +286,31 @@ TEST(JointTrain, NearMissNegativesJoinTheAlignLoss) {
   EXPECT_TRUE(std::isfinite(with[1].align));
 }
 
+// train.text_negatives_after (the joint row's curriculum): the plain epochs train exactly as
+// without negatives (their draws come from a stream of their own), the later ones with them.
+TEST(JointTrain, NegativesAfterPlainEpochsLeaveThoseEpochsUnchanged) {
+  Tiny a = tiny_setup();
+  a.clasp.train.epochs = 2;
+  std::vector<JointEpoch> plain, curriculum, from_start;
+  {
+    auto model = fresh_model(a);
+    train_joint(model, a.aux, a.data, {"", false}, &plain, nullptr);
+  }
+  a.clasp.train.text_negatives = 2;
+  {
+    auto model = fresh_model(a);
+    train_joint(model, a.aux, a.data, {"", false}, &from_start, nullptr);
+  }
+  a.clasp.train.text_negatives_after = 1;
+  auto model = fresh_model(a);
+  train_joint(model, a.aux, a.data, {"", false}, &curriculum, nullptr);
+  ASSERT_EQ(curriculum.size(), 2u);
+  EXPECT_EQ(curriculum[0].align, plain[0].align);  // bit for bit: nothing drawn in epoch 1
+  EXPECT_EQ(curriculum[0].caption, plain[0].caption);
+  EXPECT_NE(curriculum[0].align, from_start[0].align);
+  EXPECT_GT(curriculum[1].align, plain[1].align);  // the negatives join from epoch 2 on
+}
+
 TEST(JointTrain, AblationsLeaveTheirPartsUntouched) {
   const Tiny t = tiny_setup();
   // No caption term: the mapper stays at its initialisation.
