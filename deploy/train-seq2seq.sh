@@ -13,6 +13,9 @@
 #     steps, twice the CLASP encoders' (the caption loss was still falling at epoch 12 on every
 #     seed; docs/captioning.md, "Session 16"), 25-40 min per seed; writes
 #     out/seq2seq/seq2seq160k-e24[-sN].model
+#   BUDGET "encoder36" (session 18): 36 epochs = 44.6k steps (the loss was still falling at
+#     epoch 24 on every seed, and seed 3 had not left the plateau); writes
+#     out/seq2seq/seq2seq160k-e36[-sN].model
 # Steps (seeds fixed, one thread, so the run is bit-reproducible):
 #   1. clasp-sim generate: that train set (20000 episodes, seed 1001) and unseen (300,
 #      seed 2002) splits, unless present
@@ -39,7 +42,8 @@ case "$BUDGET" in
   heads) TRAIN="$HEADS/train"; NAME="seq2seq" ;;
   encoder) TRAIN="$ROOT/out/models/default/train"; NAME="seq2seq160k"; EPOCHS=12 ;;
   encoder24) TRAIN="$ROOT/out/models/default/train"; NAME="seq2seq160k-e24"; EPOCHS=24 ;;
-  *) echo "train-seq2seq.sh: BUDGET must be heads, encoder or encoder24, got '$BUDGET'" >&2; exit 2 ;;
+  encoder36) TRAIN="$ROOT/out/models/default/train"; NAME="seq2seq160k-e36"; EPOCHS=36 ;;
+  *) echo "train-seq2seq.sh: BUDGET must be heads, encoder, encoder24 or encoder36, got '$BUDGET'" >&2; exit 2 ;;
 esac
 [[ "$SEED" == 1 ]] || NAME="$NAME-s$SEED"
 source "$ROOT/deploy/build-tools.sh"
