@@ -43,7 +43,10 @@ source "$ROOT/deploy/rows.sh"
 for s in $SEEDS; do
   [[ -f "$(seq2seq_model "$s")" ]] || (cd "$ROOT" && eval "$(seq2seq_train_command "$s")")
   [[ -f "$(joint_model "$s")" ]] || (cd "$ROOT" && eval "$(joint_train_command "$s")")
-  [[ -f "$(joint_full "$s")" ]] || bash "$ROOT/deploy/joint-heads.sh" "$(joint_model "$s")" "$CAPTION_BUILD"
+  # A .full.model without the .heads.json beside it predates session 18's prior budget.
+  full="$(joint_full "$s")"
+  [[ -f "$full" && -f "${full%.full.model}.heads.json" ]] ||
+    bash "$ROOT/deploy/joint-heads.sh" "$(joint_model "$s")" "$CAPTION_BUILD"
 done
 # heads-seeds.sh evaluates OUT_DIR/s<seed>.model for seeds 1-3, training only the missing ones:
 # the shipped file is heads seed 1; the joint set is complete.
