@@ -19,7 +19,7 @@ BUILD="${2:-$ROOT/build-caption}"
 BASE="${MODEL%.model}"
 source "$ROOT/deploy/build-tools.sh"
 aux_tools "$BUILD"
-CONFIG="$BASE.heads.json"
+CONFIG="$BASE.heads.json.tmp"  # renamed with the model, so it marks a completed run
 jq '.train.prior_steps = 15000' "$ROOT/deploy/configs/aux-default.json" > "$CONFIG"
 TRAIN="$ROOT/out/models/default/train"
 # The done head first: the prior's stop rule (prior.stop_threshold) needs one.
@@ -27,3 +27,4 @@ TRAIN="$ROOT/out/models/default/train"
   --out "$BASE.full.aux"
 "$AUX" bundle --model "$MODEL" --aux "$BASE.full.aux" --out "$BASE.full.model.tmp"
 mv "$BASE.full.model.tmp" "$BASE.full.model"
+mv "$CONFIG" "$BASE.heads.json"
