@@ -15,9 +15,9 @@
 #     its frozen encoder;
 #   deterministic: caption-only heads of seeds 1-3 on out/models/default/clasp-deterministic.model
 #     (deploy/train-default.sh);
-#   Seq2Seq: out/seq2seq/seq2seq160k-e24[-sN].model (bash deploy/train-seq2seq.sh BUILD N
-#     encoder24, 25-40 min per seed; since session 16, 24 epochs instead of 12; the script stops
-#     if one is missing);
+#   Seq2Seq: out/seq2seq/seq2seq160k-e36[-sN].model (bash deploy/train-seq2seq.sh BUILD N
+#     encoder36, 40-60 min per seed alone, 80 with three side by side; since session 18, 36
+#     epochs: 12 until session 15, 24 in sessions 16-17; the script stops if one is missing);
 #   joint (since session 16): CLASP and its captioner and policy trained together by the paper's
 #     total loss, captioning with its own jointly trained mapper in the daemon's order; since
 #     session 17 out/joint/joint160k-cur18[-sN].model: 6 plain epochs, then 12 with the

@@ -9,12 +9,13 @@
 #   BUDGET "encoder" (session 11): the CLASP encoders' own data and steps instead, the 160000
 #     train-split episodes of deploy/train-default.sh (out/models/default/train) x 12 epochs =
 #     14.9k steps of 128, 15-30 min per seed on one thread; writes out/seq2seq/seq2seq160k[-sN].model
-#   BUDGET "encoder24" (session 16, Table II's Seq2Seq row): the same data x 24 epochs = 29.7k
+#   BUDGET "encoder24" (sessions 16-17's Seq2Seq row): the same data x 24 epochs = 29.7k
 #     steps, twice the CLASP encoders' (the caption loss was still falling at epoch 12 on every
 #     seed; docs/captioning.md, "Session 16"), 25-40 min per seed; writes
 #     out/seq2seq/seq2seq160k-e24[-sN].model
-#   BUDGET "encoder36" (session 18): 36 epochs = 44.6k steps (the loss was still falling at
-#     epoch 24 on every seed, and seed 3 had not left the plateau); writes
+#   BUDGET "encoder36" (session 18, Table II's Seq2Seq row): 36 epochs = 44.6k steps (the loss
+#     was still falling at epoch 24 on every seed; validation exact 27.1 -> 29.8 % on the
+#     three-seed mean), 40-60 min per seed alone, 80 with three side by side; writes
 #     out/seq2seq/seq2seq160k-e36[-sN].model
 # Steps (seeds fixed, one thread, so the run is bit-reproducible):
 #   1. clasp-sim generate: that train set (20000 episodes, seed 1001) and unseen (300,
