@@ -17,5 +17,13 @@ target_link_libraries(clasp_caption PUBLIC clasp_models clasp_sim)
 add_library(clasp_aux STATIC aux_heads.cpp aux_train.cpp joint_train.cpp aux_eval.cpp tables.cpp)
 target_link_libraries(clasp_aux PUBLIC clasp_caption clasp_prior clasp_policy clasp_models clasp_models_train
                                        clasp_sim clasp_render spdlog::spdlog)
+# clasp_aux_cli: their command line, one implementation behind clasp-eval-aux and the evaluation
+# subcommands clasp-eval forwards (caption, generate, all).
+add_library(clasp_aux_cli STATIC aux_cli.cpp)
+target_link_libraries(clasp_aux_cli PUBLIC clasp_aux PRIVATE CLI11::CLI11 spdlog::spdlog)
 add_executable(clasp-eval-aux tools/clasp_eval_aux.cpp)
-target_link_libraries(clasp-eval-aux PRIVATE clasp_aux CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(clasp-eval-aux PRIVATE clasp_aux_cli)
+if(TARGET clasp-eval)
+  target_link_libraries(clasp-eval PRIVATE clasp_aux_cli)
+  target_compile_definitions(clasp-eval PRIVATE CLASP_EVAL_WITH_AUX=1)
+endif()

@@ -6,6 +6,8 @@
 // clasp-eval probe --model MODEL --reference DIR [--references N] --data DIR [--k K] [--json]
 // k-NN probe of the label fields each tower's embedding carries, by unseen subgroup
 // (models/eval/field_probe.h); the references are the first N episodes of DIR (a train split).
+// clasp-eval caption | generate | all ...   (built with the heads, CLASP_MODELS_AUX: the same
+// subcommands as clasp-eval-aux, forwarded to models/caption/aux_cli.h)
 // clasp-eval sigma --model MODEL --data DIR [--samples S] [--seed S] [--json]
 // The distributional heads' sigmas per tower and what one sample moves the CLIP logits by
 // (models/eval/sigma_stats.h).
@@ -15,13 +17,27 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#ifdef CLASP_EVAL_WITH_AUX
+#include "models/caption/aux_cli.h"
+#endif
 #include "models/eval/field_probe.h"
 #include "models/eval/retrieval.h"
 #include "models/eval/sigma_stats.h"
 
 int main(int argc, char** argv) {
+#ifdef CLASP_EVAL_WITH_AUX
+  // Built with the heads: their evaluations run from here too (the interface).
+  if (argc > 1 && clasp::caption::is_forwarded_eval_command(argv[1]))
+    return clasp::caption::run_aux_cli(argc, argv, "clasp-eval");
+#endif
   CLI::App app{"clasp-eval: evaluate a CLASP model"};
   app.require_subcommand(1);
+#ifdef CLASP_EVAL_WITH_AUX
+  // Listed for --help only: main forwards them before parsing (options: clasp-eval NAME --help).
+  app.add_subcommand("caption", "caption accuracy (Table II): clasp-eval-aux caption");
+  app.add_subcommand("generate", "useful-trajectory and success rates (Table III): clasp-eval-aux generate");
+  app.add_subcommand("all", "Tables I-III of a spec into OUT/results.md: clasp-eval-aux all");
+#endif
   auto* ret = app.add_subcommand("retrieval", "text <-> behaviour retrieval R@k");
   std::string model_path, data_dir, score = "ip";
   int gallery = 15, galleries = 200;

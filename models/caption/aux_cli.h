@@ -1,0 +1,18 @@
+#pragma once
+// The auxiliary heads' command line: train, joint, all, bundle, caption, probe, oracle, imitate,
+// generate (usage at the top of aux_cli.cpp). One implementation behind two executables:
+// clasp-eval-aux runs all of it; clasp-eval, built with the heads, forwards the evaluation
+// subcommands the tables use (caption, generate, all) so that they sit beside its retrieval.
+#include <string>
+
+namespace clasp::caption {
+
+// Parses argv (argv[1] is the subcommand) and runs it; the process exit code: 0 on success, 1 on
+// a clasp::Error (logged to stderr), CLI11's code on a bad command line. `program` names the
+// logger.
+int run_aux_cli(int argc, char** argv, const std::string& program);
+
+// The subcommands clasp-eval forwards to run_aux_cli.
+bool is_forwarded_eval_command(const std::string& name);
+
+}  // namespace clasp::caption
