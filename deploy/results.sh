@@ -4,7 +4,7 @@
 # docs/tables.md, with the contact sheets in docs/images/. Every model comes from the shipped
 # configs and seeds; one that is missing is first trained by its own script (hours on the 2-core
 # machine: deploy/train-default.sh, train-seq2seq.sh and train-joint.sh for three seeds each,
-# joint-heads.sh, heads-seeds.sh); once they all exist the evaluation takes ~4-6 min.
+# joint-heads.sh, heads-seeds.sh); once they all exist the evaluation takes 2-4 min alone.
 #   bash deploy/results.sh [OUT_DIR] [DOC]   (defaults: out/results, docs/tables.md)
 # Rows (docs/results.md says how each recipe was chosen):
 #   Table I    gallery 15 x 200, ip, strict, on the unseen split (300 episodes, seed 2002): the
@@ -55,14 +55,13 @@ ln -sf "$SHIPPED" "$OUT/heads-seeds/s1.model"
 for s in $SEEDS; do ln -sf "$(joint_full "$s")" "$OUT/joint-seeds/s$s.model"; done
 
 # 2. Table I.
-for m in shipped:"$SHIPPED" det:"$DET"; do
-  "$EVAL" retrieval --model "${m#*:}" --data "$UNSEEN" --gallery 15 --galleries 200 --score ip \
-    --seed 1 --json 2>/dev/null > "$OUT/table1.${m%%:*}.json"
-done
-for s in $SEEDS; do
-  "$EVAL" retrieval --model "$(joint_model "$s")" --data "$UNSEEN" --gallery 15 --galleries 200 \
-    --score ip --seed 1 --json 2>/dev/null > "$OUT/table1.joint.s$s.json"
-done
+table1_json() {  # model name: OUT/table1.<name>.json
+  "$EVAL" retrieval --model "$1" --data "$UNSEEN" --gallery 15 --galleries 200 --score ip \
+    --seed 1 --json 2>/dev/null > "$OUT/table1.$2.json"
+}
+table1_json "$SHIPPED" shipped
+table1_json "$DET" det
+for s in $SEEDS; do table1_json "$(joint_model "$s")" "joint.s$s"; done
 # 3. Table II.
 bash "$ROOT/deploy/table2.sh" "$OUT/table2" "$CAPTION_BUILD" > "$OUT/table2.md"
 # 4. Table III: the two learned rows per training seed, random and demonstrator once.
@@ -98,7 +97,7 @@ table1_row() {  # name paper files...
 }
 # heads-seeds.sh's line for a cell: "per seed | mean ± sd"
 seeds_line() { grep -F "$2 |" "$1" | head -n 1 | cut -d'|' -f2- | sed 's/^ *//; s/ | / (/; s/$/)/'; }
-eval_seeds() { jq -s '[.[] | '"$2"' * 100]' "$OUT"/h25-"$1".e*.json | jq -r '.[]' | mean_sd; }
+eval_seeds() { jq "$2 * 100" "$OUT"/h25-"$1".e*.json | mean_sd; }
 
 {
   echo "# Tables I-III, regenerated"

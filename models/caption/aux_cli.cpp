@@ -89,8 +89,18 @@ void write_traces(const std::string& path, const models::ClaspModel* model,
 }
 }  // namespace
 
+const std::vector<clasp::caption::ForwardedCommand>& clasp::caption::forwarded_eval_commands() {
+  static const std::vector<ForwardedCommand> commands = {
+      {"caption", "caption accuracy (Table II): clasp-eval-aux caption"},
+      {"generate", "useful-trajectory and success rates (Table III): clasp-eval-aux generate"},
+      {"all", "Tables I-III of a spec into OUT/results.md: clasp-eval-aux all"}};
+  return commands;
+}
+
 bool clasp::caption::is_forwarded_eval_command(const std::string& name) {
-  return name == "caption" || name == "generate" || name == "all";
+  for (const auto& c : forwarded_eval_commands())
+    if (name == c.name) return true;
+  return false;
 }
 
 int clasp::caption::run_aux_cli(int argc, char** argv, const std::string& program) {

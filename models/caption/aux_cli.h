@@ -4,6 +4,7 @@
 // clasp-eval-aux runs all of it; clasp-eval, built with the heads, forwards the evaluation
 // subcommands the tables use (caption, generate, all) so that they sit beside its retrieval.
 #include <string>
+#include <vector>
 
 namespace clasp::caption {
 
@@ -12,7 +13,12 @@ namespace clasp::caption {
 // logger.
 int run_aux_cli(int argc, char** argv, const std::string& program);
 
-// The subcommands clasp-eval forwards to run_aux_cli.
+// The subcommands clasp-eval forwards to run_aux_cli, with the line its --help shows for each.
+struct ForwardedCommand {
+  const char* name;
+  const char* description;
+};
+const std::vector<ForwardedCommand>& forwarded_eval_commands();
 bool is_forwarded_eval_command(const std::string& name);
 
 }  // namespace clasp::caption

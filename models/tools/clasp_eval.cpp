@@ -34,9 +34,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 #ifdef CLASP_EVAL_WITH_AUX
   // Listed for --help only: main forwards them before parsing (options: clasp-eval NAME --help).
-  app.add_subcommand("caption", "caption accuracy (Table II): clasp-eval-aux caption");
-  app.add_subcommand("generate", "useful-trajectory and success rates (Table III): clasp-eval-aux generate");
-  app.add_subcommand("all", "Tables I-III of a spec into OUT/results.md: clasp-eval-aux all");
+  for (const auto& c : clasp::caption::forwarded_eval_commands()) app.add_subcommand(c.name, c.description);
 #endif
   auto* ret = app.add_subcommand("retrieval", "text <-> behaviour retrieval R@k");
   std::string model_path, data_dir, score = "ip";
