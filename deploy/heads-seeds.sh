@@ -24,7 +24,6 @@ BUILD="${3:-$ROOT/build-caption}"
 AUX="$BUILD/models/caption/clasp-eval-aux"
 DATA="$ROOT/out/heads"
 TRAIN="$ROOT/out/models/default/train"  # the heads' training set: deploy/train-heads.sh
-CONFIG="$ROOT/deploy/configs/aux-default.json"
 SEEDS="1 2 3"
 source "$ROOT/deploy/build-tools.sh"
 source "$ROOT/deploy/stats.sh"
@@ -34,11 +33,7 @@ mkdir -p "$OUT"
 [[ -f "$TRAIN/episodes.bin" && -f "$DATA/unseen/episodes.bin" ]] ||
   { echo "heads-seeds.sh: run deploy/train-heads.sh first (it generates $TRAIN and $DATA/unseen)" >&2; exit 1; }
 
-train_seed() {  # seed: heads on the frozen encoder, bundled into OUT/s<seed>.model
-  "$AUX" train --model "$MODEL" --data "$TRAIN" --out "$OUT/s$1.aux" --config "$CONFIG" \
-    --seed "$1" 2> "$OUT/s$1.train.log"
-  "$AUX" bundle --model "$MODEL" --aux "$OUT/s$1.aux" --out "$OUT/s$1.model" 2>> "$OUT/s$1.train.log"
-}
+train_seed() { bash "$ROOT/deploy/heads-seed.sh" "$MODEL" "$1" "$OUT/s$1.model" "$BUILD"; }
 pending=()
 for s in $SEEDS; do
   if [[ ! -f "$OUT/s$s.model" ]]; then

@@ -9,7 +9,7 @@
 #   bash deploy/joint-heads.sh MODEL [BUILD_DIR]   (default build dir: build-caption)
 # Writes MODEL without its ".model" suffix + ".full.model" (encoder + captioner + policy + prior +
 # done head; 1-2 min, most of it embedding the 160k training episodes) and + ".heads.json" (the
-# config it trained them with). deploy/results.sh measures Table III's joint row on the three
+# config it trained them with). `clasp-eval all` measures Table III's joint row on the three
 # seeds' files; bash deploy/table3.sh FULL_MODEL OUT_DIR gives every Table III cell for one.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"

@@ -3,6 +3,8 @@
 #   train_split SIM DIR    the training set of the encoders AND the heads (since session 13): train
 #                          split, 160000 episodes, seed 1001 (~2.5 min on 2 threads)
 #   unseen_split SIM DIR   the test set: unseen split, 300 episodes, seed 2002
+#   fresh_split SIM DIR    Table II's fresh episodes: new layouts and behaviours of the training
+#                          tasks (the paper's setting), train split, 300 episodes, seed 7007
 train_split() {
   local sim="$1" dir="$2"
   [[ -f "$dir/episodes.bin" ]] ||
@@ -18,4 +20,8 @@ train_split() {
 unseen_split() {
   [[ -f "$2/episodes.bin" ]] ||
     "$1" generate --split unseen --episodes 300 --seed 2002 --out "$2" --threads 2
+}
+fresh_split() {
+  [[ -f "$2/episodes.bin" ]] ||
+    "$1" generate --split train --episodes 300 --seed 7007 --out "$2" --threads 2
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Table III of docs/results.md (B) on a model file with heads: useful trajectories, task success,
+# Table III of docs/notebook.md (B) on a model file with heads: useful trajectories, task success,
 # blocks pushed off and nothing moved for random exploration, text-conditioned generation, the
 # behaviour prior and the scripted demonstrator, every row at ONE horizon per table (25 steps, the
 # paper-comparable one, and 100), 300 unseen layouts per evaluation seed (1-3; text and prior also

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reproduces the shipped CLASP model and the retrieval table (docs/results.md, Table I).
+# Reproduces the shipped CLASP model and the retrieval table (docs/notebook.md, Table I).
 #   bash deploy/train-default.sh [BUILD_DIR]      (default build dir: build-models)
 # Steps (all seeds fixed; training runs on 1 thread so the result is bit-reproducible):
 #   1. clasp-sim generate: train split, 160000 episodes, seed 1001 (~5-10 min; episode i depends

@@ -3,7 +3,7 @@
 # (1, 1, 1) (sessions 16-17; docs/captioning.md, "Session 16", "Session 17"): the distributional
 # recipe (deploy/configs/clasp-distributional.json: the 160000 train-split episodes, batch 128) and
 # the shipped heads' LM, mapper and policy sizes (deploy/configs/aux-default.json, its prior and
-# done head off). Table (A) of docs/results.md gives such runs 775 steps; these have 14.9k-22.3k.
+# done head off). Table (A) of docs/notebook.md gives such runs 775 steps; these have 14.9k-22.3k.
 #   bash deploy/train-joint.sh [BUILD_DIR] [SEED] [VARIANT]   (defaults: build-caption, 1, curriculum18)
 # VARIANT, each writing out/joint/<name>[-sN].model (encoder + captioner + policy) and its epoch log:
 #   curriculum18  Table II's joint row since session 17 (chosen on the validation split): 6 plain

@@ -12,13 +12,14 @@ add_library(clasp_caption STATIC
 target_link_libraries(clasp_caption PUBLIC clasp_models clasp_sim)
 
 # clasp_aux: the heads as one artefact (captioner + prior + policy), their trainer on a frozen
-# CLASP encoder, joint training, the Table I-III evaluations and `all` (contact sheets through
-# clasp_render); clasp-eval-aux is its thin CLI.
-add_library(clasp_aux STATIC aux_heads.cpp aux_train.cpp joint_train.cpp aux_eval.cpp tables.cpp)
+# CLASP encoder, joint training, the Table I-III evaluations, Table (A)'s ablation runner and the
+# results page `all` writes (contact sheets through clasp_render); clasp-eval-aux is its thin CLI.
+add_library(clasp_aux STATIC aux_heads.cpp aux_train.cpp joint_train.cpp aux_eval.cpp tables.cpp
+                      results_page.cpp)
 target_link_libraries(clasp_aux PUBLIC clasp_caption clasp_prior clasp_policy clasp_models clasp_models_train
                                        clasp_sim clasp_render spdlog::spdlog)
 # clasp_aux_cli: their command line, one implementation behind clasp-eval-aux and the evaluation
-# subcommands clasp-eval forwards (caption, generate, all).
+# subcommands clasp-eval forwards (caption, generate, all, ablations).
 add_library(clasp_aux_cli STATIC aux_cli.cpp)
 target_link_libraries(clasp_aux_cli PUBLIC clasp_aux PRIVATE CLI11::CLI11 spdlog::spdlog)
 add_executable(clasp-eval-aux tools/clasp_eval_aux.cpp)

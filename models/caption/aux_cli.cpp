@@ -1,11 +1,14 @@
 // The auxiliary heads' command line (models/caption/aux_cli.h): trains them on a frozen CLASP
 // model and measures them. clasp-eval-aux is a thin main over it, and clasp-eval forwards its
-// caption, generate and all subcommands to it.
+// caption, generate, all and ablations subcommands to it.
 //   clasp-eval-aux train    --model M --data DIR --out AUX [--config FILE] [--seed N]
 //                           [--init HEADS --only done|prior|policy[,...]]   (keep HEADS, retrain
 //                           the heads named, in order; policy: the policy and the done head)
 //   clasp-eval-aux joint    --config CLASP.json --data DIR --out MODEL [--aux-config FILE] [--seed N]
-//   clasp-eval-aux all      --spec deploy/configs/tables.json --out DIR [--no-reuse] [--threads N]
+//   clasp-eval-aux all      [--spec deploy/configs/results.json] [--train-missing] [--threads N]
+//                           (docs/results.md, every table: models/caption/results_page.h)
+//   clasp-eval-aux ablations --spec deploy/configs/tables.json --out DIR [--no-reuse] [--threads N]
+//                           (Table (A): the total loss's ablations, models/caption/tables.h)
 //   clasp-eval-aux bundle   --model M --aux AUX --out MODEL
 //   clasp-eval-aux caption  --model M [--aux AUX] --data DIR [--beam N] [--max-length L] [--json]
 //                           [--retrieve]   (nearest grammar phrasing in the aligned space)
@@ -44,6 +47,7 @@
 #include "models/caption/aux_eval.h"
 #include "models/caption/aux_train.h"
 #include "models/caption/joint_train.h"
+#include "models/caption/results_page.h"
 #include "models/caption/tables.h"
 #include "models/train/episode_data.h"
 #include "sim/tasks.h"
@@ -93,7 +97,8 @@ const std::vector<clasp::caption::ForwardedCommand>& clasp::caption::forwarded_e
   static const std::vector<ForwardedCommand> commands = {
       {"caption", "caption accuracy (Table II): clasp-eval-aux caption"},
       {"generate", "useful-trajectory and success rates (Table III): clasp-eval-aux generate"},
-      {"all", "Tables I-III of a spec into OUT/results.md: clasp-eval-aux all"}};
+      {"all", "docs/results.md, every table from deploy/configs/results.json: clasp-eval-aux all"},
+      {"ablations", "Table (A), the total loss's ablation runs of a spec: clasp-eval-aux ablations"}};
   return commands;
 }
 
@@ -142,13 +147,22 @@ int clasp::caption::run_aux_cli(int argc, char** argv, const std::string& progra
       ->each([&](const std::string&) { seed_given = true; });
   joint->add_option("--threads", threads, "Eigen/OpenMP threads")->check(CLI::Range(1, 64));
 
-  std::string spec_path;
+  std::string spec_path = "deploy/configs/results.json";
+  bool train_missing = false;
+  auto* all = app.add_subcommand("all", "docs/results.md: every table, regenerated from a results spec");
+  all->add_option("--spec", spec_path, "results spec JSON (its paths relative to its \"root\")");
+  all->add_flag("--train-missing", train_missing,
+                "first run the spec's command for every missing model or dataset (hours)");
+  all->add_option("--threads", threads, "Eigen/OpenMP threads for Table (A)'s training")
+      ->check(CLI::Range(1, 64));
+
+  std::string tables_spec_path;
   bool no_reuse = false;
-  auto* all = app.add_subcommand("all", "every table of docs/results.md from a spec (Tables I-III)");
-  all->add_option("--spec", spec_path, "tables spec JSON (deploy/configs/tables.json)")->required();
-  all->add_option("--out", out_path, "output directory (data/, runs/, results.md, PNGs)")->required();
-  all->add_flag("--no-reuse", no_reuse, "regenerate data and retrain runs even if present");
-  all->add_option("--threads", threads, "Eigen/OpenMP threads for training")->check(CLI::Range(1, 64));
+  auto* ablations = app.add_subcommand("ablations", "Table (A): joint runs of a tables spec, each term off in turn");
+  ablations->add_option("--spec", tables_spec_path, "tables spec JSON (deploy/configs/tables.json)")->required();
+  ablations->add_option("--out", out_path, "output directory (data/, runs/, results.md, PNGs)")->required();
+  ablations->add_flag("--no-reuse", no_reuse, "regenerate data and retrain runs even if present");
+  ablations->add_option("--threads", threads, "Eigen/OpenMP threads for training")->check(CLI::Range(1, 64));
 
   auto* bundle = app.add_subcommand("bundle", "write a model and its heads as one model file");
   bundle->add_option("--model", model_path)->required();
@@ -332,11 +346,18 @@ int clasp::caption::run_aux_cli(int argc, char** argv, const std::string& progra
                    "{:.2f}; wrote {}",
                    e.epoch, e.align, e.caption, e.policy, st.lm_loss, st.prior_nll, out_path);
     } else if (*all) {
+      caption::ResultsOptions o;
+      o.train_missing = train_missing;
+      o.threads = threads;
+      const auto spec = caption::ResultsSpec::load(spec_path);
+      caption::run_results(spec, o);
+      std::cout << "wrote " << spec.path(spec.doc) << "\n";
+    } else if (*ablations) {
       caption::TablesOptions o;
       o.out_dir = out_path;
       o.reuse = !no_reuse;
       o.threads = threads;
-      const auto r = caption::run_tables(caption::TablesSpec::load(spec_path), o);
+      const auto r = caption::run_tables(caption::TablesSpec::load(tables_spec_path), o);
       std::cout << caption::tables_markdown(r);
     } else if (*bundle) {
       caption::save_bundle(models::ClaspModel::load(model_path), caption::AuxHeads::load(aux_path),

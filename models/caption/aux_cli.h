@@ -1,8 +1,9 @@
 #pragma once
-// The auxiliary heads' command line: train, joint, all, bundle, caption, probe, oracle, imitate,
+// The auxiliary heads' command line: train, joint, all, ablations, bundle, caption, probe, oracle, imitate,
 // generate (usage at the top of aux_cli.cpp). One implementation behind two executables:
 // clasp-eval-aux runs all of it; clasp-eval, built with the heads, forwards the evaluation
-// subcommands the tables use (caption, generate, all) so that they sit beside its retrieval.
+// subcommands the tables use (caption, generate, all, ablations) so that they sit beside its
+// retrieval.
 #include <string>
 #include <vector>
 

@@ -80,7 +80,7 @@ models::ClaspConfig run_config(const TablesSpec& spec, const TablesSpec::Run& ru
 // Trains (or reuses) one run at one seed and returns the bundle path.
 std::string train_run(const TablesSpec& spec, const TablesSpec::Run& run, uint64_t seed,
                       const sim::Dataset& train, const TablesOptions& o, json& record) {
-  const std::string path = (fs::path(o.out_dir) / "runs" / (run.name + "-s" + std::to_string(seed) + ".model")).string();
+  const std::string path = run_bundle(o.out_dir, run, seed);
   if (o.reuse && fs::exists(path)) {
     record["trained"] = false;
     return path;
@@ -250,6 +250,18 @@ TablesSpec TablesSpec::load(const std::string& path) {
                 "tables spec: eval values must be positive");
   }
   return s;
+}
+
+std::string run_bundle(const std::string& out_dir, const TablesSpec::Run& run, uint64_t seed) {
+  return (fs::path(out_dir) / "runs" / (run.name + "-s" + std::to_string(seed) + ".model")).string();
+}
+
+std::vector<std::string> run_bundles(const TablesSpec& spec, const std::string& out_dir) {
+  std::vector<std::string> paths;
+  for (const auto& run : spec.runs)
+    for (uint64_t seed : run.seeds.empty() ? spec.seeds : run.seeds)
+      paths.push_back(run_bundle(out_dir, run, seed));
+  return paths;
 }
 
 json run_tables(const TablesSpec& spec, const TablesOptions& o) {

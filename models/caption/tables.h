@@ -1,5 +1,7 @@
-// `clasp-eval-aux all`: every table of docs/results.md (I retrieval, II captioning, III
-// generation) from one spec file (deploy/configs/tables.json) and its seeds:
+// `clasp-eval-aux ablations`: Table (A) of docs/results.md, joint runs of the paper's total loss
+// at a small budget with each auxiliary term switched off in turn, measured on Tables I-III
+// (I retrieval, II captioning, III generation), from one spec file (deploy/configs/tables.json)
+// and its seeds (`clasp-eval all` embeds its tables in the page, models/caption/results_page.h):
 //   1. datasets: a train split and an unseen split (clasp-sim's generator, true-state features);
 //   2. runs: each spec run (a CLASP config and the betas of b1 L_align + b2 L_caption + b3 L_pi)
 //      trained jointly for every seed into one bundle file (model + heads). A head whose term is
@@ -86,6 +88,11 @@ struct TablesOptions {
   bool progress = true;
   int threads = 1;      // Eigen/OpenMP threads for training (results depend on it)
 };
+
+/// Where a run's bundle for one seed lives under out_dir (runs/<name>-s<seed>.model), and every
+/// bundle of a spec in run order.
+std::string run_bundle(const std::string& out_dir, const TablesSpec::Run& run, uint64_t seed);
+std::vector<std::string> run_bundles(const TablesSpec& spec, const std::string& out_dir);
 
 /// Runs everything above; returns the results JSON (also written to out_dir/results.json).
 nlohmann::json run_tables(const TablesSpec& spec, const TablesOptions& options);

@@ -6,7 +6,7 @@
 // clasp-eval probe --model MODEL --reference DIR [--references N] --data DIR [--k K] [--json]
 // k-NN probe of the label fields each tower's embedding carries, by unseen subgroup
 // (models/eval/field_probe.h); the references are the first N episodes of DIR (a train split).
-// clasp-eval caption | generate | all ...   (built with the heads, CLASP_MODELS_AUX: the same
+// clasp-eval caption | generate | all | ablations ...   (built with the heads, CLASP_MODELS_AUX: the same
 // subcommands as clasp-eval-aux, forwarded to models/caption/aux_cli.h)
 // clasp-eval sigma --model MODEL --data DIR [--samples S] [--seed S] [--json]
 // The distributional heads' sigmas per tower and what one sample moves the CLIP logits by

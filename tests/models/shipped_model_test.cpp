@@ -28,7 +28,7 @@ TEST(ShippedModel, RetrievalFloorOnFreshUnseenEpisodes) {
   o.galleries = 100;
   const RetrievalReport r = evaluate_retrieval(embed_split(model, data), o);
   // Chance at gallery 15: R@1 6.7, R@5 33.3. Floors sit well above chance and below the
-  // measured figures in docs/results.md, so they catch a broken or mismatched model.
+  // measured figures in docs/notebook.md, so they catch a broken or mismatched model.
   EXPECT_GT(r.text_to_behaviour_strict.r1, kFloorR1) << r.to_json().dump();
   EXPECT_GT(r.behaviour_to_text_strict.r1, kFloorR1) << r.to_json().dump();
   EXPECT_GT(r.text_to_behaviour_semantic.r5, kFloorR5) << r.to_json().dump();

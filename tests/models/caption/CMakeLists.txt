@@ -23,9 +23,11 @@ clasp_test(models_shipped_heads_test LIBS clasp_aux SOURCES shipped_heads_test.c
 set_tests_properties(models_shipped_heads_test PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 clasp_test(models_tables_test LIBS clasp_aux SOURCES tables_test.cpp LABEL e2e)
 set_tests_properties(models_tables_test PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
-# The issue's interface: clasp-eval, built with the heads, forwards caption / generate / all to
-# their command line (models/caption/aux_cli.h). A run on the demonstrator, and a clear error on
-# a missing model, through the clasp-eval executable itself.
+clasp_test(models_results_page_test LIBS clasp_aux SOURCES results_page_test.cpp LABEL e2e)
+set_tests_properties(models_results_page_test PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+# The issue's interface: clasp-eval, built with the heads, forwards caption / generate / all /
+# ablations to their command line (models/caption/aux_cli.h). A run on the demonstrator, and clear
+# errors on a missing model and a missing spec, through the clasp-eval executable itself.
 if(TARGET clasp-eval)
   add_test(NAME models_clasp_eval_generate_test
            COMMAND clasp-eval generate --mode demonstrator --episodes 4 --horizon 40 --seed 1 --json)
@@ -36,4 +38,8 @@ if(TARGET clasp-eval)
            COMMAND clasp-eval caption --model ${CMAKE_BINARY_DIR}/no-such.model --data ${CMAKE_BINARY_DIR})
   set_tests_properties(models_clasp_eval_caption_error_test PROPERTIES LABELS unit TIMEOUT 60
                        PASS_REGULAR_EXPRESSION "no-such.model: cannot open")
+  add_test(NAME models_clasp_eval_all_error_test
+           COMMAND clasp-eval all --spec ${CMAKE_BINARY_DIR}/no-such-spec.json)
+  set_tests_properties(models_clasp_eval_all_error_test PROPERTIES LABELS unit TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "cannot open results spec")
 endif()

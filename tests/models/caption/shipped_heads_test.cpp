@@ -30,7 +30,7 @@ TEST(ShippedHeads, CaptionFloorOnFreshUnseenBehaviours) {
   o.well_formed_first = heads.config.caption.well_formed_first;
   const CaptionEval ev = evaluate_captions(model, heads, data, o);
   // Measured here 51 % exact, 73 % describing, 100 % well-formed (session 13), and 51.0 / 68.7 /
-  // 99.7 % on the 300 episodes of seed 424242 (docs/results.md); chance: 1 label in 1224 exact,
+  // 99.7 % on the 300 episodes of seed 424242 (docs/notebook.md); chance: 1 label in 1224 exact,
   // 0.45 % describing.
   EXPECT_GT(ev.accuracy(), 0.30) << ev.to_json(0).dump();
   EXPECT_GT(ev.share(ev.describes), 0.50) << ev.to_json(0).dump();
@@ -41,7 +41,7 @@ TEST(ShippedHeads, GenerationFloorOnFreshUnseenLayouts) {
   const auto model = models::ClaspModel::load(kModel);
   const auto heads = AuxHeads::load(kModel);
   // Measured here 86 % (text) and 93 % (prior) useful (session 13), 89.6 / 92.3 % over 900
-  // layouts (docs/results.md, Table III (B)); random exploration: 27.9 %.
+  // layouts (docs/notebook.md, Table III (B)); random exploration: 27.9 %.
   for (const auto& [mode, floor] : {std::pair{GenerationMode::kText, 0.70},
                                     std::pair{GenerationMode::kPrior, 0.80}}) {
     GenerationOptions o;

@@ -1,0 +1,230 @@
+// `clasp-eval all` (models/caption/results_page.h): the page from a tiny spec over tiny trained
+// bundles, its cells equal to the evaluations run directly; missing inputs name their command or
+// are made by it; bad specs fail clearly; the shipped spec has a rule for every file it reads.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "models/caption/results_page.h"
+#include "models/caption/tables.h"
+#include "sim/generate.h"
+
+namespace clasp::caption {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string write(const fs::path& p, const json& j) {
+  std::ofstream(p) << j.dump(1);
+  return p.string();
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+json tiny_clasp(const char* variant) {
+  return {{"variant", variant},
+          {"embed_dim", 8},
+          {"text", {{"d_model", 16}, {"layers", 1}, {"heads", 2}, {"ffn", 32}, {"dropout", 0.0}}},
+          {"behaviour", {{"d_model", 16}, {"layers", 1}, {"heads", 2}, {"ffn", 32}, {"dropout", 0.0}}},
+          {"head", {{"hidden", 16}}},
+          {"train", {{"batch_size", 4}, {"warmup_steps", 2}, {"threads", 1}}}};
+}
+
+// Table (A)'s tiny spec: it trains the bundles the page's rows read.
+json tiny_tables() {
+  return {{"train", {{"episodes", 10}, {"seed", 3}}},
+          {"unseen", {{"episodes", 6}, {"seed", 4}}},
+          {"seeds", {1, 2}},
+          {"epochs", 1},
+          {"aux",
+           {{"lm", {{"dim", 16}, {"layers", 1}, {"heads", 2}, {"ffn", 32}, {"max_len", 40}}},
+            {"mapper", {{"prefix_len", 3}, {"layers", 1}, {"heads", 2}, {"ffn", 32}}},
+            {"prior", {{"hidden", 16}}},
+            {"policy", {{"hidden", 16}}},
+            {"done", {{"hidden", 16}, {"layers", 2}}},
+            {"train", {{"lm_steps", 5}, {"caption_steps", 5}, {"prior_steps", 5}, {"policy_steps", 5},
+                       {"done_steps", 5}, {"done_batch", 8}, {"batch_size", 4}}}}},
+          {"runs", {{{"name", "dist"}, {"config", "dist.json"}, {"betas", {1, 1, 1}}}}},
+          {"eval", {{"generation_episodes", 2}, {"horizon", 3}, {"galleries", 2}, {"gallery", 4},
+                    {"sheet_examples", 2}, {"max_length", 12}}}};
+}
+
+// A page over the tiny bundles: root is the test directory.
+json tiny_page() {
+  const json two = {"a/runs/dist-s1.model", "a/runs/dist-s2.model"};
+  return {{"root", "."},
+          {"doc", "docs/results.md"},
+          {"out", "out"},
+          {"data", {{"unseen", "unseen40"}, {"fresh", "a/data/train"}}},
+          {"table1", {{"gallery", 10}, {"galleries", 5},
+                      {"rows", {{{"name", "shipped"}, {"paper", {73.3, 93.3, 66.7, 100}},
+                                 {"models", {std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model"}}},
+                                {{"name", "tiny joint"}, {"paper", {73.3, 93.3, 66.7, 100}}, {"models", two}}}}}},
+          {"table2", {{"beam", 2}, {"max_length", 12},
+                      {"rows", {{{"name", "tiny captions"}, {"paper", 46.6},
+                                 {"seeds", {{{"model", "a/runs/dist-s1.model"}}}}},
+                                {{"name", "tiny decoded"}, {"paper", 26.6}, {"decoded", true},
+                                 {"seeds", {{{"model", "a/runs/dist-s1.model"}},
+                                            {{"model", "a/runs/dist-s1.model"}, {"aux", "a/runs/dist-s2.model"}}}}}}}}},
+          {"table3", {{"episodes", 2}, {"horizon", 3}, {"eval_seeds", {1, 2}},
+                      {"rows", {{{"name", "random exploration"}, {"mode", "random"}, {"paper", 27.7}},
+                                {{"name", "tiny text"}, {"mode", "text"}, {"paper", 60.0}, {"models", two}},
+                                {{"name", "tiny prior"}, {"mode", "prior"}, {"models", two}},
+                                {{"name", "demonstrator"}, {"mode", "demonstrator"}}}}}},
+          {"sheets", {{"examples", 2}, {"captions", "docs/images/c.png"}, {"generated", "docs/images/g.png"}}},
+          {"ablations", {{"spec", "tables.json"}, {"out", "a"}}}};
+}
+
+class ResultsPage : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::path(CLASP_BINARY_DIR) / "results_page_test";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "docs/images");
+    write(dir_ / "dist.json", tiny_clasp("distributional"));
+    TablesOptions o;
+    o.out_dir = (dir_ / "a").string();
+    o.progress = false;
+    run_tables(TablesSpec::load(write(dir_ / "tables.json", tiny_tables())), o);
+    // Enough unseen episodes that the shipped encoder's four Table I figures differ.
+    sim::GenerateConfig gc;
+    gc.split = sim::Split::kUnseen;
+    gc.episodes = 40;
+    gc.seed = 77;
+    sim::save_dataset((dir_ / "unseen40").string(), sim::generate_dataset(gc, sim::make_true_state_features));
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static ResultsSpec spec(const json& j) { return ResultsSpec::load(write(dir_ / "page.json", j)); }
+  static fs::path dir_;
+};
+fs::path ResultsPage::dir_;
+
+TEST(SeedCell, FormatsSeedsMeanAndSampleSd) {
+  EXPECT_EQ(seed_cell({56.0, 56.0, 55.7}), "56.0 / 56.0 / 55.7 (55.9 ± 0.2)");
+  EXPECT_EQ(seed_cell({89.71}), "89.7");
+  EXPECT_EQ(seed_cell({1.0, 3.0}), "1.0 / 3.0 (2.0 ± 1.4)");
+  EXPECT_EQ(seed_cell({}), "");
+}
+
+TEST_F(ResultsPage, WritesEveryTableFromTheMeasuredCells) {
+  const ResultsSpec s = spec(tiny_page());
+  EXPECT_TRUE(missing_inputs(s).empty());
+  const json r = run_results(s, {});
+  const std::string md = read(dir_ / "docs/results.md");
+  for (const char* h : {"## Table I", "## Table II", "## Table III", "by family", "## Contact sheets",
+                        "## (A) Ablations", "### (A) Table I", "tiny decoded", "demonstrator"})
+    EXPECT_NE(md.find(h), std::string::npos) << h;
+  for (const char* f : {"out/results.json", "docs/images/c.png", "docs/images/g.png"})
+    EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  EXPECT_NE(md.find("](images/c.png)"), std::string::npos) << "images link relative to the page";
+
+  // Table I's shipped row: its four cells, in order, as the retrieval evaluation gives them.
+  const auto shipped = models::ClaspModel::load(std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model");
+  const auto rr = models::evaluate_retrieval(
+      models::embed_split(shipped, sim::load_dataset((dir_ / "unseen40").string())), s.retrieval);
+  const std::vector<double> cells = {rr.text_to_behaviour_strict.r1, rr.text_to_behaviour_strict.r5,
+                                     rr.behaviour_to_text_strict.r1, rr.behaviour_to_text_strict.r5};
+  ASSERT_NE(cells[0], cells[2]) << "the check below could not tell the directions apart";
+  ASSERT_NE(cells[0], cells[1]) << "the check below could not tell R@1 from R@5";
+  std::string row = "| shipped |";
+  for (double c : cells) row += " " + seed_cell({c}) + " |";
+  EXPECT_NE(md.find(row), std::string::npos) << row << "\n" << md;
+  EXPECT_NE(md.find("| tiny joint | "), std::string::npos);
+  // Table II: two seeds for the decoded row, each captioning both sets.
+  ASSERT_EQ(r["table2"][1]["per_seed"].size(), 2u);
+  EXPECT_EQ(r["table2"][1]["per_seed"][0]["unseen"]["episodes"].get<int>(), 40);
+  EXPECT_EQ(r["table2"][1]["per_seed"][0]["fresh"]["episodes"].get<int>(), 10);
+  // Table III: [training seed][evaluation seed] for learned rows, evaluation seeds for random.
+  ASSERT_EQ(r["table3"][1]["models"].size(), 2u);
+  EXPECT_EQ(r["table3"][1]["models"][1].size(), 2u);
+  EXPECT_EQ(r["table3"][0]["baseline"].size(), 2u);
+  EXPECT_EQ(r["table3"][0]["baseline"][1]["seed"].get<int>(), 2);
+}
+
+TEST_F(ResultsPage, MissingInputsNameTheirCommandOrAreMadeByIt) {
+  json j = tiny_page();
+  j.erase("ablations");
+  j["table1"]["rows"][0]["models"] = {"copy.model"};
+  fs::remove(dir_ / "copy.model");
+  // No rule: the spec itself is in error.
+  EXPECT_THROW(missing_inputs(spec(j)), Error);
+  j["make"] = {{{"file", "copy.model"}, {"command", "cp a/runs/dist-s1.model copy.model"}}};
+  const auto rules = missing_inputs(spec(j));
+  ASSERT_EQ(rules.size(), 1u);
+  EXPECT_EQ(rules[0].command, "cp a/runs/dist-s1.model copy.model");
+  try {
+    run_results(spec(j), {});
+    ADD_FAILURE() << "ran with a missing model";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("copy.model: cp a/runs/dist-s1.model copy.model"), std::string::npos)
+        << e.what();
+  }
+  ResultsOptions make;
+  make.train_missing = true;
+  EXPECT_NO_THROW(run_results(spec(j), make));
+  EXPECT_TRUE(fs::exists(dir_ / "copy.model"));
+  // A command that fails, or that does not write its file, stops the run.
+  fs::remove(dir_ / "copy.model");
+  j["make"][0]["command"] = "false";
+  EXPECT_THROW(run_results(spec(j), make), Error);
+  j["make"][0]["command"] = "true";
+  EXPECT_THROW(run_results(spec(j), make), Error);
+  // Table (A)'s bundles are inputs too: missing, they are trained only when asked.
+  j = tiny_page();
+  j["ablations"]["out"] = "elsewhere";
+  EXPECT_THROW(run_results(spec(j), {}), Error);
+  EXPECT_FALSE(fs::exists(dir_ / "elsewhere/runs"));
+}
+
+TEST_F(ResultsPage, BadSpecsFailClearly) {
+  EXPECT_NO_THROW(spec(tiny_page()));
+  auto expect_bad = [&](const std::function<void(json&)>& edit, const char* why) {
+    json j = tiny_page();
+    edit(j);
+    EXPECT_THROW(spec(j), Error) << why;
+  };
+  expect_bad([](json& j) { j["bogus"] = 1; }, "unknown key");
+  expect_bad([](json& j) { j.erase("root"); }, "no root");
+  expect_bad([](json& j) { j["table1"]["rows"][0]["paper"] = {1, 2}; }, "three paper figures");
+  expect_bad([](json& j) { j["table1"]["rows"][0]["models"] = json::array(); }, "no model");
+  expect_bad([](json& j) { j["table1"]["rows"][0]["modles"] = 1; }, "misspelt key");
+  expect_bad([](json& j) { j["table2"]["beam"] = 0; }, "beam 0");
+  expect_bad([](json& j) { j["table2"]["rows"] = json::array(); }, "no Table II row");
+  expect_bad([](json& j) { j["table3"]["rows"][0]["mode"] = "dance"; }, "unknown mode");
+  expect_bad([](json& j) { j["table3"]["rows"][0]["models"] = {"x.model"}; }, "random with a model");
+  expect_bad([](json& j) { j["table3"]["rows"][1].erase("models"); }, "text without a model");
+  expect_bad([](json& j) { j["table3"]["eval_seeds"] = json::array(); }, "no evaluation seed");
+  expect_bad([](json& j) { j["table1"]["score"] = "cosine"; }, "unknown score");
+  expect_bad([](json& j) { j["make"] = {{{"file", "x"}}}; }, "rule without a command");
+  std::ofstream(dir_ / "broken.json") << "{\"root\": ";
+  EXPECT_THROW(ResultsSpec::load((dir_ / "broken.json").string()), Error);
+  EXPECT_THROW(ResultsSpec::load((dir_ / "nope.json").string()), Error);
+}
+
+// The shipped spec: it parses, every file it reads has a make rule (so --train-missing can
+// rebuild the page from nothing), every rule writes a file it reads, and its ablation spec loads.
+TEST(ShippedResultsSpec, HasARuleForEveryInput) {
+  const auto s = ResultsSpec::load(std::string(CLASP_SOURCE_DIR) + "/deploy/configs/results.json");
+  EXPECT_EQ(fs::path(s.root), fs::path(CLASP_SOURCE_DIR).lexically_normal());
+  EXPECT_NO_THROW(missing_inputs(s));
+  const auto inputs = s.inputs();
+  for (const auto& rule : s.make)
+    EXPECT_NE(std::find(inputs.begin(), inputs.end(), rule.file), inputs.end()) << rule.file;
+  for (const auto& rule : s.make)
+    EXPECT_TRUE(rule.command.rfind("bash deploy/", 0) == 0 &&
+                fs::exists(s.path(rule.command.substr(5, rule.command.find(' ', 5) - 5))))
+        << rule.command;
+  EXPECT_NO_THROW(TablesSpec::load(s.path(s.ablations)));
+  EXPECT_EQ(s.doc, "docs/results.md");
+}
+
+}  // namespace
+}  // namespace clasp::caption
