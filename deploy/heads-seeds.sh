@@ -33,7 +33,7 @@ mkdir -p "$OUT"
 [[ -f "$TRAIN/episodes.bin" && -f "$DATA/unseen/episodes.bin" ]] ||
   { echo "heads-seeds.sh: run deploy/train-heads.sh first (it generates $TRAIN and $DATA/unseen)" >&2; exit 1; }
 
-train_seed() { bash "$ROOT/deploy/heads-seed.sh" "$MODEL" "$1" "$OUT/s$1.model" "$BUILD"; }
+train_seed() { bash "$ROOT/deploy/heads-seed.sh" full "$MODEL" "$1" "$OUT/s$1.model" "$BUILD"; }
 pending=()
 for s in $SEEDS; do
   if [[ ! -f "$OUT/s$s.model" ]]; then

@@ -6,7 +6,9 @@
 # prior's budget: 15000 steps instead of 1500 (session 18: on the validation layouts, evaluation
 # seeds 21-23, the joint prior's useful rate 86.7 -> 88.8 %, where no sampling setting moved it by
 # a point; docs/captioning.md, "Session 18"). The model's own captioner and policy are kept.
-#   bash deploy/joint-heads.sh MODEL [BUILD_DIR]   (default build dir: build-caption)
+#   bash deploy/joint-heads.sh MODEL [BUILD_DIR] [STAGES]   (defaults: build-caption, done,prior)
+# STAGES policy,prior also replaces the policy (and the done head after it): for a model trained
+# with L_pi off (train-joint.sh no-policy18), whose own policy is untrained.
 # Writes MODEL without its ".model" suffix + ".full.model" (encoder + captioner + policy + prior +
 # done head; 1-2 min, most of it embedding the 160k training episodes) and + ".heads.json" (the
 # config it trained them with). `clasp-eval all` measures Table III's joint row on the three
@@ -15,6 +17,9 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 MODEL="${1:?usage: joint-heads.sh MODEL [BUILD_DIR]}"
 BUILD="${2:-$ROOT/build-caption}"
+STAGES="${3:-done,prior}"
+[[ "$STAGES" == done,prior || "$STAGES" == policy,prior ]] ||
+  { echo "joint-heads.sh: STAGES must be done,prior or policy,prior, got '$STAGES'" >&2; exit 2; }
 [[ "$MODEL" == *.model && -f "$MODEL" ]] || { echo "joint-heads.sh: no model file '$MODEL'" >&2; exit 2; }
 BASE="${MODEL%.model}"
 source "$ROOT/deploy/build-tools.sh"
@@ -23,7 +28,7 @@ CONFIG="$BASE.heads.json.tmp"  # renamed with the model, so it marks a completed
 jq '.train.prior_steps = 15000' "$ROOT/deploy/configs/aux-default.json" > "$CONFIG"
 TRAIN="$ROOT/out/models/default/train"
 # The done head first: the prior's stop rule (prior.stop_threshold) needs one.
-"$AUX" train --model "$MODEL" --data "$TRAIN" --config "$CONFIG" --init "$MODEL" --only done,prior \
+"$AUX" train --model "$MODEL" --data "$TRAIN" --config "$CONFIG" --init "$MODEL" --only "$STAGES" \
   --out "$BASE.full.aux"
 "$AUX" bundle --model "$MODEL" --aux "$BASE.full.aux" --out "$BASE.full.model.tmp"
 mv "$BASE.full.model.tmp" "$BASE.full.model"

@@ -4,7 +4,7 @@
 # (models/caption/results_page.h). The spec names every model file, one per training seed, and
 # the command that writes it; whatever is missing is trained first, in the spec's order (hours on
 # the 2-core machine: deploy/train-default.sh, train-seq2seq.sh and train-joint.sh three seeds
-# each, joint-heads.sh, heads-seed.sh, caption-heads.sh, and Table (A)'s small joint runs,
+# each, joint-heads.sh, heads-seed.sh full and caption, and Table (A)'s small joint runs,
 # ~25 min in-process). Once they all exist the evaluation takes ~5 min.
 #   bash deploy/results.sh [BUILD_DIR]   (default build dir: build-caption)
 set -euo pipefail

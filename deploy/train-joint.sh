@@ -12,6 +12,12 @@
 #   negatives     the recipe's 12 epochs with the negatives from the start (session 16's row); joint160k-neg
 #   curriculum    12 epochs, the negatives after 6 plain ones; joint160k-cur
 #   plain         12 epochs without negatives; joint160k
+#   no-caption18  curriculum18 with b2 = 0 (L_caption off: the ablation at the row's budget, session
+#                 19); joint160k-cur18-nocap. Its mapper is untrained: captions need heads trained
+#                 on its frozen encoder (deploy/heads-seed.sh caption)
+#   no-policy18   curriculum18 with b3 = 0 (L_pi off); joint160k-cur18-nopol. Its policy is
+#                 untrained: generation needs one trained on its frozen encoder (deploy/joint-heads.sh
+#                 MODEL BUILD policy,prior)
 # then prints its captions on the unseen split at Table II's beam (64). Table III needs a prior
 # and a done head on top: bash deploy/joint-heads.sh MODEL.
 set -euo pipefail
@@ -20,12 +26,17 @@ BUILD="${1:-$ROOT/build-caption}"
 SEED="${2:-1}"
 OUT="$ROOT/out/joint"
 VARIANT="${3:-curriculum18}"
+AUX_PATCH='.'
 case "$VARIANT" in
   plain) NAME="joint160k"; PATCH='.train.text_negatives = 0 | .train.text_negatives_after = 0' ;;
   negatives) NAME="joint160k-neg"; PATCH='.' ;;
   curriculum) NAME="joint160k-cur"; PATCH='.train.text_negatives_after = 6' ;;
   curriculum18) NAME="joint160k-cur18"; PATCH='.train.text_negatives_after = 6 | .train.epochs = 18' ;;
-  *) echo "train-joint.sh: VARIANT must be curriculum18, negatives, curriculum or plain," \
+  no-caption18) NAME="joint160k-cur18-nocap"; PATCH='.train.text_negatives_after = 6 | .train.epochs = 18'
+                AUX_PATCH='.train.beta_caption = 0' ;;
+  no-policy18) NAME="joint160k-cur18-nopol"; PATCH='.train.text_negatives_after = 6 | .train.epochs = 18'
+               AUX_PATCH='.train.beta_policy = 0' ;;
+  *) echo "train-joint.sh: VARIANT must be curriculum18, no-caption18, no-policy18, negatives, curriculum or plain," \
           "got '$VARIANT'" >&2
      exit 2 ;;
 esac
@@ -40,9 +51,9 @@ unseen_split "$SIM" "$ROOT/out/heads/unseen"
 jq "$PATCH" "$ROOT/deploy/configs/clasp-distributional.json" > "$OUT/$NAME.clasp.json"
 jq 'del(.prior.stop_threshold, .prior.stop_patience, .done) | .train.beta_align = 1 |
     .train.beta_caption = 1 | .train.beta_policy = 1 | .train.prior_steps = 0 | .train.done_steps = 0' \
-  "$ROOT/deploy/configs/aux-default.json" > "$OUT/$NAME.aux.json"
+  "$ROOT/deploy/configs/aux-default.json" | jq "$AUX_PATCH" > "$OUT/$NAME.aux.json"
 "$AUX" joint --config "$OUT/$NAME.clasp.json" --aux-config "$OUT/$NAME.aux.json" --data "$TRAIN" \
   --out "$OUT/$NAME.model.tmp" --seed "$SEED"
 mv "$OUT/$NAME.model.tmp" "$OUT/$NAME.model"
 [[ -f "$OUT/$NAME.model.tmp.log.jsonl" ]] && mv "$OUT/$NAME.model.tmp.log.jsonl" "$OUT/$NAME.model.log.jsonl"
-"$AUX" caption --model "$OUT/$NAME.model" --data "$ROOT/out/heads/unseen" --beam 64
+[[ "$VARIANT" == no-caption18 ]] || "$AUX" caption --model "$OUT/$NAME.model" --data "$ROOT/out/heads/unseen" --beam 64

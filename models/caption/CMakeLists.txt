@@ -15,7 +15,7 @@ target_link_libraries(clasp_caption PUBLIC clasp_models clasp_sim)
 # CLASP encoder, joint training, the Table I-III evaluations, Table (A)'s ablation runner and the
 # results page `all` writes (contact sheets through clasp_render); clasp-eval-aux is its thin CLI.
 add_library(clasp_aux STATIC aux_heads.cpp aux_train.cpp joint_train.cpp aux_eval.cpp tables.cpp
-                      results_page.cpp)
+                      results_page.cpp results_chart.cpp)
 target_link_libraries(clasp_aux PUBLIC clasp_caption clasp_prior clasp_policy clasp_models clasp_models_train
                                        clasp_sim clasp_render spdlog::spdlog)
 # clasp_aux_cli: their command line, one implementation behind clasp-eval-aux and the evaluation

@@ -12,6 +12,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "models/caption/results_chart.h"
 #include "models/caption/tables.h"
 #include "sim/episode.h"
 
@@ -86,6 +87,14 @@ CaptionOptions caption_options(const ResultsSpec& spec, const ResultsSpec::Capti
   return o;
 }
 
+// One model's captions of one set, in the daemon's order (or the beam's own best).
+CaptionEval caption_eval(const ResultsSpec& spec, const ResultsSpec::CaptionRow& row,
+                         const ResultsSpec::Heads& h, const sim::Dataset& data) {
+  const auto model = models::ClaspModel::load(spec.path(h.model));
+  const auto heads = AuxHeads::load(spec.path(h.aux.empty() ? h.model : h.aux));
+  return evaluate_captions(model, heads, data, caption_options(spec, row, heads));
+}
+
 json retrieval_record(const ResultsSpec& spec, const std::string& model_path,
                       const sim::Dataset& unseen) {
   const auto model = models::ClaspModel::load(spec.path(model_path));
@@ -129,10 +138,10 @@ void make_missing(const ResultsSpec& spec) {
   }
 }
 
+std::vector<double> percents(const json& records, const std::string& pointer);
+
 std::string percent_cell(const json& records, const std::string& pointer) {
-  std::vector<double> v;
-  for (const auto& r : records) v.push_back(100 * r.at(json::json_pointer(pointer)).get<double>());
-  return seed_cell(v);
+  return seed_cell(percents(records, pointer));
 }
 
 // Per training seed: the mean over its evaluation seeds of a rate (percent).
@@ -152,6 +161,40 @@ std::vector<double> per_model_rates(const json& models, const std::string& point
 std::string generation_cell(const json& row, const std::string& pointer) {
   if (row["models"].empty()) return percent_cell(row["baseline"], pointer);
   return seed_cell(per_model_rates(row["models"], pointer));
+}
+
+std::vector<double> percents(const json& records, const std::string& pointer) {
+  std::vector<double> v;
+  for (const auto& r : records) v.push_back(100 * r.at(json::json_pointer(pointer)).get<double>());
+  return v;
+}
+
+// The chart's panels: Table I's four cells per row, Table II's exact label on unseen, Table
+// III's useful rate, each with the paper's figure.
+std::vector<ChartPanel> chart_panels(const ResultsSpec& spec, const json& r) {
+  ChartPanel t1{"Table I: zero-shot retrieval, strict (%)", {}};
+  const char* names[4] = {"text R@1", "text R@5", "behaviour R@1", "behaviour R@5"};
+  for (size_t i = 0; i < spec.table1.size(); ++i)
+    for (int c = 0; c < 4; ++c) {
+      ChartBar b{std::string(names[c]) + ": " + spec.table1[i].chart_label, {},
+                 spec.table1[i].paper[static_cast<size_t>(c)]};
+      for (const auto& p : r["table1"][i]["per_seed"])
+        b.seeds.push_back(p[c < 2 ? "text_to_behaviour" : "behaviour_to_text"]["strict"][c % 2 ? "R@5" : "R@1"].get<double>());
+      t1.bars.push_back(b);
+    }
+  ChartPanel t2{"Table II: captions, exact label (%)", {}};
+  for (size_t i = 0; i < spec.table2.size(); ++i)
+    t2.bars.push_back({spec.table2[i].name, percents(r["table2"][i]["per_seed"], "/unseen/accuracy"),
+                       spec.table2[i].paper});
+  ChartPanel t3{"Table III: useful trajectories (%)", {}};
+  for (size_t i = 0; i < spec.table3.size(); ++i) {
+    const json& rj = r["table3"][i];
+    t3.bars.push_back({spec.table3[i].name,
+                       rj["models"].empty() ? percents(rj["baseline"], "/useful_rate")
+                                            : per_model_rates(rj["models"], "/useful_rate"),
+                       spec.table3[i].paper});
+  }
+  return {t1, t2, t3};
 }
 
 }  // namespace
@@ -182,7 +225,7 @@ ResultsSpec ResultsSpec::load(const std::string& file) {
     throw spec_error(file + ": not JSON: " + e.what());
   }
   only_keys(j, "spec", {"comment", "root", "doc", "out", "data", "table1", "table2", "table3",
-                        "sheets", "ablations", "make"});
+                        "loss_ablations", "sheets", "ablations", "make"});
   ResultsSpec s;
   const fs::path dir = fs::absolute(fs::path(file)).parent_path();
   fs::path root = (dir / need<std::string>(j, "spec", "root")).lexically_normal();
@@ -204,9 +247,10 @@ ResultsSpec ResultsSpec::load(const std::string& file) {
   s.retrieval.score = models::parse_score(t1.value("score", std::string("ip")));
   if (s.retrieval.galleries < 1) throw spec_error("table1.galleries must be >= 1");
   for (const auto& r : need<json>(t1, "table1", "rows")) {
-    only_keys(r, "table1.rows[]", {"name", "paper", "models"});
+    only_keys(r, "table1.rows[]", {"name", "chart_label", "paper", "models"});
     RetrievalRow row;
     row.name = need<std::string>(r, "table1.rows[]", "name");
+    row.chart_label = r.value("chart_label", row.name);
     row.paper = need<std::array<double, 4>>(r, "table1.rows[]", "paper");
     row.models = models_of(r, "table1.rows[" + row.name + "]", true);
     s.table1.push_back(row);
@@ -254,11 +298,28 @@ ResultsSpec ResultsSpec::load(const std::string& file) {
     s.table3.push_back(row);
   }
 
+  const json& la = j.value("loss_ablations", json::object());
+  only_keys(la, "loss_ablations", {"comment", "rows"});
+  for (const auto& r : la.value("rows", json::array())) {
+    only_keys(r, "loss_ablations.rows[]", {"name", "betas", "model", "captions", "generation"});
+    LossAblationRow row;
+    row.name = need<std::string>(r, "loss_ablations.rows[]", "name");
+    const std::string where = "loss_ablations.rows[" + row.name + "]";
+    row.betas = need<std::array<double, 3>>(r, where, "betas");
+    row.model = need<std::string>(r, where, "model");
+    const json& c = need<json>(r, where, "captions");
+    only_keys(c, where + ".captions", {"model", "aux"});
+    row.captions = {need<std::string>(c, where + ".captions", "model"), c.value("aux", std::string())};
+    row.generation = need<std::string>(r, where, "generation");
+    s.loss_ablations.push_back(row);
+  }
+
   const json& sheets = j.value("sheets", json::object());
-  only_keys(sheets, "sheets", {"examples", "captions", "generated"});
+  only_keys(sheets, "sheets", {"examples", "captions", "generated", "chart"});
   get(sheets, "sheets", "examples", s.sheet_examples);
   get(sheets, "sheets", "captions", s.caption_sheet);
   get(sheets, "sheets", "generated", s.generation_sheet);
+  get(sheets, "sheets", "chart", s.chart);
   if (s.sheet_examples < 1 || s.sheet_examples > 64) throw spec_error("sheets.examples must be in [1, 64]");
 
   if (j.contains("ablations")) {
@@ -292,6 +353,12 @@ std::vector<std::string> ResultsSpec::inputs() const {
     }
   for (const auto& r : table3)
     for (const auto& m : r.models) add(m);
+  for (const auto& r : loss_ablations) {
+    add(r.model);
+    add(r.captions.model);
+    add(r.captions.aux);
+    add(r.generation);
+  }
   return in;
 }
 
@@ -346,12 +413,9 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
     json per = json::array();
     for (size_t si = 0; si < row.seeds.size(); ++si) {
       const auto& h = row.seeds[si];
-      const auto model = models::ClaspModel::load(spec.path(h.model));
-      const auto heads = AuxHeads::load(spec.path(h.aux.empty() ? h.model : h.aux));
-      const CaptionOptions o = caption_options(spec, row, heads);
       json rec = {{"model", h.model}, {"aux", h.aux}};
       for (const auto& [set, data] : {std::pair{"unseen", &unseen}, {"fresh", &fresh}}) {
-        const CaptionEval ev = evaluate_captions(model, heads, *data, o);
+        const CaptionEval ev = caption_eval(spec, row, h, *data);
         rec[set] = ev.to_json(0);
         if (ri == 0 && si == 0 && std::string(set) == "unseen" && !spec.caption_sheet.empty())
           caption_sheet(ev, *data, spec.sheet_examples,
@@ -389,11 +453,27 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
     spdlog::info("Table III {}: {:.0f} s", row.name, seconds_since(t_all));
   }
 
+  results["loss_ablations"] = json::array();
+  for (const auto& row : spec.loss_ablations) {
+    json rj = {{"name", row.name}, {"retrieval", retrieval_record(spec, row.model, unseen)}};
+    rj["captions"] = caption_eval(spec, {}, row.captions, unseen).to_json(0);
+    for (auto mode : {GenerationMode::kText, GenerationMode::kPrior}) {
+      json evals = json::array();
+      for (uint64_t e : spec.eval_seeds) evals.push_back(generation_record(spec, mode, row.generation, e, nullptr));
+      rj[mode == GenerationMode::kText ? "text" : "prior"] = evals;
+    }
+    results["loss_ablations"].push_back(rj);
+    spdlog::info("ablation {}: {:.0f} s", row.name, seconds_since(t_all));
+  }
+
   if (tables) {
     results["ablations"] = run_tables(*tables, ablation_options);
     spdlog::info("Table (A): {:.0f} s", seconds_since(t_all));
   }
 
+  if (!spec.chart.empty())
+    write_results_chart(chart_panels(spec, results), "CLASP on the simulated board against the paper",
+                        spec.path(spec.chart));
   results["seconds"] = seconds_since(t_all);
   fs::create_directories(spec.path(spec.out));
   std::ofstream(spec.path(spec.out + "/results.json")) << results.dump(1) << "\n";
@@ -513,6 +593,32 @@ std::string results_markdown(const ResultsSpec& spec, const json& r) {
     md << " |\n";
   }
 
+  if (!spec.loss_ablations.empty()) {
+    md << "\n## Ablations of the total loss at the joint row's budget (training seed 1)\n\n"
+       << "b1 L_align + b2 L_caption + b3 L_pi with one auxiliary term off, trained as the joint row "
+          "(the same configs, data, epochs and seed). A head whose term is off is trained afterwards "
+          "on the frozen encoder with the shipped heads' recipe. Measured as Tables I-III: gallery "
+       << spec.retrieval.gallery << " x " << spec.retrieval.galleries << " strict; beam " << spec.beam
+       << " on unseen; " << spec.horizon << " steps, the mean over evaluation seeds.\n\n"
+       << "| run | betas (align, caption, policy) | text R@1 | text R@5 | behaviour R@1 | behaviour R@5 "
+          "| caption exact | text-conditioned useful | prior useful |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (size_t i = 0; i < spec.loss_ablations.size(); ++i) {
+      const auto& row = spec.loss_ablations[i];
+      const json& rj = r["loss_ablations"][i];
+      const json& ret = rj["retrieval"];
+      auto rate = [&](const char* mode) { return seed_cell({mean(percents(rj[mode], "/useful_rate"))}); };
+      md << "| " << row.name << " | " << fixed1(row.betas[0]) << ", " << fixed1(row.betas[1]) << ", "
+         << fixed1(row.betas[2]) << " | " << fixed1(ret["text_to_behaviour"]["strict"]["R@1"].get<double>())
+         << " | " << fixed1(ret["text_to_behaviour"]["strict"]["R@5"].get<double>()) << " | "
+         << fixed1(ret["behaviour_to_text"]["strict"]["R@1"].get<double>()) << " | "
+         << fixed1(ret["behaviour_to_text"]["strict"]["R@5"].get<double>()) << " | "
+         << fixed1(100 * rj["captions"]["accuracy"].get<double>()) << " | " << rate("text") << " | "
+         << rate("prior") << " |\n";
+    }
+  }
+  if (!spec.chart.empty())
+    md << "\n## Every headline cell against the paper\n\n![the headline cells against the paper]("
+       << link(spec.chart) << ")\n";
   md << "\n## Contact sheets\n\n";
   if (!spec.caption_sheet.empty())
     md << "Captions of unseen behaviours (" << spec.table2[0].name << ", training seed 1; start "

@@ -6,9 +6,11 @@
 //              training seeds on the unseen split and on fresh episodes of the training tasks;
 //   Table III  useful trajectories at the paper-comparable horizon over evaluation seeds, and the
 //              commanded task's success by family (the scripted demonstrator as the ceiling);
-//   (A)        the total loss's ablations (caption / policy terms off), the small-budget joint runs
-//              of a tables spec (models/caption/tables.h);
-// plus two contact sheets (captioned unseen behaviours, text-conditioned behaviours) beside it.
+//   ablations  the total loss with the caption or the policy term off, at the joint row's budget;
+//   (A)        the same ablations and more, small-budget joint runs of a tables spec
+//              (models/caption/tables.h);
+// plus, beside it, a chart of the headline cells against the paper's figures and two contact
+// sheets (captioned unseen behaviours, text-conditioned behaviours).
 // A missing input is an error naming the command that writes it, unless train_missing: then the
 // commands run, in the spec's order, from the root (hours for the full set on 2 cores).
 #pragma once
@@ -39,6 +41,7 @@ struct ResultsSpec {
     std::string name;
     std::array<double, 4> paper{};  // text R@1, R@5, behaviour R@1, R@5
     std::vector<std::string> models;  // one per training seed
+    std::string chart_label;          // the chart's shorter name ("" = name)
   };
   struct CaptionRow {
     std::string name;
@@ -54,6 +57,17 @@ struct ResultsSpec {
     std::vector<std::string> models;  // one per training seed; none for random / demonstrator
   };
 
+  /// One run of the total loss with some betas, at the joint row's budget: its encoder's
+  /// retrieval, its captions (heads trained apart when its caption term was off) and its
+  /// generation (a model with a policy, a prior and a done head).
+  struct LossAblationRow {
+    std::string name;
+    std::array<double, 3> betas{};  // b1 align, b2 caption, b3 policy
+    std::string model;
+    Heads captions;
+    std::string generation;
+  };
+
   std::string root;  // absolute; every path of the spec is relative to it
   std::string doc = "docs/results.md", out = "out/results";
   std::string unseen, fresh;  // dataset directories
@@ -67,7 +81,9 @@ struct ResultsSpec {
   int sheet_examples = 8;
   std::string caption_sheet, generation_sheet;  // PNGs: Table II's first row, seed 1, unseen; the
                                                 // first text row's first model, first eval seed
-  std::string ablations, ablations_out;         // a tables spec and its output directory ("": none)
+  std::string chart;                            // PNG: every headline cell against the paper
+  std::vector<LossAblationRow> loss_ablations;  // measured as Tables I-III's joint rows are
+  std::string ablations, ablations_out;         // Table (A): a tables spec and its output directory
   std::vector<Make> make;
 
   /// Parses a spec (relative "root": to the spec's directory); unknown keys, bad values -> Error.

@@ -4,23 +4,24 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
+#include "models/caption/results_chart.h"
 #include "models/caption/results_page.h"
 #include "models/caption/tables.h"
 #include "sim/generate.h"
+#include "tests/models/caption/tiny_tables.h"
 
 namespace clasp::caption {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string write(const fs::path& p, const json& j) {
-  std::ofstream(p) << j.dump(1);
-  return p.string();
-}
+using test_support::tiny_aux;
+using test_support::tiny_clasp;
+const auto write = test_support::write_json;
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -29,29 +30,13 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-json tiny_clasp(const char* variant) {
-  return {{"variant", variant},
-          {"embed_dim", 8},
-          {"text", {{"d_model", 16}, {"layers", 1}, {"heads", 2}, {"ffn", 32}, {"dropout", 0.0}}},
-          {"behaviour", {{"d_model", 16}, {"layers", 1}, {"heads", 2}, {"ffn", 32}, {"dropout", 0.0}}},
-          {"head", {{"hidden", 16}}},
-          {"train", {{"batch_size", 4}, {"warmup_steps", 2}, {"threads", 1}}}};
-}
-
 // Table (A)'s tiny spec: it trains the bundles the page's rows read.
 json tiny_tables() {
   return {{"train", {{"episodes", 10}, {"seed", 3}}},
           {"unseen", {{"episodes", 6}, {"seed", 4}}},
           {"seeds", {1, 2}},
           {"epochs", 1},
-          {"aux",
-           {{"lm", {{"dim", 16}, {"layers", 1}, {"heads", 2}, {"ffn", 32}, {"max_len", 40}}},
-            {"mapper", {{"prefix_len", 3}, {"layers", 1}, {"heads", 2}, {"ffn", 32}}},
-            {"prior", {{"hidden", 16}}},
-            {"policy", {{"hidden", 16}}},
-            {"done", {{"hidden", 16}, {"layers", 2}}},
-            {"train", {{"lm_steps", 5}, {"caption_steps", 5}, {"prior_steps", 5}, {"policy_steps", 5},
-                       {"done_steps", 5}, {"done_batch", 8}, {"batch_size", 4}}}}},
+          {"aux", tiny_aux()},
           {"runs", {{{"name", "dist"}, {"config", "dist.json"}, {"betas", {1, 1, 1}}}}},
           {"eval", {{"generation_episodes", 2}, {"horizon", 3}, {"galleries", 2}, {"gallery", 4},
                     {"sheet_examples", 2}, {"max_length", 12}}}};
@@ -79,7 +64,12 @@ json tiny_page() {
                                 {{"name", "tiny text"}, {"mode", "text"}, {"paper", 60.0}, {"models", two}},
                                 {{"name", "tiny prior"}, {"mode", "prior"}, {"models", two}},
                                 {{"name", "demonstrator"}, {"mode", "demonstrator"}}}}}},
-          {"sheets", {{"examples", 2}, {"captions", "docs/images/c.png"}, {"generated", "docs/images/g.png"}}},
+          {"loss_ablations",
+           {{"rows", {{{"name", "tiny without captions"}, {"betas", {1, 0, 1}}, {"model", "a/runs/dist-s1.model"},
+                       {"captions", {{"model", "a/runs/dist-s1.model"}, {"aux", "a/runs/dist-s2.model"}}},
+                       {"generation", "a/runs/dist-s2.model"}}}}}},
+          {"sheets", {{"examples", 2}, {"captions", "docs/images/c.png"}, {"generated", "docs/images/g.png"},
+                      {"chart", "docs/images/chart.png"}}},
           {"ablations", {{"spec", "tables.json"}, {"out", "a"}}}};
 }
 
@@ -114,15 +104,34 @@ TEST(SeedCell, FormatsSeedsMeanAndSampleSd) {
   EXPECT_EQ(seed_cell({}), "");
 }
 
+TEST(ResultsChart, DrawsBarsAndRejectsValuesOffTheAxis) {
+  const fs::path png = fs::path(CLASP_BINARY_DIR) / "results_chart_test.png";
+  fs::remove(png);
+  std::vector<ChartPanel> panels = {{"Table", {{"a", {40, 50, 60}, 46.6}, {"b", {27.9}, std::nullopt}}}};
+  write_results_chart(panels, "title", png.string());
+  EXPECT_TRUE(fs::exists(png));
+  fs::remove(png);
+  for (double bad : {-1.0, 100.5, std::nan("")}) {
+    panels[0].bars[1].seeds = {bad};
+    EXPECT_THROW(write_results_chart(panels, "title", png.string()), Error) << bad;
+  }
+  panels[0].bars[1].seeds = {};
+  EXPECT_THROW(write_results_chart(panels, "title", png.string()), Error);
+  panels[0].bars[1] = {"b", {1}, 101.0};
+  EXPECT_THROW(write_results_chart(panels, "title", png.string()), Error);
+  EXPECT_FALSE(fs::exists(png)) << "nothing written for a bad chart";
+}
+
 TEST_F(ResultsPage, WritesEveryTableFromTheMeasuredCells) {
   const ResultsSpec s = spec(tiny_page());
   EXPECT_TRUE(missing_inputs(s).empty());
   const json r = run_results(s, {});
   const std::string md = read(dir_ / "docs/results.md");
   for (const char* h : {"## Table I", "## Table II", "## Table III", "by family", "## Contact sheets",
-                        "## (A) Ablations", "### (A) Table I", "tiny decoded", "demonstrator"})
+                        "## (A) Ablations", "### (A) Table I", "tiny decoded", "demonstrator",
+                        "| tiny without captions | 1.0, 0.0, 1.0 |"})
     EXPECT_NE(md.find(h), std::string::npos) << h;
-  for (const char* f : {"out/results.json", "docs/images/c.png", "docs/images/g.png"})
+  for (const char* f : {"out/results.json", "docs/images/c.png", "docs/images/g.png", "docs/images/chart.png"})
     EXPECT_TRUE(fs::exists(dir_ / f)) << f;
   EXPECT_NE(md.find("](images/c.png)"), std::string::npos) << "images link relative to the page";
 
@@ -147,6 +156,8 @@ TEST_F(ResultsPage, WritesEveryTableFromTheMeasuredCells) {
   EXPECT_EQ(r["table3"][1]["models"][1].size(), 2u);
   EXPECT_EQ(r["table3"][0]["baseline"].size(), 2u);
   EXPECT_EQ(r["table3"][0]["baseline"][1]["seed"].get<int>(), 2);
+  EXPECT_EQ(r["loss_ablations"][0]["text"].size(), 2u);
+  EXPECT_EQ(r["loss_ablations"][0]["captions"]["episodes"].get<int>(), 40);
 }
 
 TEST_F(ResultsPage, MissingInputsNameTheirCommandOrAreMadeByIt) {
@@ -204,6 +215,8 @@ TEST_F(ResultsPage, BadSpecsFailClearly) {
   expect_bad([](json& j) { j["table3"]["eval_seeds"] = json::array(); }, "no evaluation seed");
   expect_bad([](json& j) { j["table1"]["score"] = "cosine"; }, "unknown score");
   expect_bad([](json& j) { j["make"] = {{{"file", "x"}}}; }, "rule without a command");
+  expect_bad([](json& j) { j["loss_ablations"]["rows"][0]["betas"] = {1, 0}; }, "two betas");
+  expect_bad([](json& j) { j["loss_ablations"]["rows"][0].erase("generation"); }, "no generation model");
   std::ofstream(dir_ / "broken.json") << "{\"root\": ";
   EXPECT_THROW(ResultsSpec::load((dir_ / "broken.json").string()), Error);
   EXPECT_THROW(ResultsSpec::load((dir_ / "nope.json").string()), Error);

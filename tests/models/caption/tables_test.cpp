@@ -9,40 +9,23 @@
 #include "models/caption/aux_heads.h"
 #include "models/caption/tables.h"
 #include "models/config.h"
+#include "tests/models/caption/tiny_tables.h"
 
 namespace clasp::caption {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string write(const fs::path& p, const json& j) {
-  std::ofstream(p) << j.dump(1);
-  return p.string();
-}
-
-json tiny_clasp(const char* variant) {
-  return {{"variant", variant},
-          {"embed_dim", 8},
-          {"text", {{"d_model", 16}, {"layers", 1}, {"heads", 2}, {"ffn", 32}, {"dropout", 0.0}}},
-          {"behaviour", {{"d_model", 16}, {"layers", 1}, {"heads", 2}, {"ffn", 32}, {"dropout", 0.0}}},
-          {"head", {{"hidden", 16}}},
-          {"train", {{"batch_size", 4}, {"warmup_steps", 2}, {"threads", 1}}}};
-}
+using test_support::tiny_aux;
+using test_support::tiny_clasp;
+const auto write = test_support::write_json;
 
 json tiny_spec() {
   return {{"train", {{"episodes", 10}, {"seed", 3}}},
           {"unseen", {{"episodes", 6}, {"seed", 4}}},
           {"seeds", {1}},
           {"epochs", 1},
-          {"aux",
-           {{"lm", {{"dim", 16}, {"layers", 1}, {"heads", 2}, {"ffn", 32}, {"max_len", 40}}},
-            {"mapper", {{"prefix_len", 3}, {"layers", 1}, {"heads", 2}, {"ffn", 32}}},
-            {"prior", {{"hidden", 16}}},
-            {"policy", {{"hidden", 16}}},
-            {"done", {{"hidden", 16}, {"layers", 2}}},
-            {"train", {{"lm_steps", 5}, {"caption_steps", 5}, {"prior_steps", 5}, {"policy_steps", 5},
-                       {"done_steps", 5}, {"done_batch", 8}, {"batch_size", 4}}}}},
+          {"aux", tiny_aux()},
           {"runs",
            {{{"name", "distributional"}, {"config", "dist.json"}, {"betas", {1, 1, 1}}},
             {{"name", "seq2seq"}, {"config", "det.json"}, {"betas", {0, 1, 0}}}}},
