@@ -150,7 +150,8 @@ int clasp::caption::run_aux_cli(int argc, char** argv, const std::string& progra
   std::string spec_path = "deploy/configs/results.json";
   bool train_missing = false;
   auto* all = app.add_subcommand("all", "docs/results.md: every table, regenerated from a results spec");
-  all->add_option("--spec", spec_path, "results spec JSON (its paths relative to its \"root\")");
+  all->add_option("--spec", spec_path, "results spec JSON (its paths relative to its \"root\")")
+      ->capture_default_str();
   all->add_flag("--train-missing", train_missing,
                 "first run the spec's command for every missing model or dataset (hours)");
   all->add_option("--threads", threads, "Eigen/OpenMP threads for Table (A)'s training")

@@ -138,7 +138,12 @@ void make_missing(const ResultsSpec& spec) {
   }
 }
 
-std::vector<double> percents(const json& records, const std::string& pointer);
+// A rate of every record, in percent.
+std::vector<double> percents(const json& records, const std::string& pointer) {
+  std::vector<double> v;
+  for (const auto& r : records) v.push_back(100 * r.at(json::json_pointer(pointer)).get<double>());
+  return v;
+}
 
 std::string percent_cell(const json& records, const std::string& pointer) {
   return seed_cell(percents(records, pointer));
@@ -147,11 +152,7 @@ std::string percent_cell(const json& records, const std::string& pointer) {
 // Per training seed: the mean over its evaluation seeds of a rate (percent).
 std::vector<double> per_model_rates(const json& models, const std::string& pointer) {
   std::vector<double> v;
-  for (const auto& evals : models) {
-    std::vector<double> e;
-    for (const auto& r : evals) e.push_back(100 * r.at(json::json_pointer(pointer)).get<double>());
-    v.push_back(mean(e));
-  }
+  for (const auto& evals : models) v.push_back(mean(percents(evals, pointer)));
   return v;
 }
 
@@ -161,12 +162,6 @@ std::vector<double> per_model_rates(const json& models, const std::string& point
 std::string generation_cell(const json& row, const std::string& pointer) {
   if (row["models"].empty()) return percent_cell(row["baseline"], pointer);
   return seed_cell(per_model_rates(row["models"], pointer));
-}
-
-std::vector<double> percents(const json& records, const std::string& pointer) {
-  std::vector<double> v;
-  for (const auto& r : records) v.push_back(100 * r.at(json::json_pointer(pointer)).get<double>());
-  return v;
 }
 
 // The chart's panels: Table I's four cells per row, Table II's exact label on unseen, Table
