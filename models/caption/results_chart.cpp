@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
 
@@ -32,20 +33,22 @@ std::string fit(const std::string& s, int width) {
 }
 
 std::string figures(const ChartBar& b, double mean, double sd) {
-  char buf[96];
-  if (b.seeds.size() > 1)
-    std::snprintf(buf, sizeof buf, "%.1f +- %.1f", mean, sd);
-  else
-    std::snprintf(buf, sizeof buf, "%.1f", mean);
-  std::string s = buf;
-  if (b.paper) {
-    std::snprintf(buf, sizeof buf, "  (paper %.1f)", *b.paper);
-    s += buf;
-  }
+  std::string s = percent_text(mean);
+  if (b.seeds.size() > 1) s += " +- " + percent_text(sd);
+  if (b.paper) s += "  (paper " + percent_text(*b.paper) + ")";
   return s;
 }
 
 }  // namespace
+
+std::string percent_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", v);
+  // (1e-9: a spread of equal values is zero up to rounding error.)
+  if ((v < 100 && std::string(buf) == "100.0") || (v > 1e-9 && std::string(buf) == "0.0"))
+    std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
 
 void write_results_chart(const std::vector<ChartPanel>& panels, const std::string& title,
                          const std::string& path) {

@@ -18,6 +18,10 @@ struct ChartPanel {
   std::vector<ChartBar> bars;
 };
 
+/// A percentage with one decimal, or two where one would round it onto a bound it does not reach:
+/// 99.97 is "99.97", not "100.0" (an R@5 that misses 1 query in 3,000 must not read as 100).
+std::string percent_text(double v);
+
 /// One PNG: a panel per table, a bar per cell on a 0-100 % axis (the seeds' mean, each seed a
 /// dot, +- one sample sd), the paper's figure as a red tick, the figures written beside it.
 /// Values outside [0, 100] or not finite -> clasp::Error.

@@ -102,6 +102,12 @@ TEST(SeedCell, FormatsSeedsMeanAndSampleSd) {
   EXPECT_EQ(seed_cell({89.71}), "89.7");
   EXPECT_EQ(seed_cell({1.0, 3.0}), "1.0 / 3.0 (2.0 ± 1.4)");
   EXPECT_EQ(seed_cell({}), "");
+  // Never rounded onto a bound it does not reach.
+  EXPECT_EQ(seed_cell({99.9667}), "99.97");
+  EXPECT_EQ(seed_cell({100.0}), "100.0");
+  EXPECT_EQ(seed_cell({0.04}), "0.04");
+  EXPECT_EQ(seed_cell({0.0}), "0.0");
+  EXPECT_EQ(seed_cell({100.0 / 18, 100.0 / 18, 100.0 / 18}), "5.6 / 5.6 / 5.6 (5.6 ± 0.0)");
 }
 
 TEST(ResultsChart, DrawsBarsAndRejectsValuesOffTheAxis) {
