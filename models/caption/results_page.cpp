@@ -389,6 +389,11 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
                          " is missing (--train-missing trains it in-process)");
   }
   json results = {{"table1", json::array()}, {"table2", json::array()}, {"table3", json::array()}};
+  // The contact sheets' episodes, drawn once every cell is measured, so that a failed run leaves
+  // the page and its images as they were.
+  std::optional<CaptionEval> sheet_captions;
+  GenerationSheet text_sheet(spec.generation_sheet.empty() ? 0 : spec.sheet_examples);
+  std::string generation_title;
   const auto unseen = sim::load_dataset(spec.path(spec.unseen));
   const auto fresh = sim::load_dataset(spec.path(spec.fresh));
 
@@ -406,12 +411,9 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
       const auto& h = row.seeds[si];
       json rec = {{"model", h.model}, {"aux", h.aux}};
       for (const auto& [set, data] : {std::pair{"unseen", &unseen}, {"fresh", &fresh}}) {
-        const CaptionEval ev = caption_eval(spec, row, h, *data);
+        CaptionEval ev = caption_eval(spec, row, h, *data);
         rec[set] = ev.to_json(0);
-        if (ri == 0 && si == 0 && std::string(set) == "unseen" && !spec.caption_sheet.empty())
-          caption_sheet(ev, *data, spec.sheet_examples,
-                        "captions: " + h.model + " on " + spec.unseen + ", beam " + std::to_string(spec.beam),
-                        spec.path(spec.caption_sheet));
+        if (ri == 0 && si == 0 && std::string(set) == "unseen") sheet_captions = std::move(ev);
       }
       per.push_back(rec);
     }
@@ -419,7 +421,7 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
     spdlog::info("Table II {}: {:.0f} s", row.name, seconds_since(t_all));
   }
 
-  bool sheet_pending = !spec.generation_sheet.empty();
+  bool sheet_pending = !spec.generation_sheet.empty();  // the first text row's first run
   for (const auto& row : spec.table3) {
     json rj = {{"name", row.name}, {"models", json::array()}, {"baseline", json::array()}};
     if (row.models.empty()) {
@@ -429,12 +431,10 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
       json evals = json::array();
       for (uint64_t e : spec.eval_seeds) {
         const bool sheet_here = sheet_pending && row.mode == GenerationMode::kText;
-        GenerationSheet sheet(sheet_here ? spec.sheet_examples : 0);
-        evals.push_back(generation_record(spec, row.mode, m, e, sheet_here ? &sheet : nullptr));
+        evals.push_back(generation_record(spec, row.mode, m, e, sheet_here ? &text_sheet : nullptr));
         if (sheet_here) {
-          sheet.write("text-conditioned generation: " + m + ", unseen layouts, seed " +
-                          std::to_string(e) + ", " + std::to_string(spec.horizon) + " steps (start | end)",
-                      spec.path(spec.generation_sheet));
+          generation_title = "text-conditioned generation: " + m + ", unseen layouts, seed " +
+                             std::to_string(e) + ", " + std::to_string(spec.horizon) + " steps (start | end)";
           sheet_pending = false;
         }
       }
@@ -462,16 +462,28 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
     spdlog::info("Table (A): {:.0f} s", seconds_since(t_all));
   }
 
+  results["seconds"] = seconds_since(t_all);
+  const std::string page = results_markdown(spec, results);
   if (!spec.chart.empty())
     write_results_chart(chart_panels(spec, results), "CLASP on the simulated board against the paper",
                         spec.path(spec.chart));
-  results["seconds"] = seconds_since(t_all);
+  if (sheet_captions && !spec.caption_sheet.empty())
+    caption_sheet(*sheet_captions, unseen, spec.sheet_examples,
+                  "captions: " + spec.table2[0].seeds[0].model + " on " + spec.unseen + ", beam " +
+                      std::to_string(spec.beam),
+                  spec.path(spec.caption_sheet));
+  if (!generation_title.empty()) text_sheet.write(generation_title, spec.path(spec.generation_sheet));
   fs::create_directories(spec.path(spec.out));
   std::ofstream(spec.path(spec.out + "/results.json")) << results.dump(1) << "\n";
-  const std::string doc = spec.path(spec.doc);
-  std::ofstream page(doc);
-  CLASP_CHECK_CODE(page.good(), ErrorCode::kIo, "cannot write ", doc);
-  page << results_markdown(spec, results);
+  // Written whole or not at all: a temporary file renamed over the page.
+  const std::string doc = spec.path(spec.doc), tmp = doc + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << page;
+    out.flush();
+    CLASP_CHECK_CODE(out.good(), ErrorCode::kIo, "cannot write ", tmp);
+  }
+  fs::rename(tmp, doc);
   spdlog::info("wrote {} in {:.0f} s", doc, seconds_since(t_all));
   return results;
 }

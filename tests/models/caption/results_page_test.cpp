@@ -201,6 +201,27 @@ TEST_F(ResultsPage, MissingInputsNameTheirCommandOrAreMadeByIt) {
   EXPECT_FALSE(fs::exists(dir_ / "elsewhere/runs"));
 }
 
+// A model file that is cut short, read late in the run: a clear error, and the page and its
+// images stay as the last complete run left them.
+TEST_F(ResultsPage, ATruncatedModelFailsTheRunAndLeavesThePageWhole) {
+  json j = tiny_page();
+  j.erase("ablations");
+  ASSERT_NO_THROW(run_results(spec(j), {}));
+  const std::string page = read(dir_ / "docs/results.md"), sheet = read(dir_ / "docs/images/g.png");
+  const std::string model = read(dir_ / "a/runs/dist-s2.model");
+  std::ofstream(dir_ / "cut.model", std::ios::binary) << model.substr(0, model.size() / 2);
+  j["table3"]["rows"][2]["models"] = {"a/runs/dist-s1.model", "cut.model"};  // the last learned row
+  try {
+    run_results(spec(j), {});
+    ADD_FAILURE() << "ran on a truncated model";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cut.model"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read(dir_ / "docs/results.md"), page);
+  EXPECT_EQ(read(dir_ / "docs/images/g.png"), sheet);
+  EXPECT_FALSE(fs::exists(dir_ / "docs/results.md.tmp"));
+}
+
 TEST_F(ResultsPage, BadSpecsFailClearly) {
   EXPECT_NO_THROW(spec(tiny_page()));
   auto expect_bad = [&](const std::function<void(json&)>& edit, const char* why) {
