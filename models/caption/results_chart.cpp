@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "models/caption/seed_stats.h"
 #include "sim/render/media.h"
 
 namespace clasp::caption {
@@ -78,11 +79,7 @@ void write_results_chart(const std::vector<ChartPanel>& panels, const std::strin
     }
     y += kRow;
     for (const auto& b : p.bars) {
-      double mean = 0, ss = 0;
-      for (double v : b.seeds) mean += v;
-      mean /= static_cast<double>(b.seeds.size());
-      for (double v : b.seeds) ss += (v - mean) * (v - mean);
-      const double sd = b.seeds.size() > 1 ? std::sqrt(ss / static_cast<double>(b.seeds.size() - 1)) : 0;
+      const auto [mean, sd] = seed_stats(b.seeds);
       text(img, fit(b.label, kLabelWidth - 10), kPad, y + 16, kInk);
       cv::rectangle(img, cv::Point(x0, y + 5), cv::Point(at(mean), y + kRow - 5), kBar, cv::FILLED);
       if (sd > 0)

@@ -2,17 +2,19 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include <spdlog/spdlog.h>
 
+#include "common/json_config.h"
 #include "models/caption/results_chart.h"
+#include "models/caption/seed_stats.h"
 #include "models/caption/tables.h"
 #include "sim/episode.h"
 
@@ -27,33 +29,28 @@ Error spec_error(const std::string& what) {
   return Error(ErrorCode::kInvalidArgument, "results spec: " + what);
 }
 
-void only_keys(const json& j, const std::string& where, std::initializer_list<const char*> keys) {
-  if (!j.is_object()) throw spec_error("'" + where + "' must be an object");
-  for (const auto& [k, v] : j.items()) {
-    bool known = false;
-    for (const char* key : keys) known = known || k == key;
-    if (!known) throw spec_error("unknown key '" + where + "." + k + "'");
-  }
+constexpr std::string_view kWhat = "results spec";
+
+void only_keys(const json& j, const std::string& where, const std::vector<std::string_view>& keys) {
+  json_config::only_keys(j, kWhat, where, keys);
+}
+
+template <typename T>
+void get(const json& j, const char* key, T& out) {
+  json_config::read(j, kWhat, key, out);
 }
 
 template <typename T>
 T need(const json& j, const std::string& where, const char* key) {
   if (!j.contains(key)) throw spec_error("'" + where + "' needs '" + key + "'");
-  try {
-    return j.at(key).get<T>();
-  } catch (const json::exception& e) {
-    throw spec_error(where + "." + key + ": " + e.what());
-  }
-}
-
-template <typename T>
-void get(const json& j, const std::string& where, const char* key, T& out) {
-  if (j.contains(key)) out = need<T>(j, where, key);
+  T out{};
+  json_config::read(j, kWhat, key, out);
+  return out;
 }
 
 std::vector<std::string> models_of(const json& row, const std::string& where, bool required) {
   std::vector<std::string> models;
-  get(row, where, "models", models);
+  get(row, "models", models);
   if (required && models.empty()) throw spec_error("'" + where + ".models' must list a model");
   return models;
 }
@@ -64,11 +61,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 std::string fixed1(double v) { return percent_text(v); }
 
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0 : s / static_cast<double>(v.size());
-}
+double mean(const std::vector<double>& v) { return seed_stats(v).mean; }
 
 // The daemon's caption order for these heads (re-ranked in the aligned space when their
 // "caption" section says so), or the beam's own best.
@@ -83,43 +76,83 @@ CaptionOptions caption_options(const ResultsSpec& spec, const ResultsSpec::Capti
   return o;
 }
 
-// One model's captions of one set, in the daemon's order (or the beam's own best).
-CaptionEval caption_eval(const ResultsSpec& spec, const ResultsSpec::CaptionRow& row,
-                         const ResultsSpec::Heads& h, const sim::Dataset& data) {
-  const auto model = models::ClaspModel::load(spec.path(h.model));
-  const auto heads = AuxHeads::load(spec.path(h.aux.empty() ? h.model : h.aux));
-  return evaluate_captions(model, heads, data, caption_options(spec, row, heads));
-}
+// Measures the page's cells. A cell two sections share (the loss ablations' joint row is Table
+// I-III's first joint seed) is measured once, and consecutive cells of one model file load it once.
+class Cells {
+ public:
+  Cells(const ResultsSpec& spec, const sim::Dataset& unseen) : spec_(spec), unseen_(unseen) {}
 
-json retrieval_record(const ResultsSpec& spec, const std::string& model_path,
-                      const sim::Dataset& unseen) {
-  const auto model = models::ClaspModel::load(spec.path(model_path));
-  const auto r = models::evaluate_retrieval(models::embed_split(model, unseen), spec.retrieval);
-  json j = r.to_json();
-  j["model"] = model_path;
-  return j;
-}
-
-// One generation cell: `model` ("" for random / demonstrator) at one evaluation seed.
-json generation_record(const ResultsSpec& spec, GenerationMode mode, const std::string& model_path,
-                       uint64_t eval_seed, GenerationSheet* sheet) {
-  GenerationOptions o;
-  o.mode = mode;
-  o.episodes = spec.episodes;
-  o.horizon = spec.horizon;
-  o.seed = eval_seed;
-  o.split = "unseen";
-  if (sheet) o.on_episode = sheet->recorder();
-  std::optional<models::ClaspModel> model;
-  std::optional<AuxHeads> heads;
-  if (!model_path.empty()) {
-    model = models::ClaspModel::load(spec.path(model_path));
-    heads = AuxHeads::load(spec.path(model_path));
+  json retrieval(const std::string& model_path) {
+    return once("retrieval|" + model_path, [&] {
+      json j = models::evaluate_retrieval(models::embed_split(load({model_path, ""}, false).model, unseen_),
+                                          spec_.retrieval)
+                   .to_json();
+      j["model"] = model_path;
+      return j;
+    });
   }
-  json j = evaluate_generation(model ? &*model : nullptr, heads ? &*heads : nullptr, o).to_json();
-  j["seed"] = eval_seed;
-  return j;
-}
+
+  // One model's captions of one set, in the daemon's order (or the beam's own best); `keep`, when
+  // given and the cell is new, receives the per-episode verdicts (the contact sheet's).
+  json captions(const ResultsSpec::CaptionRow& row, const ResultsSpec::Heads& h, const char* set,
+                const sim::Dataset& data, CaptionEval* keep = nullptr) {
+    const std::string key = detail::concat("captions|", h.model, "|", h.aux, "|", set, "|", row.decoded, "|",
+                                           row.well_formed_first ? int(*row.well_formed_first) : -1);
+    return once(key, [&] {
+      const Loaded& m = load(h, true);
+      CaptionEval ev = evaluate_captions(m.model, *m.heads, data, caption_options(spec_, row, *m.heads));
+      json j = ev.to_json(0);
+      if (keep) *keep = std::move(ev);
+      return j;
+    });
+  }
+
+  // One generation cell: `model_path` ("" for random / demonstrator) at one evaluation seed.
+  json generation(GenerationMode mode, const std::string& model_path, uint64_t eval_seed,
+                  GenerationSheet* sheet = nullptr) {
+    const std::string key = detail::concat("generation|", static_cast<int>(mode), "|", model_path, "|", eval_seed);
+    return once(key, [&] {
+      GenerationOptions o;
+      o.mode = mode;
+      o.episodes = spec_.episodes;
+      o.horizon = spec_.horizon;
+      o.seed = eval_seed;
+      o.split = "unseen";
+      if (sheet) o.on_episode = sheet->recorder();
+      const Loaded* m = model_path.empty() ? nullptr : &load({model_path, ""}, true);
+      json j = evaluate_generation(m ? &m->model : nullptr, m ? &*m->heads : nullptr, o).to_json();
+      j["seed"] = eval_seed;
+      return j;
+    });
+  }
+
+ private:
+  struct Loaded {
+    models::ClaspModel model;
+    std::optional<AuxHeads> heads;  // loaded when a cell first needs them
+  };
+  template <typename Fn>
+  json once(const std::string& key, Fn&& measure) {
+    const auto it = done_.find(key);
+    return it != done_.end() ? it->second : done_[key] = measure();
+  }
+  // The last model file (and heads, "" = bundled) loaded, kept for the next cell.
+  const Loaded& load(const ResultsSpec::Heads& h, bool with_heads) {
+    if (!loaded_ || loaded_key_.model != h.model || loaded_key_.aux != h.aux) {
+      loaded_.reset();
+      loaded_.emplace(Loaded{models::ClaspModel::load(spec_.path(h.model)), std::nullopt});
+      loaded_key_ = h;
+    }
+    if (with_heads && !loaded_->heads) loaded_->heads = AuxHeads::load(spec_.path(h.aux.empty() ? h.model : h.aux));
+    return *loaded_;
+  }
+
+  const ResultsSpec& spec_;
+  const sim::Dataset& unseen_;
+  std::map<std::string, json> done_;
+  std::optional<Loaded> loaded_;
+  ResultsSpec::Heads loaded_key_;
+};
 
 // Runs the make rules of the missing inputs, from the root, stopping at the first that fails or
 // leaves its file missing.
@@ -195,11 +228,8 @@ std::string seed_cell(const std::vector<double>& values) {
   if (values.size() == 1) return fixed1(values[0]);
   std::string cell;
   for (size_t i = 0; i < values.size(); ++i) cell += (i ? " / " : "") + fixed1(values[i]);
-  const double m = mean(values);
-  double ss = 0;
-  for (double x : values) ss += (x - m) * (x - m);
-  const double sd = std::sqrt(ss / static_cast<double>(values.size() - 1));
-  return cell + " (" + fixed1(m) + " ± " + fixed1(sd) + ")";
+  const SeedStats st = seed_stats(values);
+  return cell + " (" + fixed1(st.mean) + " ± " + fixed1(st.sd) + ")";
 }
 
 std::string ResultsSpec::path(const std::string& relative) const {
@@ -222,8 +252,8 @@ ResultsSpec ResultsSpec::load(const std::string& file) {
   fs::path root = (dir / need<std::string>(j, "spec", "root")).lexically_normal();
   if (root.filename().empty() && root.has_parent_path()) root = root.parent_path();  // no trailing '/'
   s.root = root.string();
-  get(j, "spec", "doc", s.doc);
-  get(j, "spec", "out", s.out);
+  get(j, "doc", s.doc);
+  get(j, "out", s.out);
 
   const json& data = j.value("data", json::object());
   only_keys(data, "data", {"unseen", "fresh"});
@@ -232,9 +262,9 @@ ResultsSpec ResultsSpec::load(const std::string& file) {
 
   const json& t1 = need<json>(j, "spec", "table1");
   only_keys(t1, "table1", {"comment", "gallery", "galleries", "score", "seed", "rows"});
-  get(t1, "table1", "gallery", s.retrieval.gallery);
-  get(t1, "table1", "galleries", s.retrieval.galleries);
-  get(t1, "table1", "seed", s.retrieval.seed);
+  get(t1, "gallery", s.retrieval.gallery);
+  get(t1, "galleries", s.retrieval.galleries);
+  get(t1, "seed", s.retrieval.seed);
   s.retrieval.score = models::parse_score(t1.value("score", std::string("ip")));
   if (s.retrieval.galleries < 1) throw spec_error("table1.galleries must be >= 1");
   for (const auto& r : need<json>(t1, "table1", "rows")) {
@@ -249,8 +279,8 @@ ResultsSpec ResultsSpec::load(const std::string& file) {
 
   const json& t2 = need<json>(j, "spec", "table2");
   only_keys(t2, "table2", {"comment", "beam", "max_length", "rows"});
-  get(t2, "table2", "beam", s.beam);
-  get(t2, "table2", "max_length", s.max_length);
+  get(t2, "beam", s.beam);
+  get(t2, "max_length", s.max_length);
   if (s.beam < 1 || s.beam > 64 || s.max_length < 1 || s.max_length > 64)
     throw spec_error("table2.beam and max_length must be in [1, 64]");
   for (const auto& r : need<json>(t2, "table2", "rows")) {
@@ -259,7 +289,7 @@ ResultsSpec ResultsSpec::load(const std::string& file) {
     row.name = need<std::string>(r, "table2.rows[]", "name");
     const std::string where = "table2.rows[" + row.name + "]";
     row.paper = need<double>(r, where, "paper");
-    get(r, where, "decoded", row.decoded);
+    get(r, "decoded", row.decoded);
     if (r.contains("well_formed_first")) row.well_formed_first = need<bool>(r, where, "well_formed_first");
     for (const auto& h : need<json>(r, where, "seeds")) {
       only_keys(h, where + ".seeds[]", {"model", "aux"});
@@ -271,9 +301,9 @@ ResultsSpec ResultsSpec::load(const std::string& file) {
 
   const json& t3 = need<json>(j, "spec", "table3");
   only_keys(t3, "table3", {"comment", "episodes", "horizon", "eval_seeds", "rows"});
-  get(t3, "table3", "episodes", s.episodes);
-  get(t3, "table3", "horizon", s.horizon);
-  get(t3, "table3", "eval_seeds", s.eval_seeds);
+  get(t3, "episodes", s.episodes);
+  get(t3, "horizon", s.horizon);
+  get(t3, "eval_seeds", s.eval_seeds);
   if (s.episodes < 1 || s.horizon < 1 || s.eval_seeds.empty())
     throw spec_error("table3 needs episodes and horizon >= 1 and an evaluation seed");
   for (const auto& r : need<json>(t3, "table3", "rows")) {
@@ -307,10 +337,10 @@ ResultsSpec ResultsSpec::load(const std::string& file) {
 
   const json& sheets = j.value("sheets", json::object());
   only_keys(sheets, "sheets", {"examples", "captions", "generated", "chart"});
-  get(sheets, "sheets", "examples", s.sheet_examples);
-  get(sheets, "sheets", "captions", s.caption_sheet);
-  get(sheets, "sheets", "generated", s.generation_sheet);
-  get(sheets, "sheets", "chart", s.chart);
+  get(sheets, "examples", s.sheet_examples);
+  get(sheets, "captions", s.caption_sheet);
+  get(sheets, "generated", s.generation_sheet);
+  get(sheets, "chart", s.chart);
   if (s.sheet_examples < 1 || s.sheet_examples > 64) throw spec_error("sheets.examples must be in [1, 64]");
 
   if (j.contains("ablations")) {
@@ -396,10 +426,11 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
   std::string generation_title;
   const auto unseen = sim::load_dataset(spec.path(spec.unseen));
   const auto fresh = sim::load_dataset(spec.path(spec.fresh));
+  Cells cells(spec, unseen);
 
   for (const auto& row : spec.table1) {
     json per = json::array();
-    for (const auto& m : row.models) per.push_back(retrieval_record(spec, m, unseen));
+    for (const auto& m : row.models) per.push_back(cells.retrieval(m));
     results["table1"].push_back({{"name", row.name}, {"per_seed", per}});
     spdlog::info("Table I {}: {:.0f} s", row.name, seconds_since(t_all));
   }
@@ -411,9 +442,9 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
       const auto& h = row.seeds[si];
       json rec = {{"model", h.model}, {"aux", h.aux}};
       for (const auto& [set, data] : {std::pair{"unseen", &unseen}, {"fresh", &fresh}}) {
-        CaptionEval ev = caption_eval(spec, row, h, *data);
-        rec[set] = ev.to_json(0);
-        if (ri == 0 && si == 0 && std::string(set) == "unseen") sheet_captions = std::move(ev);
+        CaptionEval* keep = nullptr;
+        if (ri == 0 && si == 0 && std::string(set) == "unseen") keep = &sheet_captions.emplace();
+        rec[set] = cells.captions(row, h, set, *data, keep);
       }
       per.push_back(rec);
     }
@@ -425,13 +456,13 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
   for (const auto& row : spec.table3) {
     json rj = {{"name", row.name}, {"models", json::array()}, {"baseline", json::array()}};
     if (row.models.empty()) {
-      for (uint64_t e : spec.eval_seeds) rj["baseline"].push_back(generation_record(spec, row.mode, "", e, nullptr));
+      for (uint64_t e : spec.eval_seeds) rj["baseline"].push_back(cells.generation(row.mode, "", e));
     }
     for (const auto& m : row.models) {
       json evals = json::array();
       for (uint64_t e : spec.eval_seeds) {
         const bool sheet_here = sheet_pending && row.mode == GenerationMode::kText;
-        evals.push_back(generation_record(spec, row.mode, m, e, sheet_here ? &text_sheet : nullptr));
+        evals.push_back(cells.generation(row.mode, m, e, sheet_here ? &text_sheet : nullptr));
         if (sheet_here) {
           generation_title = "text-conditioned generation: " + m + ", unseen layouts, seed " +
                              std::to_string(e) + ", " + std::to_string(spec.horizon) + " steps (start | end)";
@@ -446,11 +477,11 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
 
   results["loss_ablations"] = json::array();
   for (const auto& row : spec.loss_ablations) {
-    json rj = {{"name", row.name}, {"retrieval", retrieval_record(spec, row.model, unseen)}};
-    rj["captions"] = caption_eval(spec, {}, row.captions, unseen).to_json(0);
+    json rj = {{"name", row.name}, {"retrieval", cells.retrieval(row.model)}};
+    rj["captions"] = cells.captions({}, row.captions, "unseen", unseen);
     for (auto mode : {GenerationMode::kText, GenerationMode::kPrior}) {
       json evals = json::array();
-      for (uint64_t e : spec.eval_seeds) evals.push_back(generation_record(spec, mode, row.generation, e, nullptr));
+      for (uint64_t e : spec.eval_seeds) evals.push_back(cells.generation(mode, row.generation, e));
       rj[mode == GenerationMode::kText ? "text" : "prior"] = evals;
     }
     results["loss_ablations"].push_back(rj);

@@ -10,6 +10,7 @@
 
 #include "models/caption/aux_eval.h"
 #include "models/caption/joint_train.h"
+#include "models/caption/seed_stats.h"
 #include "models/eval/retrieval.h"
 #include "models/train/episode_data.h"
 #include "sim/generate.h"
@@ -176,12 +177,8 @@ namespace {
 
 // Aggregates: mean and sample sd of a per-seed figure.
 json stats_of(const std::vector<double>& v) {
-  double m = 0, s = 0;
-  for (double x : v) m += x;
-  m /= std::max<size_t>(v.size(), 1);
-  for (double x : v) s += (x - m) * (x - m);
-  const double sd = v.size() > 1 ? std::sqrt(s / static_cast<double>(v.size() - 1)) : 0.0;
-  return {{"mean", m}, {"sd", sd}, {"n", v.size()}, {"values", v}};
+  const SeedStats st = seed_stats(v);
+  return {{"mean", st.mean}, {"sd", st.sd}, {"n", v.size()}, {"values", v}};
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "models/caption/aux_heads.h"
 #include "models/caption/results_chart.h"
 #include "models/caption/results_page.h"
 #include "models/caption/tables.h"
@@ -52,7 +53,9 @@ json tiny_page() {
           {"table1", {{"gallery", 10}, {"galleries", 5},
                       {"rows", {{{"name", "shipped"}, {"paper", {73.3, 93.3, 66.7, 100}},
                                  {"models", {std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model"}}},
-                                {{"name", "tiny joint"}, {"paper", {73.3, 93.3, 66.7, 100}}, {"models", two}}}}}},
+                                {{"name", "tiny joint"}, {"paper", {73.3, 93.3, 66.7, 100}}, {"models", two}},
+                                {{"name", "encoder alone"}, {"paper", {73.3, 93.3, 66.7, 100}},
+                                 {"models", {"plain.model"}}}}}}},
           {"table2", {{"beam", 2}, {"max_length", 12},
                       {"rows", {{{"name", "tiny captions"}, {"paper", 46.6},
                                  {"seeds", {{{"model", "a/runs/dist-s1.model"}}}}},
@@ -90,6 +93,8 @@ class ResultsPage : public ::testing::Test {
     gc.episodes = 40;
     gc.seed = 77;
     sim::save_dataset((dir_ / "unseen40").string(), sim::generate_dataset(gc, sim::make_true_state_features));
+    // Retrieval reads the encoder alone: a model file without heads is a Table I row too.
+    models::ClaspModel::load((dir_ / "a/runs/dist-s1.model").string()).save((dir_ / "plain.model").string());
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static ResultsSpec spec(const json& j) { return ResultsSpec::load(write(dir_ / "page.json", j)); }
@@ -153,6 +158,8 @@ TEST_F(ResultsPage, WritesEveryTableFromTheMeasuredCells) {
   for (double c : cells) row += " " + seed_cell({c}) + " |";
   EXPECT_NE(md.find(row), std::string::npos) << row << "\n" << md;
   EXPECT_NE(md.find("| tiny joint | "), std::string::npos);
+  ASSERT_FALSE(AuxHeads::bundled((dir_ / "plain.model").string()));
+  EXPECT_NE(md.find("| encoder alone | "), std::string::npos);
   // Table II: two seeds for the decoded row, each captioning both sets.
   ASSERT_EQ(r["table2"][1]["per_seed"].size(), 2u);
   EXPECT_EQ(r["table2"][1]["per_seed"][0]["unseen"]["episodes"].get<int>(), 40);
