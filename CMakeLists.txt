@@ -16,7 +16,7 @@ option(CLASP_BUILD_TESTS "Build the test suite" ON)
 option(CLASP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
 # Modules to build; a developer working on one module can configure a subset, e.g.
 #   cmake -B build-index -DCLASP_MODULES="common;index"
-set(CLASP_MODULES "common;sim;models;index;idl;server;client" CACHE STRING "Modules to build")
+set(CLASP_MODULES "common;sim;models;experiments;index;idl;server;client" CACHE STRING "Modules to build")
 
 # -Wno-restrict: GCC 12 false positives on std::string concatenation at -O3 (GCC bug 105329).
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-restrict)

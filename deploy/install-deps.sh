@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package clasp needs. Idempotent; safe to rerun.
-#   scripts/install-deps.sh          build, test and run dependencies
-#   scripts/install-deps.sh --bench  also the benchmark-only baselines (FAISS, hnswlib, OpenBLAS)
+#   deploy/install-deps.sh          build, test and run dependencies
+#   deploy/install-deps.sh --bench  also the benchmark-only baselines (FAISS, hnswlib, OpenBLAS)
 set -euo pipefail
 
 PACKAGES=(
@@ -14,6 +14,7 @@ PACKAGES=(
   libbox2d-dev             # planar physics
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
+  git universal-ctags      # tests/layout: the house rules over the tracked sources
 )
 BENCH_PACKAGES=(libfaiss-dev libhnswlib-dev libopenblas-dev)
 

@@ -46,14 +46,13 @@ target_link_libraries(clasp_models_train PUBLIC clasp_models clasp_sim opencv_co
                                                 opencv_imgcodecs)
 add_executable(clasp-train tools/clasp_train.cpp)
 target_link_libraries(clasp-train PRIVATE clasp_models_train CLI11::CLI11)
-add_executable(clasp-eval tools/clasp_eval.cpp)
-target_link_libraries(clasp-eval PRIVATE clasp_models_train CLI11::CLI11)
 
 add_executable(clasp-model-export tools/clasp_model_export.cpp)
 target_link_libraries(clasp-model-export PRIVATE clasp_models CLI11::CLI11)
 
-# The auxiliary heads (captioner, policy, prior; issue 4) build on clasp_models from aux.cmake.
-option(CLASP_MODELS_AUX "Build models/caption, models/policy, models/prior (aux.cmake)" ON)
-if(CLASP_MODELS_AUX AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/aux.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/aux.cmake)
-endif()
+# The rooms above the core: captioning (caption/), the behaviour nets (policy/, prior/) and the
+# heads as one trained artefact with their training (heads/).
+add_subdirectory(caption)
+add_subdirectory(policy)
+add_subdirectory(prior)
+add_subdirectory(heads)

@@ -1,5 +1,5 @@
-// The model + training configuration, read from JSON (deploy/configs/*.json). Every field has a
-// default sized for the 2-core machine; deploy/configs/clasp-paper.json holds the paper's sizes.
+// The model + training configuration, read from JSON (experiments/configs/*.json). Every field has a
+// default sized for the 2-core machine; experiments/configs/clasp-paper.json holds the paper's sizes.
 //   {
 //     "variant": "distributional" | "deterministic",
 //     "embed_dim": 64,                       // D of mu and sigma (paper: 512)

@@ -13,7 +13,7 @@
 #include <omp.h>
 #endif
 #ifdef CLASP_HAVE_CAPTION
-#include "models/caption/aux_heads.h"
+#include "models/heads/heads.h"
 #include "models/caption/captioner.h"
 #endif
 #ifdef CLASP_HAVE_RENDER
@@ -38,7 +38,7 @@ struct ClaspModelAdapter::Frames {};
 #ifdef CLASP_HAVE_CAPTION
 // Inference through the heads is const and stateless (per-call caches), so no lock.
 struct ClaspModelAdapter::Heads {
-  caption::AuxHeads aux;
+  heads::Heads aux;
 };
 #else
 struct ClaspModelAdapter::Heads {};
@@ -84,7 +84,7 @@ ClaspModelAdapter::ClaspModelAdapter(const std::string& path, const std::string&
 #endif
   if (captioner_path.empty()) return;
 #ifdef CLASP_HAVE_CAPTION
-  heads_ = std::make_unique<Heads>(Heads{caption::AuxHeads::load(captioner_path)});
+  heads_ = std::make_unique<Heads>(Heads{heads::Heads::load(captioner_path)});
   const auto& cfg = heads_->aux.config;
   // Heads trained on another model would load and decode nonsense: the widths must agree.
   CLASP_CHECK(cfg.lm.vocab == model_.tokenizer().size(), "captioner '", captioner_path, "' has a vocabulary of ",

@@ -1,6 +1,6 @@
 // The Model over the real trained CLASP model (models/clasp_model.h) and, when sim/render is
 // built, the frame encoder (sim/render/frame_encoder.h) for behaviours sent as PNG/JPEG frames.
-// With a captioner file (models/caption/aux_heads.h, trained on the same model by
+// With a captioner file (models/heads/heads.h, trained on the same model by
 // `clasp-eval-aux train`), caption() runs the causal LM + mapper beam search on an embedding's mean.
 #pragma once
 

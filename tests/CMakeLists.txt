@@ -29,3 +29,7 @@ endif()
 if(CLASP_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# The house rules (file and function length, no history or machine paths outside docs/notebook.md).
+add_test(NAME layout_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(layout_test PROPERTIES LABELS unit TIMEOUT 120)

@@ -2,7 +2,7 @@
 <!-- clasp as CLIENTs of a Fast DDS discovery server on 127.0.0.1:11811 (start it with
        fastdds discovery -i 0 -l 127.0.0.1 -p 11811 ).
      Useful when many participants make simple discovery chatty; on one host it only adds a process
-     and ~0.9 s to matching (see /work/shared/notes/fastdds.md, section 2). Works only because clasp
+     and ~0.9 s to matching (the project's notes on Fast DDS, section 2). Works only because clasp
      is built without TypeObjects (gotcha G1: the Debian 2.9.1 server crashes on them).
      Data still flows over SHM / UDP-loopback; the built-in transports are off. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">

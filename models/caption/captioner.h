@@ -53,7 +53,7 @@ using TextEmbedFn = std::function<models::MatF(const std::vector<std::vector<int
 std::vector<Hypothesis> rerank_hypotheses(std::vector<Hypothesis> hyps, const models::MatF& z,
                                           const TextEmbedFn& embed, double lm_weight);
 
-/// How a captioner orders its n-best (AuxConfig::caption, the heads' "caption" section). Off (the
+/// How a captioner orders its n-best (heads::HeadsConfig::caption, the heads' "caption" section). Off (the
 /// default, and every heads file written before session 6): the beam's own order. On: the beam's
 /// whole n-best re-ranked by rerank_hypotheses with this LM weight.
 struct CaptionRerank {

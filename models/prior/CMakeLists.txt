@@ -1,6 +1,3 @@
 # clasp_prior: the conditional RealNVP behaviour prior (z | s_0).
-if(TARGET clasp_prior)
-  return()
-endif()
 add_library(clasp_prior STATIC real_nvp.cpp)
 target_link_libraries(clasp_prior PUBLIC clasp_models)

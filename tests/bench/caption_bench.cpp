@@ -1,6 +1,6 @@
 // Auxiliary heads at the default aux sizes (LM dim 64 x 2 layers, mapper K = 10 x 2 layers,
 // RealNVP 4 couplings x 128, policy 6 x 128), embeddings of width 64, vocabulary 52.
-//   ./build-caption/tests/bench/caption_bench --benchmark_min_time=0.5
+//   ./build/tests/bench/caption_bench --benchmark_min_time=0.5
 // Compare beam widths as ratios measured in the same run (the machine is shared).
 // BM_CaptionServed: the shipped file's captioner as the daemon runs it (beam order vs re-ranked).
 // The allocator is set as the daemon sets it (common/heap.h); `--default-heap` leaves glibc's
@@ -13,8 +13,10 @@
 
 #include "common/heap.h"
 
-#include "models/caption/aux_eval.h"
-#include "models/caption/aux_heads.h"
+#include "experiments/caption_eval.h"
+#include "experiments/generation_eval.h"
+#include "experiments/imitation_eval.h"
+#include "models/heads/heads.h"
 #include "models/caption/captioner.h"
 #include "sim/state.h"
 
@@ -22,8 +24,8 @@ namespace {
 
 using namespace clasp;
 
-caption::AuxHeads& heads() {
-  static caption::AuxHeads h = caption::AuxHeads::create(caption::AuxConfig::from_json({}), 52, 64);
+heads::Heads& heads() {
+  static heads::Heads h = heads::Heads::create(heads::HeadsConfig::from_json({}), 52, 64);
   return h;
 }
 
@@ -58,8 +60,8 @@ void BM_CaptionServed(benchmark::State& state) {
     return;
   }
   static const models::ClaspModel model = models::ClaspModel::load(path);
-  static const caption::AuxHeads shipped = caption::AuxHeads::load(path);
-  const caption::TextEmbedFn embed = caption::text_embedder(model);
+  static const heads::Heads shipped = heads::Heads::load(path);
+  const caption::TextEmbedFn embed = experiments::text_embedder(model);
   caption::BeamOptions o;
   o.beam_width = static_cast<int>(state.range(1));
   o.n_best = 3;

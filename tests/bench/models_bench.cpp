@@ -3,7 +3,7 @@
 // to a plain Eigen GEMM of similar shape, so the two can be compared side by side as a ratio.
 // The second argument is train.text_negatives: that many near-miss texts per episode join the text
 // side (extra text-encoder rows and CLIP columns), so /1/0 against /1/2 is the option's cost.
-//   ./build-models/tests/bench/models_bench --benchmark_min_time=2
+//   ./build/tests/bench/models_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>

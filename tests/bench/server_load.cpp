@@ -49,7 +49,7 @@
 #include <omp.h>
 #endif
 #ifdef CLASP_BENCH_HAVE_CAPTION
-#include "models/caption/aux_heads.h"
+#include "models/heads/heads.h"
 #include "models/caption/captioner.h"
 #endif
 
@@ -414,7 +414,7 @@ BENCHMARK(BM_InProcessCaption)->UseRealTime()->Unit(benchmark::kMillisecond)->Mi
 void BM_CaptionDecode(benchmark::State& state) {
   const std::string path = env_or("CLASP_BENCH_CAPTIONER", "");
   if (path.empty()) return state.SkipWithError("no CLASP_BENCH_CAPTIONER");
-  static const caption::AuxHeads heads = caption::AuxHeads::load(path);
+  static const heads::Heads heads = heads::Heads::load(path);
   World& w = world();
   const auto e = w.model->encode_text(kTexts[0]);
   models::MatF z(1, static_cast<Eigen::Index>(e.mean.size()));

@@ -3,7 +3,7 @@ if(TARGET clasp-server AND TARGET clasp_client AND TARGET clasp_index)
   clasp_test(e2e_daemon_test SOURCES daemon_test.cpp LIBS clasp_server clasp_client LABEL e2e TIMEOUT 600)
   add_dependencies(e2e_daemon_test clasp-server)
   # The caption path with the real model and heads (models/caption built).
-  if(TARGET clasp_aux AND TARGET clasp_models)
+  if(TARGET clasp_heads AND TARGET clasp_models)
     target_compile_definitions(e2e_daemon_test PRIVATE CLASP_E2E_CAPTION=1)
   endif()
 endif()

@@ -200,7 +200,7 @@ TEST_F(E2E, RoundTripsEqualInProcessAndBadInputIsAnsweredWhileServing) {
 
 #ifdef CLASP_E2E_CAPTION
 // The product's caption path: a daemon serving heads whose "caption" section re-ranks in the
-// aligned space (as deploy/configs/aux-default.json writes them) answers caption requests over DDS,
+// aligned space (as experiments/configs/heads-default.json writes them) answers caption requests over DDS,
 // by id and by trajectory, exactly as the same adapter in-process, best first by re-rank score.
 TEST_F(E2E, ReRankedCaptionsOverDdsEqualInProcess) {
   const std::string spec = model_spec();

@@ -11,11 +11,8 @@ clasp_test(models_losses_test LIBS clasp_gradcheck SOURCES
   losses/clip_loss_test.cpp losses/cross_entropy_test.cpp losses/mse_test.cpp
   losses/gaussian_test.cpp losses/bce_test.cpp)
 clasp_test(models_gradcheck_test LIBS clasp_gradcheck SOURCES support/gradcheck_test.cpp)
-# Tests of the auxiliary heads (issue 4), each guarded by its own target check.
-foreach(aux_dir caption prior policy)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${aux_dir}/CMakeLists.txt)
-    add_subdirectory(${aux_dir})
-  endif()
+foreach(room caption prior policy heads)
+  add_subdirectory(${room})
 endforeach()
 clasp_test(models_nets_test LIBS clasp_gradcheck SOURCES nets/nets_test.cpp)
 clasp_test(models_core_test LIBS clasp_models SOURCES core/checkpoint_test.cpp

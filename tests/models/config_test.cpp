@@ -8,7 +8,7 @@
 namespace clasp::models {
 namespace {
 
-const std::string kConfigs = std::string(CLASP_SOURCE_DIR) + "/deploy/configs/";
+const std::string kConfigs = std::string(CLASP_SOURCE_DIR) + "/experiments/configs/";
 
 TEST(ClaspConfig, ShippedConfigsParseAndRoundTrip) {
   for (const char* name : {"clasp-distributional", "clasp-deterministic", "clasp-paper"}) {

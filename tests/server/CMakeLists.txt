@@ -7,6 +7,6 @@ if(TARGET clasp_client)
   clasp_test(server_dds_server_test SOURCES dds_server_test.cpp LIBS clasp_server clasp_client)
 endif()
 # The real model adapter with the shipped captioning heads (models/ and models/caption built).
-if(TARGET clasp_models AND TARGET clasp_aux)
+if(TARGET clasp_models AND TARGET clasp_heads)
   clasp_test(server_clasp_model_adapter_test SOURCES clasp_model_adapter_test.cpp LIBS clasp_server)
 endif()

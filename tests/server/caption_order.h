@@ -6,16 +6,16 @@
 
 #include <string>
 
-#include "models/caption/aux_heads.h"
+#include "models/heads/heads.h"
 #include "models/clasp_model.h"
 
 namespace clasp::testing {
 
 inline void write_caption_order_copy(const std::string& bundle, const std::string& out, bool rerank,
                                      double lm_weight = 0.0, bool well_formed_first = false) {
-  caption::AuxHeads heads = caption::AuxHeads::load(bundle);
+  heads::Heads heads = heads::Heads::load(bundle);
   heads.config.caption = {rerank, lm_weight, well_formed_first};
-  caption::save_bundle(models::ClaspModel::load(bundle), heads, out);
+  heads::save_bundle(models::ClaspModel::load(bundle), heads, out);
 }
 
 }  // namespace clasp::testing

@@ -13,7 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "common/rng.h"
-#include "models/caption/aux_heads.h"
+#include "models/heads/heads.h"
 #include "server/service.h"
 #include "server/standin.h"
 #include "sim/instructions.h"
@@ -118,7 +118,7 @@ TEST_F(ShippedHeads, CaptionsAnIngestedBehaviourByIdAndByTrajectory) {
 }
 
 // The "caption" section of the heads decides the order (re-ranking on is the default of
-// deploy/configs/aux-default.json from session 6). On: the n-best come back ordered by the cosine
+// experiments/configs/heads-default.json from session 6). On: the n-best come back ordered by the cosine
 // between z and the model's text embedding of each caption (LM weight 0), best first, cut from the
 // re-ranked whole beam, so the nearest caption of the beam is served even when the beam's own
 // n-best would not put it first. Off (heads before session 6): the beam's n-best by log-probability.
@@ -133,7 +133,7 @@ TEST_F(ShippedHeads, ReRankingHeadsServeTheAlignedSpaceOrder) {
   ClaspModelAdapter plain(old, old), model(rr, rr), grammar_first(wf, wf);
   EXPECT_TRUE(model.reranks());
   EXPECT_FALSE(plain.reranks());
-  EXPECT_EQ(ClaspModelAdapter(kModel, kHeads).reranks(), caption::AuxHeads::load(kHeads).config.caption.enabled);
+  EXPECT_EQ(ClaspModelAdapter(kModel, kHeads).reranks(), heads::Heads::load(kHeads).config.caption.enabled);
   const auto clasp = models::ClaspModel::load(kModel);
   auto cos_to = [&](const api::Embedding& z, const std::string& text) {
     const auto e = clasp.encode_text(text).mean;
