@@ -1,6 +1,7 @@
 #include "idl/participant.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 
 #include "common/error.h"
 #include "idl/endpoint.h"
+#include "tests/server/dds_domain.h"
 
 namespace clasp::wire {
 namespace {
@@ -50,6 +52,49 @@ TEST(Participant, ShippedLoopbackProfileLoads) {
   const std::string xml = std::string(CLASP_SOURCE_DIR) + "/deploy/fastdds/loopback.xml";
   auto p = create_participant(1 + ::getpid() % 230, xml, "participant-test");
   EXPECT_NE(p.get(), nullptr);
+}
+
+TEST(Participant, ProfileComesFromFlagThenEnvironment) {
+  ::unsetenv(kProfileEnv);
+  EXPECT_EQ(resolve_profile(""), "");
+  EXPECT_EQ(resolve_profile("a.xml"), "a.xml");
+  ::setenv(kProfileEnv, "env.xml", 1);
+  EXPECT_EQ(resolve_profile(""), "env.xml");
+  EXPECT_EQ(resolve_profile("a.xml"), "a.xml");  // the flag wins
+  ::unsetenv(kProfileEnv);
+}
+
+TEST(Participant, BuiltInRecipeIsSharedMemoryAndUdpOnLoopback) {
+  auto p = create_participant(clasp::testing::unique_domain(), "", "participant-recipe-test");
+  ASSERT_NE(p.get(), nullptr);
+  const auto qos = p->get_qos();
+  EXPECT_EQ(qos.name().to_string(), "participant-recipe-test");
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  EXPECT_EQ(qos.transport().user_transports.size(), 2u);  // SHM + UDPv4
+  const auto& unicast = qos.wire_protocol().builtin.metatrafficUnicastLocatorList;
+  ASSERT_FALSE(unicast.empty());
+  for (const auto& lo : unicast) EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(lo), "127.0.0.1");
+  EXPECT_TRUE(qos.wire_protocol().builtin.metatrafficMulticastLocatorList.empty());
+  EXPECT_THROW(create_participant(kMaxDomain + 1, "", "x"), Error);
+  EXPECT_THROW(create_participant(-1, "", "x"), Error);
+}
+
+TEST(Participant, RequestReplyQosIsReliableKeepAllVolatile) {
+  namespace dds = eprosima::fastdds::dds;
+  const dds::DataWriterQos w = request_reply_writer_qos();
+  EXPECT_EQ(w.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(w.durability().kind, dds::VOLATILE_DURABILITY_QOS);
+  EXPECT_EQ(w.history().kind, dds::KEEP_ALL_HISTORY_QOS);
+  EXPECT_EQ(w.resource_limits().max_samples, 5000);
+  EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod.seconds, 0);
+  EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod.nanosec, 100000000u);
+  EXPECT_EQ(w.endpoint().history_memory_policy, eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE);
+  const dds::DataReaderQos r = request_reply_reader_qos();
+  EXPECT_EQ(r.reliability().kind, dds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(r.durability().kind, dds::VOLATILE_DURABILITY_QOS);
+  EXPECT_EQ(r.history().kind, dds::KEEP_ALL_HISTORY_QOS);
+  EXPECT_EQ(r.resource_limits().max_samples_per_instance, 5000);
+  EXPECT_EQ(r.endpoint().history_memory_policy, eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE);
 }
 
 TEST(Participant, RefusesBuiltinTransportsWithoutCreatingAnything) {
