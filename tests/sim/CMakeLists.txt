@@ -7,6 +7,8 @@ clasp_test(sim_split_test SOURCES split_test.cpp LIBS clasp_sim)
 clasp_test(sim_episode_io_test SOURCES episode_io_test.cpp LIBS clasp_sim)
 clasp_test(sim_generate_test SOURCES generate_test.cpp LIBS clasp_sim)
 clasp_test(sim_demonstrator_test SOURCES demonstrator_test.cpp LIBS clasp_sim)
+clasp_test(sim_core_test SOURCES episode_test.cpp state_test.cpp planner_test.cpp LIBS clasp_sim)
+clasp_test(sim_render_features_test SOURCES render_features_test.cpp LIBS clasp_dataset)
 clasp_test(sim_dataset_tool_test SOURCES dataset_tool_test.cpp LIBS clasp_dataset)
 add_dependencies(sim_dataset_tool_test clasp-sim)
 # Renderer and frame-encoder tests (tests/sim/render mirrors sim/render).
