@@ -17,7 +17,9 @@ foreach(aux_dir caption prior policy)
     add_subdirectory(${aux_dir})
   endif()
 endforeach()
-clasp_test(models_nets_test LIBS clasp_gradcheck SOURCES nets/nets_test.cpp)
+clasp_test(models_nets_test LIBS clasp_gradcheck SOURCES nets/text_encoder_test.cpp
+  nets/behaviour_encoder_test.cpp nets/gaussian_head_test.cpp nets/clasp_net_test.cpp nets/mlp_test.cpp
+  nets/transformer_stack_test.cpp)
 clasp_test(models_core_test LIBS clasp_models SOURCES core/checkpoint_test.cpp
   optim/adamw_test.cpp text/tokenizer_test.cpp config_test.cpp)
 if(TARGET clasp_models_train)
