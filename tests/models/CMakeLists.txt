@@ -26,7 +26,8 @@ if(TARGET clasp_models_train)
   clasp_test(models_retrieval_test LIBS clasp_models_train SOURCES eval/retrieval_test.cpp
     eval/field_probe_test.cpp eval/sigma_stats_test.cpp)
   clasp_test(models_train_data_test LIBS clasp_models_train SOURCES train/batch_order_test.cpp
-    train/word_dropout_test.cpp train/text_negatives_test.cpp train/episode_data_test.cpp)
+    train/word_dropout_test.cpp train/text_negatives_test.cpp train/episode_data_test.cpp
+    train/curves_test.cpp)
   # The model API on a fresh (untrained) small model.
   clasp_test(models_clasp_model_test LIBS clasp_models_train SOURCES clasp_model_test.cpp)
   # Trains small models for a few dozen epochs: ~25 s of CPU.
