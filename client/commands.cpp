@@ -1,5 +1,6 @@
 #include "client/commands.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
@@ -60,10 +61,14 @@ int cmd_query(Client& c, const std::string& text, uint32_t k, const std::string&
   return 0;
 }
 
-int cmd_caption(Client& c, const std::string& episode, uint32_t beam, uint32_t n_best, bool as_json) {
+uint32_t caption_n_best(uint32_t beam, std::optional<uint32_t> n_best) {
+  return n_best ? *n_best : std::min(api::kRequestDefaults.n_best, beam);
+}
+
+int cmd_caption(Client& c, const std::string& episode, uint32_t beam, std::optional<uint32_t> n_best, bool as_json) {
   api::CaptionRequest req;
   req.beam = beam;
-  req.n_best = std::min(n_best, beam);
+  req.n_best = caption_n_best(beam, n_best);
   std::string what = episode;
   if (all_digits(episode)) {
     req.behaviour_id = std::stoull(episode);

@@ -3,11 +3,14 @@
 //   clasp caption EPISODE [--beam N] [--json]      clasp ingest DATASET      clasp status [--json]
 //   clasp eval --data DIR [--json]
 #include <cstdio>
+#include <optional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "client/commands.h"
 #include "common/error.h"
+#include "idl/limits.h"
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -21,19 +24,23 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print JSON");
 
   std::string text, score, episode, dataset;
-  uint32_t k = 5, beam = 5, n_best = 3;
+  // The API's defaults (idl/limits.h); the daemon validates whatever is given.
+  uint32_t k = clasp::api::kRequestDefaults.k, beam = clasp::api::kRequestDefaults.beam;
+  std::optional<uint32_t> n_best;
   bool frames = false;
   size_t limit = 0;
   std::vector<uint32_t> ks{1, 5, 10};
   auto* query = app.add_subcommand("query", "top-k behaviours for a text");
   query->add_option("text", text, "instruction text")->required();
-  query->add_option("-k", k, "number of results");
+  query->add_option("-k", k, "number of results")->capture_default_str();
   query->add_option("--score", score, "score name (server default if empty)");
   query->add_flag("--json", json, "print JSON");
   auto* caption = app.add_subcommand("caption", "captions for a behaviour id or DATASET_DIR[:INDEX]");
   caption->add_option("episode", episode, "behaviour id or DATASET_DIR[:INDEX]")->required();
-  caption->add_option("--beam", beam, "beam width");
-  caption->add_option("--n-best", n_best, "captions to return");
+  caption->add_option("--beam", beam, "beam width")->capture_default_str();
+  caption->add_option("--n-best", n_best,
+                      "captions to return (default: " + std::to_string(clasp::api::kRequestDefaults.n_best) +
+                          ", at most the beam)");
   caption->add_flag("--json", json, "print JSON");
   auto* ingest = app.add_subcommand("ingest", "ingest every episode of a simulator dataset");
   ingest->add_option("dataset", dataset, "dataset directory (clasp-sim generate)")->required();

@@ -3,7 +3,7 @@
 # loopback; the client scatters each query to all of them and merges the top-k.
 #   deploy/run-shards.sh [SHARDS=3] [DATASET_DIR]
 # Env: CLASP_BUILD_DIR (default build), CLASP_DDS_DOMAIN (default 42), CLASP_MODEL (default: the
-# shipped model if present, else the stand-in encoders), CLASP_SHARD_DIR (default /tmp/clasp-shards).
+# shipped model), CLASP_SHARD_DIR (default /tmp/clasp-shards).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SHARDS=${1:-3}
@@ -12,7 +12,7 @@ BUILD=${CLASP_BUILD_DIR:-build}
 export CLASP_DDS_DOMAIN=${CLASP_DDS_DOMAIN:-42}
 DIR=${CLASP_SHARD_DIR:-/tmp/clasp-shards}
 MODEL=${CLASP_MODEL:-deploy/data/clasp-default.model}
-[[ -f "$MODEL" || "$MODEL" == standin:* ]] || MODEL=standin:42:64  # sim::kStateDim = 42 features per step
+[[ -f "$MODEL" ]] || { echo "run-shards.sh: model file $MODEL does not exist" >&2; exit 1; }
 SERVER="$BUILD/server/clasp-server"
 CLI="$BUILD/client/clasp"
 mkdir -p "$DIR"

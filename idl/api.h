@@ -4,7 +4,7 @@
 //
 // Shapes: a trajectory of T steps carries features (T x feature_dim, row-major floats) or T encoded
 // frames (PNG/JPEG bytes), and actions (T x 2, row-major). Embeddings are diagonal Gaussians of
-// embed_dim means and embed_dim standard deviations.
+// embed_dim means and embed_dim standard deviations. Field defaults and ranges: idl/limits.h.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "idl/limits.h"
 
 namespace clasp::api {
 
@@ -68,7 +69,7 @@ struct RetrieveRequest {
   std::string text;
   Trajectory behaviour;
   Embedding embedding;
-  uint32_t k = 10;
+  uint32_t k = kRequestDefaults.k;
   std::string score;         // "" = the server's default
   std::string label_prefix;  // optional filter
 };
@@ -89,9 +90,9 @@ struct RetrieveReply {
 struct CaptionRequest {
   uint64_t behaviour_id = 0;  // caption an indexed behaviour when behaviour.steps == 0
   Trajectory behaviour;
-  uint32_t beam = 5;
-  uint32_t n_best = 3;
-  uint32_t max_length = 24;   // tokens
+  uint32_t beam = kRequestDefaults.beam;
+  uint32_t n_best = kRequestDefaults.n_best;
+  uint32_t max_length = kRequestDefaults.max_length;  // tokens
 };
 
 struct Caption {

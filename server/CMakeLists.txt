@@ -1,30 +1,18 @@
-# clasp_server: the service core (plain structs, no DDS), the DDS layer, config and daemon life
-# cycle; clasp-server is a thin main over it.
+# clasp_server: the service core (plain structs, no DDS), the engines it serves (the trained model
+# through models/, its captioning heads, the frame encoder of sim/render, the index of index/), the
+# DDS layer, config and daemon life cycle; clasp-server is a thin main over it.
+set(server_engines clasp_models clasp_aux clasp_render clasp_index)
+foreach(dependency IN LISTS server_engines)
+  if(NOT TARGET ${dependency})
+    message(FATAL_ERROR "server/ needs the target ${dependency}: add its module to CLASP_MODULES "
+                        "(\"${CLASP_MODULES}\") or leave server out")
+  endif()
+endforeach()
 add_library(clasp_server STATIC
-  validate.cpp service.cpp standin.cpp engines.cpp config.cpp dds_server.cpp daemon.cpp)
-target_link_libraries(clasp_server PUBLIC clasp_wire clasp_common nlohmann_json::nlohmann_json spdlog::spdlog
-                                          Threads::Threads)
-# The real index (DurableIndex: snapshot + write-ahead log) when index/ is built.
-if(TARGET clasp_index)
-  target_sources(clasp_server PRIVATE index_store.cpp)
-  target_link_libraries(clasp_server PUBLIC clasp_index)
-  target_compile_definitions(clasp_server PUBLIC CLASP_HAVE_INDEX=1)
-endif()
-# The real model (models/ClaspModel), and the frame encoder for frame-based ingest when built.
-if(TARGET clasp_models AND EXISTS ${CMAKE_SOURCE_DIR}/models/clasp_model.h)
-  target_sources(clasp_server PRIVATE clasp_model_adapter.cpp)
-  target_link_libraries(clasp_server PUBLIC clasp_models)
-  target_compile_definitions(clasp_server PUBLIC CLASP_HAVE_MODELS=1)
-  # The captioning heads (models/caption's AuxHeads + beam search) when models/caption is built.
-  if(TARGET clasp_aux)
-    target_link_libraries(clasp_server PUBLIC clasp_aux)
-    target_compile_definitions(clasp_server PRIVATE CLASP_HAVE_CAPTION=1)
-  endif()
-  if(TARGET clasp_render)
-    target_link_libraries(clasp_server PUBLIC clasp_render)
-    target_compile_definitions(clasp_server PRIVATE CLASP_HAVE_RENDER=1)
-  endif()
-endif()
+  validate.cpp service.cpp clasp_model_adapter.cpp index_store.cpp engine_factory.cpp config.cpp dds_server.cpp
+  daemon.cpp)
+target_link_libraries(clasp_server PUBLIC clasp_wire clasp_common ${server_engines} nlohmann_json::nlohmann_json
+                                          spdlog::spdlog Threads::Threads)
 
 add_executable(clasp-server main.cpp)
 target_link_libraries(clasp-server PRIVATE clasp_server CLI11::CLI11)

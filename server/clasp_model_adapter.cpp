@@ -5,44 +5,34 @@
 #include <filesystem>
 #include <fstream>
 
+#include <opencv2/imgcodecs.hpp>
 #include <spdlog/spdlog.h>
 
 #include "common/checksum.h"
+#include "models/caption/aux_heads.h"
+#include "models/caption/captioner.h"
+#include "sim/render/frame_encoder.h"
+#include "sim/state.h"
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
-#ifdef CLASP_HAVE_CAPTION
-#include "models/caption/aux_heads.h"
-#include "models/caption/captioner.h"
-#endif
-#ifdef CLASP_HAVE_RENDER
-#include <opencv2/imgcodecs.hpp>
-
-#include "sim/render/frame_encoder.h"
-#include "sim/state.h"
-#endif
 
 namespace clasp::server {
 
-#ifdef CLASP_HAVE_RENDER
+// The trained heads bundle (its LM, mapper and "caption" section) of models/.
+using HeadsBundle = caption::AuxHeads;
+
 // One encoder behind a mutex: its thread-safety is not promised by sim/render.
 struct ClaspModelAdapter::Frames {
   std::mutex mu;
   sim::render::FrameEncoder encoder;
 };
-#else
-struct ClaspModelAdapter::Frames {};
-#endif
 
-#ifdef CLASP_HAVE_CAPTION
 // Inference through the heads is const and stateless (per-call caches), so no lock.
 struct ClaspModelAdapter::Heads {
-  caption::AuxHeads aux;
+  HeadsBundle aux;
 };
-#else
-struct ClaspModelAdapter::Heads {};
-#endif
 
 namespace {
 // "<file name>@<crc32c of the file>", so status shows exactly which checkpoint is served.
@@ -79,12 +69,9 @@ struct OneOmpThread {
 
 ClaspModelAdapter::ClaspModelAdapter(const std::string& path, const std::string& captioner_path)
     : model_(models::ClaspModel::load(path)), version_(file_version(path)) {
-#ifdef CLASP_HAVE_RENDER
   if (model_.feature_dim() == sim::kStateDim) frames_ = std::make_unique<Frames>();
-#endif
   if (captioner_path.empty()) return;
-#ifdef CLASP_HAVE_CAPTION
-  heads_ = std::make_unique<Heads>(Heads{caption::AuxHeads::load(captioner_path)});
+  heads_ = std::make_unique<Heads>(Heads{HeadsBundle::load(captioner_path)});
   const auto& cfg = heads_->aux.config;
   // Heads trained on another model would load and decode nonsense: the widths must agree.
   CLASP_CHECK(cfg.lm.vocab == model_.tokenizer().size(), "captioner '", captioner_path, "' has a vocabulary of ",
@@ -100,21 +87,11 @@ ClaspModelAdapter::ClaspModelAdapter(const std::string& path, const std::string&
                  cfg.caption.well_formed_first ? ", instructions of the grammar first" : "");
   else
     spdlog::info("captioner '{}': n-best by log-probability (heads without a \"caption\" section)", captioner_path);
-#else
-  throw Error(ErrorCode::kUnsupported, "this build has no captioner (models/caption is not built); drop "
-                                       "captioner '" + captioner_path + "'");
-#endif
 }
 
 ClaspModelAdapter::~ClaspModelAdapter() = default;
 
-bool ClaspModelAdapter::reranks() const {
-#ifdef CLASP_HAVE_CAPTION
-  return heads_ != nullptr && heads_->aux.config.caption.enabled;
-#else
-  return false;
-#endif
-}
+bool ClaspModelAdapter::reranks() const { return heads_ != nullptr && heads_->aux.config.caption.enabled; }
 
 api::Embedding ClaspModelAdapter::encode_text(std::string_view text) {
   const OneOmpThread one;
@@ -129,13 +106,14 @@ api::Embedding ClaspModelAdapter::encode_behaviour(std::span<const float> featur
 
 std::vector<api::Caption> ClaspModelAdapter::caption(const api::Embedding& z, uint32_t beam, uint32_t n_best,
                                                      uint32_t max_length) {
-#ifdef CLASP_HAVE_CAPTION
   CLASP_CHECK_CODE(heads_ != nullptr, ErrorCode::kUnsupported, "this daemon has no captioner configured");
   const auto& aux = heads_->aux;
   const int d = model_.embed_dim();
   CLASP_CHECK(z.mean.size() == static_cast<size_t>(d), "caption: embedding of width ", z.mean.size(),
               ", the model's is ", d);
-  CLASP_CHECK(beam >= 1 && n_best >= 1 && max_length >= 1, "caption: beam, n_best and max_length must be >= 1");
+  // The request's ranges were checked at the service boundary (server/validate.cpp).
+  CLASP_ASSERT(beam >= 1 && n_best >= 1 && n_best <= beam && max_length >= 1, "caption: beam ", beam, ", n_best ",
+               n_best, ", max_length ", max_length);
   CLASP_CHECK(std::all_of(z.mean.begin(), z.mean.end(), [](float v) { return std::isfinite(v); }),
               "caption: non-finite embedding");
   // Captions are decoded from the mean, as in the evaluation (docs/captioning.md).
@@ -143,13 +121,14 @@ std::vector<api::Caption> ClaspModelAdapter::caption(const api::Embedding& z, ui
   for (int i = 0; i < d; ++i) zm(0, i) = z.mean[static_cast<size_t>(i)];
   caption::BeamOptions o;
   o.beam_width = static_cast<int>(beam);
-  o.n_best = static_cast<int>(std::min(n_best, beam));
+  o.n_best = static_cast<int>(n_best);
+  // Not a limit of the request: the LM has positions for this many tokens after the prefix.
   o.max_length = static_cast<int>(std::min<uint32_t>(max_length, aux.config.lm.max_len - aux.config.mapper.prefix_len));
   o.length_penalty = 1;
   const OneOmpThread one;
   // The heads' "caption" section decides the order (caption::caption_nbest, as the evaluation):
-  // re-ranked in the aligned space by the model's own text encoder, or, in heads without it
-  // (every file before session 6), the beam's n-best by summed log-probability.
+  // re-ranked in the aligned space by the model's own text encoder, or, in older heads without
+  // it, the beam's n-best by summed log-probability.
   const caption::TextEmbedFn embed = [this](const std::vector<std::vector<int>>& captions) {
     std::vector<std::string> texts;
     for (const auto& c : captions) texts.push_back(model_.tokenizer().decode(c));
@@ -170,13 +149,9 @@ std::vector<api::Caption> ClaspModelAdapter::caption(const api::Embedding& z, ui
   for (const auto& h : hyps)
     out.push_back({model_.tokenizer().decode(caption::caption_words(h.tokens)), static_cast<float>(h.log_prob)});
   return out;
-#else
-  return Model::caption(z, beam, n_best, max_length);
-#endif
 }
 
 std::vector<float> ClaspModelAdapter::encode_frames(const std::vector<std::vector<uint8_t>>& frames) {
-#ifdef CLASP_HAVE_RENDER
   CLASP_CHECK_CODE(frames_ != nullptr, ErrorCode::kUnsupported,
                    "this model's features are not frame-encoder features: send per-step features");
   const size_t f = static_cast<size_t>(model_.feature_dim());
@@ -190,9 +165,6 @@ std::vector<float> ClaspModelAdapter::encode_frames(const std::vector<std::vecto
     frames_->encoder.encode(img, std::span<float>(out.data() + i * f, f));
   }
   return out;
-#else
-  return Model::encode_frames(frames);
-#endif
 }
 
 }  // namespace clasp::server

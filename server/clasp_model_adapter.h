@@ -1,7 +1,8 @@
-// The Model over the real trained CLASP model (models/clasp_model.h) and, when sim/render is
-// built, the frame encoder (sim/render/frame_encoder.h) for behaviours sent as PNG/JPEG frames.
-// With a captioner file (models/caption/aux_heads.h, trained on the same model by
-// `clasp-eval-aux train`), caption() runs the causal LM + mapper beam search on an embedding's mean.
+// The Model over the real trained CLASP model (models/clasp_model.h) and, for a model whose
+// features are the simulator's state vector, the frame encoder (sim/render/frame_encoder.h) for
+// behaviours sent as PNG/JPEG frames. With a captioner file (the captioning heads trained on the
+// same model, or a model file bundling them), caption() runs the causal LM + mapper beam search
+// on an embedding's mean.
 #pragma once
 
 #include <memory>
@@ -34,7 +35,8 @@ class ClaspModelAdapter : public Model {
   /// come back in that order; without it (older heads) the n_best by summed log-probability,
   /// highest first. log_prob is the summed log-probability either way. max_length is capped at
   /// what the LM's positions allow after the mapper's prefix (lm.max_len - prefix_len).
-  /// reranks() says which order this captioner serves.
+  /// reranks() says which order this captioner serves. beam, n_best <= beam and max_length are
+  /// >= 1 (the service validated them; an adapter called otherwise aborts).
   std::vector<api::Caption> caption(const api::Embedding& z, uint32_t beam, uint32_t n_best,
                                     uint32_t max_length) override;
 
@@ -42,7 +44,7 @@ class ClaspModelAdapter : public Model {
   models::ClaspModel model_;
   std::string version_;
   struct Frames;
-  std::unique_ptr<Frames> frames_;  // null without sim/render
+  std::unique_ptr<Frames> frames_;  // null unless the features are the simulator's state
   struct Heads;
   std::unique_ptr<Heads> heads_;    // null without a captioner
 };

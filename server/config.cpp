@@ -16,7 +16,7 @@ using nlohmann::json;
 namespace {
 
 std::string resolve(const std::string& p, const std::string& base) {
-  if (p.empty() || base.empty() || p.rfind("standin:", 0) == 0 || std::filesystem::path(p).is_absolute()) return p;
+  if (p.empty() || base.empty() || std::filesystem::path(p).is_absolute()) return p;
   return (std::filesystem::path(base) / p).lexically_normal().string();
 }
 
@@ -59,18 +59,10 @@ ServerConfig config_from_json(const json& j, const std::string& base_dir) {
   }
   if (j.contains("limits")) {
     const json& l = j["limits"];
-    check_keys(l, {"max_text_bytes", "max_k", "max_steps", "max_frame_bytes", "max_total_frame_bytes", "max_beam",
-                   "max_n_best", "max_caption_length", "max_label_bytes"},
-               "limits");
-    get(l, "max_text_bytes", c.limits.max_text_bytes);
-    get(l, "max_k", c.limits.max_k);
-    get(l, "max_steps", c.limits.max_steps);
-    get(l, "max_frame_bytes", c.limits.max_frame_bytes);
-    get(l, "max_total_frame_bytes", c.limits.max_total_frame_bytes);
-    get(l, "max_beam", c.limits.max_beam);
-    get(l, "max_n_best", c.limits.max_n_best);
-    get(l, "max_caption_length", c.limits.max_caption_length);
-    get(l, "max_label_bytes", c.limits.max_label_bytes);
+    std::vector<std::string_view> keys;
+    api::for_each_limit(c.limits, [&](const char* name, auto&) { keys.push_back(name); });
+    check_keys(l, keys, "limits");
+    api::for_each_limit(c.limits, [&](const char* name, auto& value) { get(l, name, value); });
   }
   c.model = resolve(c.model, base_dir);
   c.captioner = resolve(c.captioner, base_dir);
@@ -97,6 +89,8 @@ ServerConfig load_config(const std::string& path) {
 }
 
 json config_to_json(const ServerConfig& c) {
+  json limits = json::object();
+  api::for_each_limit(c.limits, [&](const char* name, const auto& value) { limits[name] = value; });
   return json{{"server_id", c.server_id},
               {"model", c.model},
               {"captioner", c.captioner},
@@ -109,16 +103,7 @@ json config_to_json(const ServerConfig& c) {
                 {"workers", c.dds.workers},
                 {"queue_capacity", c.dds.queue_capacity},
                 {"health_period_s", c.dds.health_period_s}}},
-              {"limits",
-               {{"max_text_bytes", c.limits.max_text_bytes},
-                {"max_k", c.limits.max_k},
-                {"max_steps", c.limits.max_steps},
-                {"max_frame_bytes", c.limits.max_frame_bytes},
-                {"max_total_frame_bytes", c.limits.max_total_frame_bytes},
-                {"max_beam", c.limits.max_beam},
-                {"max_n_best", c.limits.max_n_best},
-                {"max_caption_length", c.limits.max_caption_length},
-                {"max_label_bytes", c.limits.max_label_bytes}}},
+              {"limits", limits},
               {"log_level", c.log_level}};
 }
 
@@ -132,7 +117,7 @@ void validate_config(const ServerConfig& c) {
   CLASP_CHECK(c.dds.queue_capacity >= 1 && c.dds.queue_capacity <= 100000, "dds.queue_capacity = ",
               c.dds.queue_capacity, " is outside 1..100000");
   CLASP_CHECK(c.dds.health_period_s >= 0 && c.dds.health_period_s <= 3600, "dds.health_period_s out of range");
-  CLASP_CHECK(c.limits.max_k >= 1 && c.limits.max_text_bytes >= 1 && c.limits.max_steps >= 1, "limits must be >= 1");
+  validate_limits(c.limits);
   static const std::set<std::string> levels = {"trace", "debug", "info", "warn", "error", "critical", "off"};
   CLASP_CHECK(levels.count(c.log_level), "log_level '", c.log_level, "' is not a spdlog level");
 }

@@ -15,20 +15,19 @@ namespace clasp::server {
 
 struct ServerConfig {
   std::string server_id = "clasp-0";
-  // Model: a ClaspModel checkpoint path, or "standin:F:D" for the stand-in encoders (server/standin.h).
+  // Model: a ClaspModel checkpoint (CLASPMDL file).
   std::string model = "data/clasp-default.model";
-  // Captioning heads (a clasp-eval-aux "clasp-aux" file trained on that model); "" = no captioner,
-  // caption requests are answered kUnsupported.
+  // Captioning heads trained on that model (a heads file or a bundle carrying them, as the shipped
+  // model does); "" = no captioner, caption requests are answered kUnsupported.
   std::string captioner = "";
-  // Index: an index/factory.h string ("Flat", "HNSW32,ef=64") for the real index, or "log" for the
-  // stand-in exact store with its own log (server/standin.h).
+  // Index: an index/factory.h string ("Flat", "HNSW32,ef=64").
   std::string index_type = "Flat";
   std::string index_dir = "";        // where the index and its log live; "" = memory only
   std::string score = "";            // default score; "" = the index's first
   uint32_t shard = 0;
   uint32_t num_shards = 1;
   DdsServerOptions dds;              // domain, profile, workers, queue_capacity, health_period_s
-  Limits limits;
+  Limits limits;                     // request limits (idl/limits.h)
   std::string log_level = "info";    // spdlog level name
 };
 

@@ -8,7 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "server/dds_server.h"
-#include "server/engines.h"
+#include "server/engine_factory.h"
 #include "server/service.h"
 
 namespace clasp::server {

@@ -1,8 +1,9 @@
 // The two things the service core needs, as small interfaces of its own so that it can be tested
 // in-process and knows nothing of how they are built: a Model (text and behaviour encoders, an
 // optional frame encoder and captioner) and a Store (the index of behaviour distributions with
-// their labels). server/clasp_engine.h adapts the real models/ and index/ to them; the unit tests
-// use a small deterministic engine of their own.
+// their labels). server/clasp_model_adapter.h and server/index_store.h adapt the real models/ and
+// index/ to them (server/engine_factory.h builds them from a config); the tests use doubles of
+// their own (tests/support/engine_doubles.h, tests/server/test_engine.h).
 //
 // Both must be safe to call from several worker threads at once.
 #pragma once
@@ -38,7 +39,8 @@ class Model {
     throw Error(ErrorCode::kUnsupported, "this model has no frame encoder: send per-step features");
   }
   virtual bool can_caption() const { return false; }
-  /// Beam search from a behaviour embedding: up to n_best captions, best first.
+  /// Beam search from a behaviour embedding: up to n_best captions, best first. The service calls
+  /// it with ranges already validated (1 <= n_best <= beam, max_length >= 1: idl/limits.h).
   virtual std::vector<api::Caption> caption(const api::Embedding& z, uint32_t beam, uint32_t n_best,
                                             uint32_t max_length) {
     throw Error(ErrorCode::kUnsupported, "this model has no captioner");

@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "JSON config file (see deploy/clasp.json)");
   app.add_option("--domain", domain, "DDS domain id 0..230 (default: $CLASP_DDS_DOMAIN, else 0)");
   app.add_option("--profile", profile, "Fast DDS XML profile with a clasp_participant profile");
-  app.add_option("--model", model, "model checkpoint, or standin:F:D");
-  app.add_option("--captioner", captioner, "captioning heads (clasp-eval-aux train output); \"none\" turns captioning off");
+  app.add_option("--model", model, "trained model file (CLASPMDL)");
+  app.add_option("--captioner", captioner, "captioning heads, or a model file bundling them; \"none\" turns captioning off");
   app.add_option("--index-dir", index_dir, "directory of the index and its log");
   app.add_option("--server-id", server_id, "name of this daemon in replies and status");
   app.add_option("--shard", shard, "shard served by this daemon");

@@ -1,5 +1,6 @@
 #include "server/validate.h"
 
+#include <cctype>
 #include <cmath>
 #include <string>
 
@@ -29,7 +30,18 @@ bool valid_utf8(const std::string& s) {
   return true;
 }
 
+// "NAME = V is outside 1..MAX", the one wording of every count's range.
+void check_count(const char* name, uint64_t value, uint64_t max, const char* bound = "") {
+  CLASP_CHECK(value >= 1 && value <= max, name, " = ", value, " is outside 1..", max, bound);
+}
+
 }  // namespace
+
+void validate_limits(const Limits& limits) {
+  api::for_each_limit(limits, [](const char* name, uint64_t max) {
+    CLASP_CHECK(max >= 1, "limits.", name, " = ", max, " admits no value; it must be >= 1");
+  });
+}
 
 void validate_text(const std::string& text, const Limits& limits, const char* what) {
   CLASP_CHECK(!text.empty(), what, " is empty");
@@ -85,8 +97,9 @@ void validate_embedding(const api::Embedding& e, uint32_t embed_dim) {
 }
 
 void validate(const api::RetrieveRequest& r, const Limits& limits, uint32_t feature_dim, uint32_t embed_dim) {
-  CLASP_CHECK(r.k >= 1 && r.k <= limits.max_k, "k = ", r.k, " is outside 1..", limits.max_k);
-  CLASP_CHECK(r.label_prefix.size() <= limits.max_label_bytes, "label_prefix is too long");
+  check_count("k", r.k, limits.max_k);
+  CLASP_CHECK(r.label_prefix.size() <= limits.max_label_bytes, "label_prefix has ", r.label_prefix.size(),
+              " bytes; the limit is ", limits.max_label_bytes);
   switch (r.kind) {
     case api::QueryKind::kText: validate_text(r.text, limits, "query text"); break;
     case api::QueryKind::kBehaviour: validate_trajectory(r.behaviour, limits, feature_dim); break;
@@ -96,10 +109,11 @@ void validate(const api::RetrieveRequest& r, const Limits& limits, uint32_t feat
 }
 
 void validate(const api::CaptionRequest& r, const Limits& limits, uint32_t feature_dim) {
-  CLASP_CHECK(r.beam >= 1 && r.beam <= limits.max_beam, "beam = ", r.beam, " is outside 1..", limits.max_beam);
-  CLASP_CHECK(r.n_best >= 1 && r.n_best <= r.beam, "n_best = ", r.n_best, " is outside 1..beam (", r.beam, ")");
-  CLASP_CHECK(r.max_length >= 1 && r.max_length <= limits.max_caption_length, "max_length = ", r.max_length,
-              " is outside 1..", limits.max_caption_length);
+  check_count("beam", r.beam, limits.max_beam);
+  // n_best is bounded by the beam (a beam holds that many hypotheses) and by the limit.
+  if (r.n_best > r.beam) check_count("n_best", r.n_best, r.beam, " (the beam)");
+  check_count("n_best", r.n_best, limits.max_n_best, " (max_n_best)");
+  check_count("max_length", r.max_length, limits.max_caption_length);
   if (r.behaviour.steps == 0 && r.behaviour.features.empty() && r.behaviour.frames.empty()) return;  // by id
   validate_trajectory(r.behaviour, limits, feature_dim);
 }

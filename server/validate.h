@@ -1,26 +1,22 @@
-// Request validation: every request is checked here before it reaches the model or the index, so
-// bad input (empty or oversize text, NaN/Inf, wrong shapes or widths, k out of range) becomes an
-// kInvalidArgument error naming the field, never a crash.
+// Request validation, the one check of every request field: the service (server/service.h) runs
+// it before a request reaches the model or the index, against the table of idl/limits.h, so bad
+// input (empty or oversize text, NaN/Inf, wrong shapes or widths, k, beam, n_best or max_length
+// out of range) becomes a kInvalidArgument error naming the field, never a crash. The layers
+// below assert these ranges as invariants instead of checking them again.
 #pragma once
 
 #include <cstdint>
 
 #include "idl/api.h"
+#include "idl/limits.h"
 
 namespace clasp::server {
 
-/// Size limits; the defaults keep one request well under the 8 MiB SHM segment.
-struct Limits {
-  uint32_t max_text_bytes = 1024;        // instruction / query text, UTF-8 bytes
-  uint32_t max_k = 1000;
-  uint32_t max_steps = 1024;             // T
-  uint64_t max_frame_bytes = 1u << 20;   // one encoded frame
-  uint64_t max_total_frame_bytes = 64ull << 20;
-  uint32_t max_beam = 64;
-  uint32_t max_n_best = 16;
-  uint32_t max_caption_length = 64;      // tokens
-  uint32_t max_label_bytes = 256;
-};
+/// The daemon's limits: the table of idl/limits.h, read from the config's "limits" section.
+using Limits = api::RequestLimits;
+
+/// Throws kInvalidArgument unless every limit admits at least one value (each maximum >= 1).
+void validate_limits(const Limits& limits);
 
 /// Throws clasp::Error(kInvalidArgument) naming the first bad field.
 void validate_text(const std::string& text, const Limits& limits, const char* what);

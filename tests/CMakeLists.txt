@@ -18,6 +18,14 @@ function(clasp_test name)
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABEL}" TIMEOUT ${T_TIMEOUT})
 endfunction()
 
+# Test doubles of the service's engines (tests/support/engine_doubles.h), for the server, client,
+# e2e and benchmark code.
+if(TARGET clasp_server)
+  add_library(clasp_engine_doubles STATIC support/engine_doubles.cpp)
+  target_link_libraries(clasp_engine_doubles PUBLIC clasp_server)
+  clasp_test(support_engine_doubles_test SOURCES support/engine_doubles_test.cpp LIBS clasp_engine_doubles)
+endif()
+
 foreach(module IN LISTS CLASP_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

@@ -10,7 +10,8 @@
 //   BM_InProcessCaption / BM_WireCaption   beam-5 captions (with CLASP_BENCH_CAPTIONER)
 //   BM_CaptionDecode        the beam search alone, recomputing every prefix vs key/value-cached
 // Environment: CLASP_BENCH_MODEL a CLASPMDL file (e.g. deploy/data/clasp-default.model; default:
-// the stand-in hash encoder, ~0 cost), CLASP_BENCH_CAPTIONER its captioning heads,
+// the hashing test double of tests/support/engine_doubles.h, ~0 cost), CLASP_BENCH_CAPTIONER its
+// captioning heads,
 // CLASP_BENCH_N behaviours (default 100000, random unit-variance means of the model's width),
 // CLASP_BENCH_INDEX (default "Flat"; e.g. "HNSW32"), CLASP_BENCH_WORKERS the daemon's worker
 // threads (default 2), CLASP_BENCH_LANES its reply lanes (default 8; 1 = one shared reply writer,
@@ -38,25 +39,23 @@
 #include "idl/endpoint.h"
 #include "server/config.h"
 #include "server/dds_server.h"
-#include "server/engines.h"
-#include "server/index_store.h"
-#include "server/service.h"
-#include "server/standin.h"
-#ifdef CLASP_BENCH_HAVE_MODELS
-#include "models/clasp_model.h"
-#endif
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-#ifdef CLASP_BENCH_HAVE_CAPTION
 #include "models/caption/aux_heads.h"
 #include "models/caption/captioner.h"
+#include "models/clasp_model.h"
+#include "server/engine_factory.h"
+#include "server/index_store.h"
+#include "server/service.h"
+#include "tests/support/engine_doubles.h"
+#ifdef _OPENMP
+#include <omp.h>
 #endif
 
 namespace {
 
 using namespace clasp;
 namespace cw = clasp_wire;
+// The trained heads bundle (its LM, mapper and config) of models/.
+using HeadsBundle = caption::AuxHeads;
 
 constexpr uint32_t kK = 10;
 
@@ -76,7 +75,8 @@ const char* kTexts[] = {"push the red moon to the top left corner", "move the bl
 
 std::unique_ptr<server::Model> bench_model() {
   server::ServerConfig c;
-  c.model = env_or("CLASP_BENCH_MODEL", "standin:8:64");
+  c.model = env_or("CLASP_BENCH_MODEL", "");
+  if (c.model.empty()) return std::make_unique<server::testing::HashingModel>(8, 64);
   c.captioner = env_or("CLASP_BENCH_CAPTIONER", "");
   return server::make_model(c);
 }
@@ -159,7 +159,6 @@ void BM_InProcessEncodeText(benchmark::State& state) {
 }
 BENCHMARK(BM_InProcessEncodeText)->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 
-#ifdef CLASP_BENCH_HAVE_MODELS
 // The same encoder called on models::ClaspModel directly, with OpenMP's default thread count:
 // what the daemon did before its adapter ran a request's model work on one thread.
 void BM_InProcessEncodeTextOmpDefault(benchmark::State& state) {
@@ -177,7 +176,6 @@ void BM_InProcessEncodeTextOmpDefault(benchmark::State& state) {
   add_percentiles(state, us);
 }
 BENCHMARK(BM_InProcessEncodeTextOmpDefault)->UseRealTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
-#endif
 
 void BM_InProcessRetrieve(benchmark::State& state) {
   World& w = world();
@@ -407,14 +405,13 @@ void BM_InProcessCaption(benchmark::State& state) {
 }
 BENCHMARK(BM_InProcessCaption)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(1);
 
-#ifdef CLASP_BENCH_HAVE_CAPTION
 // Beam 5 over the captioning heads alone: arg 0 recomputes the whole prefix at every step
 // (prefix_step), arg 1 decodes with the key/value cache (cached_prefix_step, what caption_beam
 // uses). Same embedding and options as the service's caption request.
 void BM_CaptionDecode(benchmark::State& state) {
   const std::string path = env_or("CLASP_BENCH_CAPTIONER", "");
   if (path.empty()) return state.SkipWithError("no CLASP_BENCH_CAPTIONER");
-  static const caption::AuxHeads heads = caption::AuxHeads::load(path);
+  static const HeadsBundle heads = HeadsBundle::load(path);
   World& w = world();
   const auto e = w.model->encode_text(kTexts[0]);
   models::MatF z(1, static_cast<Eigen::Index>(e.mean.size()));
@@ -446,7 +443,6 @@ void BM_CaptionDecode(benchmark::State& state) {
   add_percentiles(state, us);
 }
 BENCHMARK(BM_CaptionDecode)->ArgName("cached")->Arg(0)->Arg(1)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(1);
-#endif
 
 void BM_WireCaption(benchmark::State& state) {
   World& w = world();

@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include "client/eval.h"
 #include "common/error.h"
 
 namespace clasp::client {
@@ -22,13 +21,6 @@ TEST(MergeTopK, OrdersByScoreThenIdAndCuts) {
   EXPECT_EQ(m[3].id, 2u);
   EXPECT_TRUE(merge_top_k({}, 3).empty());
   EXPECT_EQ(merge_top_k(lists, 100).size(), 5u);
-}
-
-TEST(Eval, QuantileNearestRank) {
-  EXPECT_EQ(quantile({}, 0.5), 0.0);
-  EXPECT_EQ(quantile({3, 1, 2}, 0.0), 1.0);
-  EXPECT_EQ(quantile({3, 1, 2}, 0.5), 2.0);
-  EXPECT_EQ(quantile({3, 1, 2}, 0.99), 3.0);
 }
 
 TEST(Client, RejectsBadOptionsAndOutOfRangeDomains) {

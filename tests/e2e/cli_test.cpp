@@ -40,18 +40,11 @@ TEST(Cli, IngestSimulatorDatasetThenQueryAndEval) {
   sim::save_dataset(dir + "/data", ds);
 
   const int domain = testing::unique_domain(40);
-  // The shipped model when present (its features are the sim's state vector), else the stand-in.
-  const std::string shipped = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";
-  const std::string model = std::filesystem::exists(shipped)
-                                ? shipped
-                                : "standin:" + std::to_string(ds.episodes[0].feature_dim) + ":16";
-  // With the shipped model, its captioning heads too (bundled in the same file, as
-  // deploy/clasp.json serves it).
-  const std::string heads = shipped;
-  const bool captions = model == shipped;
-  std::vector<std::string> args = {"--domain", std::to_string(domain), "--model", model, "--index-dir", dir + "/index",
-                                   "--log-level", "warn"};
-  if (captions) args.insert(args.end(), {"--captioner", heads});
+  // The shipped model (its features are the sim's state vector) and its captioning heads, bundled
+  // in the same file, as deploy/clasp.json serves them.
+  const std::string model = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";
+  std::vector<std::string> args = {"--domain", std::to_string(domain), "--model", model, "--captioner", model,
+                                   "--index-dir", dir + "/index", "--log-level", "warn"};
   testing::DaemonProcess daemon(std::string(CLASP_BINARY_DIR) + "/server/clasp-server", args, dir + ".log");
   ASSERT_FALSE(daemon.wait_ready().empty());
   const std::string cli = std::string(CLASP_BINARY_DIR) + "/client/clasp --domain " + std::to_string(domain) + " ";
@@ -78,15 +71,15 @@ TEST(Cli, IngestSimulatorDatasetThenQueryAndEval) {
   EXPECT_GE(j["recall"]["R@10"].get<double>(), j["recall"]["R@1"].get<double>());
 
   // Captions of ingested behaviours: by id, n-best with finite, descending log-probabilities and
-  // lower-case words; by the same episode's trajectory, the same captions. Without heads: unsupported.
-  if (captions) {
+  // lower-case words; by the same episode's trajectory, the same captions.
+  {
     int parsed = 0;
     for (int id : {0, 5, 11}) {
       j = nlohmann::json::parse(run(cli + "caption " + std::to_string(id) + " --beam 5 --n-best 3 --json", &rc));
       EXPECT_EQ(rc, 0) << j.dump();
       ASSERT_EQ(j["captions"].size(), 3u) << j.dump();
-      // Best first in the heads' order: re-ranked in the aligned space (the shipped heads since
-      // session 6) or by log-probability; server_clasp_model_adapter_test checks both orders.
+      // Best first in the heads' order: re-ranked in the aligned space (the shipped heads) or by
+      // log-probability; server_clasp_model_adapter_test checks both orders.
       for (const auto& cap : j["captions"]) {
         const double lp = cap["log_prob"].get<double>();
         const std::string text = cap["text"].get<std::string>();
@@ -105,10 +98,14 @@ TEST(Cli, IngestSimulatorDatasetThenQueryAndEval) {
     }
     // The captioner speaks the instruction grammar most of the time (85 % on unseen, docs/captioning.md).
     EXPECT_GE(parsed, 1);
-  } else {
-    run(cli + "caption 0 2>/dev/null", &rc);
-    EXPECT_EQ(rc, 1);
   }
+  // n_best above the beam is the daemon's to refuse (an error reply, exit 1); without --n-best the
+  // CLI asks for at most the beam.
+  run(cli + "caption 0 --beam 2 --n-best 3 2>/dev/null", &rc);
+  EXPECT_EQ(rc, 1);
+  j = nlohmann::json::parse(run(cli + "caption 0 --beam 1 --json", &rc));
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(j["captions"].size(), 1u);
 
   // A bad request through the CLI: an error reply (exit 1), the daemon keeps serving.
   run(cli + "query ' ' 2>/dev/null", &rc);

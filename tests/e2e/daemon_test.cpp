@@ -1,13 +1,15 @@
 // End to end: the real clasp-server binary as child processes on loopback, each test on a DDS
 // domain of its own, talked to through the client library.
 //
-// Model: $CLASP_E2E_MODEL if set, else the shipped deploy/data/clasp-default.model if it exists,
-// else the stand-in encoders ("standin:8:16", server/standin.h). The in-process reference loads
-// the same model through the same factory. The index is the real one (index/ Flat + DurableIndex).
+// Model: $CLASP_E2E_MODEL if set, else the shipped deploy/data/clasp-default.model. The in-process
+// reference loads the same model through the same factory (server/engine_factory.h). The index is
+// the real one (index/ Flat + DurableIndex).
 #include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <thread>
 
@@ -15,19 +17,13 @@
 
 #include "client/client.h"
 #include "common/rng.h"
-#include "server/engines.h"
+#include "server/clasp_model_adapter.h"
+#include "server/engine_factory.h"
 #include "server/index_store.h"
 #include "server/service.h"
-#include "server/standin.h"
 #include "tests/e2e/daemon_process.h"
-#include "tests/server/dds_domain.h"
-#ifdef CLASP_E2E_CAPTION
-#include <fstream>
-#include <iterator>
-
-#include "server/clasp_model_adapter.h"
 #include "tests/server/caption_order.h"
-#endif
+#include "tests/server/dds_domain.h"
 
 namespace clasp {
 namespace {
@@ -36,8 +32,7 @@ using testing::DaemonProcess;
 
 std::string model_spec() {
   if (const char* e = std::getenv("CLASP_E2E_MODEL")) return e;
-  const std::string shipped = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";
-  return std::filesystem::exists(shipped) ? shipped : "standin:8:16";
+  return std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";
 }
 
 std::unique_ptr<server::Model> load_model() {
@@ -141,7 +136,7 @@ TEST_F(E2E, RoundTripsEqualInProcessAndBadInputIsAnsweredWhileServing) {
     q.score = score;
     EXPECT_EQ(c.retrieve(q).hits, local.retrieve(q).hits) << score;
   }
-  // Caption: the stand-in model has no captioner; the reply says so and the daemon keeps serving.
+  // Caption: this daemon runs without heads; the reply says so and the daemon keeps serving.
   api::CaptionRequest cap;
   cap.behaviour = random_trajectory(rng, 4);
   const auto caption = c.caption(cap);
@@ -198,13 +193,11 @@ TEST_F(E2E, RoundTripsEqualInProcessAndBadInputIsAnsweredWhileServing) {
   EXPECT_EQ(daemon->terminate(), 0);  // graceful SIGTERM exit
 }
 
-#ifdef CLASP_E2E_CAPTION
 // The product's caption path: a daemon serving heads whose "caption" section re-ranks in the
-// aligned space (as deploy/configs/aux-default.json writes them) answers caption requests over DDS,
+// aligned space (as the heads' default training config writes them) answers caption requests over DDS,
 // by id and by trajectory, exactly as the same adapter in-process, best first by re-rank score.
 TEST_F(E2E, ReRankedCaptionsOverDdsEqualInProcess) {
   const std::string spec = model_spec();
-  if (spec.rfind("standin:", 0) == 0) GTEST_SKIP() << "no trained model with heads (stand-in)";
   const std::string file = temp_path("rerank.model");
   testing::write_caption_order_copy(spec, file, true, 0.0);
   const int domain = testing::unique_domain(40);
@@ -247,7 +240,6 @@ TEST_F(E2E, ReRankedCaptionsOverDdsEqualInProcess) {
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("re-ranked in the aligned space"), std::string::npos);
 }
-#endif
 
 TEST_F(E2E, RestartLosesNothingAcknowledgedEvenAfterKill9DuringIngest) {
   const int domain = testing::unique_domain(20);
@@ -296,7 +288,7 @@ TEST_F(E2E, RestartLosesNothingAcknowledgedEvenAfterKill9DuringIngest) {
     EXPECT_GE(st[0].status.index_size, acked.size());
     api::RetrieveRequest q;
     q.text = "anything";
-    q.k = static_cast<uint32_t>(std::min<uint64_t>(st[0].status.index_size, 1000));
+    q.k = static_cast<uint32_t>(std::min<uint64_t>(st[0].status.index_size, api::RequestLimits{}.max_k));
     const auto rep = c.retrieve(q);
     ASSERT_TRUE(rep.info.ok()) << rep.info.message;
     std::set<uint64_t> present;

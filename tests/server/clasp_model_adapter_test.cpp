@@ -15,7 +15,7 @@
 #include "common/rng.h"
 #include "models/caption/aux_heads.h"
 #include "server/service.h"
-#include "server/standin.h"
+#include "server/index_store.h"
 #include "sim/instructions.h"
 #include "tests/server/caption_order.h"
 
@@ -55,7 +55,7 @@ TEST_F(ShippedHeads, CaptionsAnIngestedBehaviourByIdAndByTrajectory) {
   ASSERT_TRUE(model.can_caption());
   EXPECT_NE(model.version().find("+clasp-default.model@"), std::string::npos) << model.version();
   const auto clasp = models::ClaspModel::load(kModel);
-  LogStore store(model.embed_dim(), "");
+  IndexStore store("Flat", model.embed_dim(), "");
   Service service(model, store, ServiceOptions{});
 
   Rng rng(7);
@@ -85,7 +85,9 @@ TEST_F(ShippedHeads, CaptionsAnIngestedBehaviourByIdAndByTrajectory) {
       EXPECT_LT(cap.log_prob, 0.0f) << cap.text;
       // Heads without a "caption" section: best summed log-probability first (re-ranked heads are
       // covered by ReRankingHeadsServeTheAlignedSpaceOrder).
-      if (j > 0 && !model.reranks()) EXPECT_GE(by_id.captions[j - 1].log_prob, cap.log_prob);
+      if (j > 0 && !model.reranks()) {
+        EXPECT_GE(by_id.captions[j - 1].log_prob, cap.log_prob);
+      }
       expect_well_formed(clasp.tokenizer(), cap.text);
     }
     // The n-best are distinct hypotheses.
@@ -117,11 +119,11 @@ TEST_F(ShippedHeads, CaptionsAnIngestedBehaviourByIdAndByTrajectory) {
   EXPECT_THROW(model.caption({{1, 2}, {1, 1}}, 5, 3, 24), Error);
 }
 
-// The "caption" section of the heads decides the order (re-ranking on is the default of
-// deploy/configs/aux-default.json from session 6). On: the n-best come back ordered by the cosine
+// The "caption" section of the heads decides the order (re-ranking on is the default the heads'
+// training config writes). On: the n-best come back ordered by the cosine
 // between z and the model's text embedding of each caption (LM weight 0), best first, cut from the
 // re-ranked whole beam, so the nearest caption of the beam is served even when the beam's own
-// n-best would not put it first. Off (heads before session 6): the beam's n-best by log-probability.
+// n-best would not put it first. Off (older heads): the beam's n-best by log-probability.
 TEST_F(ShippedHeads, ReRankingHeadsServeTheAlignedSpaceOrder) {
   const auto dir = std::filesystem::temp_directory_path() / ("clasp-adapter-rr-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -190,7 +192,7 @@ TEST_F(ShippedHeads, ReRankingHeadsServeTheAlignedSpaceOrder) {
 TEST_F(ShippedHeads, WithoutACaptionerTheServiceAnswersUnsupported) {
   ClaspModelAdapter model(kModel);
   EXPECT_FALSE(model.can_caption());
-  LogStore store(model.embed_dim(), "");
+  IndexStore store("Flat", model.embed_dim(), "");
   Service service(model, store, ServiceOptions{});
   Rng rng(3);
   api::CaptionRequest c;

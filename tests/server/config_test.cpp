@@ -57,8 +57,8 @@ TEST(Config, RelativePathsFollowTheBaseDir) {
   EXPECT_EQ(h.captioner, "/srv/clasp/m.aux");
   EXPECT_EQ(config_from_json(config_to_json(h)).captioner, h.captioner);
   EXPECT_THROW(config_from_json(nlohmann::json{{"captioner", 3}}), Error);
-  const ServerConfig s = config_from_json(nlohmann::json{{"model", "standin:4:8"}}, "/srv/clasp");
-  EXPECT_EQ(s.model, "standin:4:8");
+  const ServerConfig s = config_from_json(nlohmann::json{{"model", "/opt/clasp/m.model"}}, "/srv/clasp");
+  EXPECT_EQ(s.model, "/opt/clasp/m.model");  // absolute paths are kept
 }
 
 }  // namespace

@@ -9,14 +9,15 @@
 
 #include "client/client.h"
 #include "idl/endpoint.h"
-#include "server/standin.h"
 #include "tests/server/dds_domain.h"
 #include "tests/server/test_engine.h"
+#include "tests/support/engine_doubles.h"
 
 namespace clasp::server {
 namespace {
 
 using testing::make_trajectory;
+using testing::ExactLogStore;
 using testing::TestModel;
 
 client::ClientOptions client_options(int domain) {
@@ -39,7 +40,7 @@ struct Daemon {
   }
   int domain;
   TestModel model;
-  LogStore store;
+  ExactLogStore store;
   Service service;
   std::unique_ptr<DdsServer> server;
 };

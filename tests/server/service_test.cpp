@@ -5,18 +5,20 @@
 
 #include <gtest/gtest.h>
 
-#include "server/standin.h"
 #include "tests/server/test_engine.h"
+#include "tests/support/engine_doubles.h"
 
 namespace clasp::server {
 namespace {
 
 using testing::make_trajectory;
+using testing::ExactLogStore;
+using testing::HashingModel;
 using testing::TestModel;
 
 struct Fixture : ::testing::Test {
   TestModel model;
-  LogStore store{4, ""};
+  ExactLogStore store{4, ""};
   Service service{model, store, ServiceOptions{}};
 
   uint64_t ingest(float value, const std::string& label) {
@@ -146,9 +148,9 @@ TEST_F(Fixture, CaptionByIdAndByBehaviour) {
   EXPECT_EQ(by_id.captions, by_traj.captions);  // same embedding, same captions
 }
 
-TEST(Service, StandinModelHasNoCaptioner) {
-  StandinModel model(4, 8);
-  LogStore store(8, "");
+TEST(Service, AModelWithoutCaptionerAnswersUnsupported) {
+  HashingModel model(4, 8);
+  ExactLogStore store(8, "");
   Service service(model, store, {});
   api::CaptionRequest c;
   c.behaviour = make_trajectory(2, 4, 0.f);
@@ -157,7 +159,7 @@ TEST(Service, StandinModelHasNoCaptioner) {
 
 TEST(Service, ShardIdsAreGlobal) {
   TestModel model;
-  LogStore store(4, "");
+  ExactLogStore store(4, "");
   ServiceOptions o;
   o.shard = 2;
   o.num_shards = 3;
@@ -180,7 +182,7 @@ TEST(Service, ShardIdsAreGlobal) {
 
 TEST(Service, StatusReportsSizesAndVersions) {
   TestModel model;
-  LogStore store(4, "");
+  ExactLogStore store(4, "");
   Service service(model, store, {});
   api::IngestRequest r;
   r.behaviour = make_trajectory(2, 4, 0.f);

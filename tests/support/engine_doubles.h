@@ -1,28 +1,26 @@
-// Stand-ins used until models/ (ClaspModel) and index/ (persistence with a write-ahead log) are
-// ready, selected explicitly in the config ("model": "standin:F:D", "index": {"type": "log"}).
-// They are NOT the CLASP model: StandinModel hashes words into a fixed random embedding and pools
-// behaviour features through a fixed random projection. They exist so the daemon, the wire and the
-// end-to-end tests can run; docs/service.md says which figures were measured with them.
+// Test doubles of the service's two engines (server/engine.h), for the server, e2e and benchmark
+// code that needs a Model or a Store without the trained model or the real index. They are NOT
+// CLASP: HashingModel hashes words into a fixed random embedding and pools behaviour features
+// through a fixed random projection; ExactLogStore is an exact in-memory store with a log of its
+// own. The shipped daemon never serves them (server/engine_factory.h).
 #pragma once
 
 #include <cstdint>
-#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <shared_mutex>
 #include <string>
 #include <vector>
 
+#include "common/rng.h"
 #include "server/engine.h"
 
-namespace clasp::server {
+namespace clasp::server::testing {
 
 /// Deterministic, seed-fixed encoders of the right shapes; no captioner, no frame encoder.
-class StandinModel : public Model {
+class HashingModel : public Model {
  public:
-  StandinModel(uint32_t feature_dim, uint32_t embed_dim, uint64_t seed = 7);
-  /// Parses "standin:F:D" (e.g. "standin:32:16"); throws on anything else.
-  static std::unique_ptr<StandinModel> from_spec(const std::string& spec);
+  HashingModel(uint32_t feature_dim, uint32_t embed_dim, uint64_t seed = 7);
   std::string version() const override;
   uint32_t embed_dim() const override { return embed_dim_; }
   uint32_t feature_dim() const override { return feature_dim_; }
@@ -39,11 +37,11 @@ class StandinModel : public Model {
 /// Exact in-memory store with an append-only, checksummed, fsync'd log: every add() is durable
 /// before it returns; opening replays the log and drops a torn last record (kill -9 mid-append).
 /// Scores: "cosine" (of the means, the default), "ip", "w2" (negated 2-Wasserstein squared).
-class LogStore : public Store {
+class ExactLogStore : public Store {
  public:
   /// `dir` empty = memory only (nothing durable; tests). Otherwise `dir`/store.log is created or replayed.
-  LogStore(uint32_t embed_dim, const std::string& dir);
-  ~LogStore() override;
+  ExactLogStore(uint32_t embed_dim, const std::string& dir);
+  ~ExactLogStore() override;
   std::string version() const override;
   uint64_t size() const override;
   std::vector<std::string> scores() const override { return {"cosine", "ip", "w2"}; }
@@ -64,4 +62,8 @@ class LogStore : public Store {
   std::string path_;
 };
 
-}  // namespace clasp::server
+/// Entry `i` of a test collection: random means (unit normal) and sigmas (0.1..1.1) of width `dim`,
+/// label "label<i % 3>", instruction "instruction <i>".
+StoredEntry random_entry(Rng& rng, uint32_t dim, int i);
+
+}  // namespace clasp::server::testing

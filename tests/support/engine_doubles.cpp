@@ -1,4 +1,4 @@
-#include "server/standin.h"
+#include "tests/support/engine_doubles.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <queue>
@@ -16,7 +17,7 @@
 #include "common/checksum.h"
 #include "common/rng.h"
 
-namespace clasp::server {
+namespace clasp::server::testing {
 
 namespace {
 
@@ -36,29 +37,21 @@ void normalise(std::vector<float>& v) {
 
 }  // namespace
 
-StandinModel::StandinModel(uint32_t feature_dim, uint32_t embed_dim, uint64_t seed)
+HashingModel::HashingModel(uint32_t feature_dim, uint32_t embed_dim, uint64_t seed)
     : feature_dim_(feature_dim), embed_dim_(embed_dim), seed_(seed) {
   CLASP_CHECK(feature_dim >= 1 && feature_dim <= 65536 && embed_dim >= 1 && embed_dim <= 4096,
-              "stand-in widths out of range");
+              "hashing model widths out of range");
   Rng rng(seed);
   projection_.resize(size_t{feature_dim + 2} * embed_dim);
   for (float& w : projection_) w = static_cast<float>(rng.normal());
 }
 
-std::unique_ptr<StandinModel> StandinModel::from_spec(const std::string& spec) {
-  unsigned f = 0, d = 0;
-  char tail = 0;
-  CLASP_CHECK(std::sscanf(spec.c_str(), "standin:%u:%u%c", &f, &d, &tail) == 2, "model spec '", spec,
-              "' is not of the form standin:FEATURE_DIM:EMBED_DIM");
-  return std::make_unique<StandinModel>(f, d);
-}
-
-std::string StandinModel::version() const {
-  return "standin-hash/F" + std::to_string(feature_dim_) + "/D" + std::to_string(embed_dim_) + "/seed" +
+std::string HashingModel::version() const {
+  return "hashing-model/F" + std::to_string(feature_dim_) + "/D" + std::to_string(embed_dim_) + "/seed" +
          std::to_string(seed_);
 }
 
-api::Embedding StandinModel::encode_text(std::string_view text) {
+api::Embedding HashingModel::encode_text(std::string_view text) {
   // Bag of lower-cased words, each hashed to a signed unit in one dimension.
   api::Embedding e{std::vector<float>(embed_dim_, 0.f), std::vector<float>(embed_dim_, 0.1f)};
   std::string word;
@@ -77,10 +70,10 @@ api::Embedding StandinModel::encode_text(std::string_view text) {
   return e;
 }
 
-api::Embedding StandinModel::encode_behaviour(std::span<const float> features, std::span<const float> actions,
+api::Embedding HashingModel::encode_behaviour(std::span<const float> features, std::span<const float> actions,
                                               uint32_t steps) {
   CLASP_CHECK(steps > 0 && features.size() == size_t{steps} * feature_dim_ && actions.size() == size_t{steps} * 2,
-              "stand-in encoder: shapes do not match T = ", steps);
+              "hashing model: shapes do not match T = ", steps);
   // Mean-pool [features, actions] over time (F+2), then project to D.
   std::vector<double> pooled(feature_dim_ + 2, 0.0);
   for (uint32_t t = 0; t < steps; ++t) {
@@ -97,7 +90,7 @@ api::Embedding StandinModel::encode_behaviour(std::span<const float> features, s
   return e;
 }
 
-// --- LogStore ---------------------------------------------------------------------------------
+// --- ExactLogStore ------------------------------------------------------------------------------
 //
 // store.log layout: "CLASPLOG" (8 bytes), u32 version = 1, then records:
 //   u32 payload_size, u32 crc32c(payload), payload =
@@ -129,7 +122,7 @@ void write_all(int fd, const void* data, size_t n, const std::string& path) {
 }
 }  // namespace
 
-LogStore::LogStore(uint32_t embed_dim, const std::string& dir) : embed_dim_(embed_dim) {
+ExactLogStore::ExactLogStore(uint32_t embed_dim, const std::string& dir) : embed_dim_(embed_dim) {
   CLASP_CHECK(embed_dim > 0, "store width must be > 0");
   if (dir.empty()) return;
   std::filesystem::create_directories(dir);
@@ -146,11 +139,11 @@ LogStore::LogStore(uint32_t embed_dim, const std::string& dir) : embed_dim_(embe
   }
 }
 
-LogStore::~LogStore() {
+ExactLogStore::~ExactLogStore() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void LogStore::replay(const std::string& path) {
+void ExactLogStore::replay(const std::string& path) {
   FILE* f = std::fopen(path.c_str(), "rb");
   CLASP_CHECK_CODE(f, ErrorCode::kIo, "cannot read ", path);
   std::unique_ptr<FILE, int (*)(FILE*)> guard(f, &std::fclose);
@@ -209,14 +202,14 @@ void LogStore::replay(const std::string& path) {
   }
 }
 
-std::string LogStore::version() const { return "standin-logstore/v" + std::to_string(kLogVersion); }
+std::string ExactLogStore::version() const { return "exact-log-store/v" + std::to_string(kLogVersion); }
 
-uint64_t LogStore::size() const {
+uint64_t ExactLogStore::size() const {
   std::shared_lock lock(mu_);
   return entries_.size();
 }
 
-uint64_t LogStore::add(const StoredEntry& entry) {
+uint64_t ExactLogStore::add(const StoredEntry& entry) {
   CLASP_CHECK(entry.embedding.mean.size() == embed_dim_ && entry.embedding.sigma.size() == embed_dim_,
               "entry width does not match the store width ", embed_dim_);
   std::vector<uint8_t> rec;
@@ -245,13 +238,13 @@ uint64_t LogStore::add(const StoredEntry& entry) {
   return entries_.size() - 1;
 }
 
-std::optional<StoredEntry> LogStore::get(uint64_t local_id) const {
+std::optional<StoredEntry> ExactLogStore::get(uint64_t local_id) const {
   std::shared_lock lock(mu_);
   if (local_id >= entries_.size()) return std::nullopt;
   return entries_[local_id];
 }
 
-std::vector<api::Hit> LogStore::search(const api::Embedding& query, uint32_t k, const std::string& score,
+std::vector<api::Hit> ExactLogStore::search(const api::Embedding& query, uint32_t k, const std::string& score,
                                        const std::string& label_prefix) const {
   CLASP_CHECK(query.mean.size() == embed_dim_, "query width ", query.mean.size(), " != store width ", embed_dim_);
   enum { kCos, kIp, kW2 } kind;
@@ -299,9 +292,20 @@ std::vector<api::Hit> LogStore::search(const api::Embedding& query, uint32_t k, 
   return hits;
 }
 
-void LogStore::flush() {
+void ExactLogStore::flush() {
   std::unique_lock lock(mu_);
   if (fd_ >= 0) ::fsync(fd_);
 }
 
-}  // namespace clasp::server
+StoredEntry random_entry(Rng& rng, uint32_t dim, int i) {
+  StoredEntry e;
+  for (uint32_t d = 0; d < dim; ++d) {
+    e.embedding.mean.push_back(static_cast<float>(rng.normal()));
+    e.embedding.sigma.push_back(static_cast<float>(0.1 + rng.uniform()));
+  }
+  e.label = "label" + std::to_string(i % 3);
+  e.instruction = "instruction " + std::to_string(i);
+  return e;
+}
+
+}  // namespace clasp::server::testing
