@@ -1,6 +1,6 @@
 # clasp_index: the distribution index (exact, graph, diffusion re-ranking, persistence) and its tool.
 add_library(clasp_index STATIC
-  aligned_buffer.cpp gaussian.cpp index.cpp row_codec.cpp vector_store.cpp kernels.cpp scoring.cpp flat_index.cpp hnsw_index.cpp
+  aligned_buffer.cpp gaussian.cpp index.cpp row_codec.cpp vector_store.cpp store_index.cpp kernels.cpp scoring.cpp flat_index.cpp hnsw_index.cpp
   factory.cpp index_io.cpp wal.cpp durable_index.cpp diffusion.cpp eval.cpp)
 target_link_libraries(clasp_index PUBLIC clasp_common OpenMP::OpenMP_CXX Eigen3::Eigen ${CHOLMOD_LIBRARY})
 target_include_directories(clasp_index SYSTEM PUBLIC ${CHOLMOD_INCLUDE_DIR})

@@ -108,10 +108,135 @@ void epilogue_1(const QueryPlan& plan, const VectorStore& s, size_t row0, size_t
   if (i < n) epilogue(plan, s, row0 + i, n - i, dots + i, 1, 0, 1, filter, c);
 }
 
+// A batch of queries laid out for the kernels: one row of padded_dim floats per query (and of
+// its sigma for W2), and the full 32-query tiles packed for the micro-kernel; the queries from
+// rest0 on go through the streaming kernel.
+struct ScanQueries {
+  size_t b = 0, dp = 0;
+  std::vector<QueryPlan> plans;
+  bool two = false;  // W2: a second pass over the sigma matrix, summed
+  AlignedFloats qm, qs;
+  size_t tiles = 0, rest0 = 0;
+  AlignedFloats qtm, qts;
+};
+
+ScanQueries prepare_queries(std::span<const GaussianView> queries, Score score, size_t dp) {
+  ScanQueries q;
+  const size_t b = queries.size();
+  q.b = b;
+  q.dp = dp;
+  q.plans.assign(b, QueryPlan::make(score, dp));
+  q.two = q.plans[0].with_sigma;
+  q.qm.resize(b * dp);
+  q.qs.resize(q.two ? b * dp : 0);
+  for (size_t j = 0; j < b; ++j)
+    q.plans[j].fill(queries[j], dp, q.qm.data() + j * dp, q.two ? q.qs.data() + j * dp : nullptr);
+  q.tiles = b >= kTileQueries ? b / kTileQueries : 0;
+  q.rest0 = q.tiles * kTileQueries;
+  q.qtm.resize(q.tiles * dp * kTileQueries);
+  q.qts.resize(q.two ? q.tiles * dp * kTileQueries : 0);
+  for (size_t t = 0; t < q.tiles; ++t) {
+    kernels::pack_tile32(q.qm.data() + t * kTileQueries * dp, kTileQueries, dp, dp, q.qtm.data() + t * dp * kTileQueries);
+    if (q.two)
+      kernels::pack_tile32(q.qs.data() + t * kTileQueries * dp, kTileQueries, dp, dp, q.qts.data() + t * dp * kTileQueries);
+  }
+  return q;
+}
+
+// Dots of one query against nr coded rows from r0 (the single-query path: fused decoding).
+void stream_dots_1(const VectorStore& s, const float* q, const uint8_t* codes, const float* scales, size_t r0,
+                   size_t nr, float* out) {
+  const uint8_t* rows = codes + r0 * s.row_bytes();
+  const size_t stride = s.stride(), dp = s.padded_dim();
+  switch (s.storage()) {
+    case Storage::kF32: kernels::dots_1(q, reinterpret_cast<const float*>(rows), nr, stride, dp, out); break;
+    case Storage::kF16: kernels::dots_1_f16(q, reinterpret_cast<const uint16_t*>(rows), nr, stride, dp, out); break;
+    case Storage::kI8:
+      kernels::dots_1_i8(q, reinterpret_cast<const int8_t*>(rows), scales + r0, nr, stride, dp, out);
+      break;
+  }
+}
+
+// One thread's buffers: a block's dots (one 32-query tile, the < 32 remaining queries, or the
+// single query) and, for batches over fp16 / int8 rows, the block decoded once into floats
+// (L2-resident) for every query tile to run the fp32 kernels over.
+struct ScanScratch {
+  AlignedFloats dots, dots2, dec_m, dec_s;
+  bool decode;
+  ScanScratch(const VectorStore& s, const ScanQueries& q)
+      : dots(kBlockRows * kTileQueries), dots2(q.two ? kBlockRows * kTileQueries : 0),
+        dec_m(q.b > 1 && s.storage() != Storage::kF32 ? kBlockRows * q.dp : 0),
+        dec_s(q.b > 1 && s.storage() != Storage::kF32 && q.two ? kBlockRows * q.dp : 0),
+        decode(q.b > 1 && s.storage() != Storage::kF32) {}
+  void add2(size_t count) {
+    for (size_t i = 0; i < count; ++i) dots[i] += dots2[i];
+  }
+};
+
+// Rows [r0, r0 + nr) against every query, into the collector.
+void scan_block(const VectorStore& s, const ScanQueries& q, size_t r0, size_t nr, int filter, ScanScratch& w,
+                Collector& c) {
+  const size_t dp = q.dp, stride = s.stride();
+  if (q.b == 1) {
+    stream_dots_1(s, q.qm.data(), s.mean_codes(), s.mean_scales(), r0, nr, w.dots.data());
+    if (q.two) stream_dots_1(s, q.qs.data(), s.sigma_codes(), s.sigma_scales(), r0, nr, w.dots2.data()), w.add2(nr);
+    epilogue_1(q.plans[0], s, r0, nr, w.dots.data(), filter, c);
+    return;
+  }
+  const float* mrows = nullptr;
+  const float* srows = nullptr;
+  if (w.decode) {
+    s.decode_means(r0, nr, w.dec_m.data());
+    mrows = w.dec_m.data();
+    if (q.two) s.decode_sigmas(r0, nr, w.dec_s.data()), srows = w.dec_s.data();
+  } else {
+    mrows = s.mean(r0);
+    srows = q.two ? s.sigma(r0) : nullptr;
+  }
+  for (size_t tile = 0; tile < q.tiles; ++tile) {
+    kernels::dots_tile32(q.qtm.data() + tile * dp * kTileQueries, mrows, nr, stride, dp, w.dots.data());
+    if (q.two)
+      kernels::dots_tile32(q.qts.data() + tile * dp * kTileQueries, srows, nr, stride, dp, w.dots2.data()),
+          w.add2(nr * kTileQueries);
+    epilogue(q.plans[0], s, r0, nr, w.dots.data(), kTileQueries, tile * kTileQueries, kTileQueries, filter, c);
+  }
+  if (q.rest0 < q.b) {
+    const size_t nb = q.b - q.rest0;
+    kernels::dots_multi(q.qm.data() + q.rest0 * dp, nb, dp, mrows, nr, stride, dp, w.dots.data());
+    if (q.two)
+      kernels::dots_multi(q.qs.data() + q.rest0 * dp, nb, dp, srows, nr, stride, dp, w.dots2.data()), w.add2(nr * nb);
+    epilogue(q.plans[0], s, r0, nr, w.dots.data(), nb, q.rest0, nb, filter, c);
+  }
+}
+
+// The blocked scan over every row, split over threads: one collector per thread, to be merged.
+std::vector<Collector> scan(const VectorStore& s, const ScanQueries& q, size_t k_scan, const SearchParams& params) {
+  const size_t n = s.size();
+  const int filter = params.modality ? static_cast<int>(*params.modality) : -1;
+  const int threads_req = params.threads > 0 ? params.threads : omp_get_max_threads();
+  const size_t blocks = (n + kBlockRows - 1) / kBlockRows;
+  const int threads = static_cast<int>(std::min<size_t>(threads_req, blocks));
+  std::vector<Collector> collectors;
+  collectors.reserve(threads);
+  for (int t = 0; t < threads; ++t) collectors.emplace_back(q.b, k_scan);
+#pragma omp parallel num_threads(threads)
+  {
+    Collector& c = collectors[omp_get_thread_num()];
+    ScanScratch w(s, q);
+#pragma omp for schedule(dynamic, kChunkBlocks) nowait
+    for (size_t blk = 0; blk < blocks; ++blk) {
+      const size_t r0 = blk * kBlockRows;
+      scan_block(s, q, r0, std::min(kBlockRows, n - r0), filter, w, c);
+    }
+  }
+  return collectors;
+}
+
 }  // namespace
 
-FlatIndex::FlatIndex(size_t dim, Storage storage) : store_(dim, storage) {}
-FlatIndex::FlatIndex(VectorStore store) : store_(std::move(store)) {}
+FlatIndex::FlatIndex(size_t dim, Storage storage)
+    : StoreIndex(VectorStore(dim, storage), VectorStore::Removal::kSwapLast) {}
+FlatIndex::FlatIndex(VectorStore store) : StoreIndex(std::move(store), VectorStore::Removal::kSwapLast) {}
 
 void FlatIndex::validate(const Item& item) const {
   check_item(item, store_.dim());
@@ -121,11 +246,6 @@ void FlatIndex::validate(const Item& item) const {
 
 std::string FlatIndex::description() const {
   return store_.storage() == Storage::kF32 ? "Flat" : std::string("Flat,") + storage_name(store_.storage());
-}
-
-size_t FlatIndex::size() const {
-  std::shared_lock lock(mu_);
-  return store_.size();
 }
 
 void FlatIndex::add(const Item& item) {
@@ -140,26 +260,6 @@ void FlatIndex::add_batch(std::span<const Item> items) {
   check_batch_ids(items, [&](uint64_t id) { return store_.find(id).has_value(); });
   store_.reserve(store_.size() + items.size());
   for (const Item& it : items) store_.append(it);
-}
-
-bool FlatIndex::remove(uint64_t id) {
-  std::unique_lock lock(mu_);
-  auto r = store_.find(id);
-  if (!r) return false;
-  store_.swap_remove(*r);
-  return true;
-}
-
-std::optional<Item> FlatIndex::get(uint64_t id) const {
-  std::shared_lock lock(mu_);
-  auto r = store_.find(id);
-  if (!r) return std::nullopt;
-  return store_.item(*r);
-}
-
-std::vector<uint64_t> FlatIndex::ids() const {
-  std::shared_lock lock(mu_);
-  return store_.ids();
 }
 
 std::vector<std::vector<Hit>> FlatIndex::search(std::span<const GaussianView> queries, size_t k,
@@ -178,96 +278,8 @@ std::vector<std::vector<Hit>> FlatIndex::search_locked(std::span<const GaussianV
 
   const bool mc = params.score == Score::kMatchProb;
   const size_t k_scan = mc ? (params.mc_candidates == 0 ? n : std::max<size_t>(k, params.mc_candidates)) : k;
-  const size_t dp = store_.padded_dim();
-  std::vector<QueryPlan> plans(b, QueryPlan::make(params.score, dp));
-  const bool two = plans[0].with_sigma;  // W2: a second pass over the sigma matrix, summed
-  AlignedFloats qm(b * dp), qs(two ? b * dp : 0);
-  for (size_t j = 0; j < b; ++j) plans[j].fill(queries[j], dp, qm.data() + j * dp, two ? qs.data() + j * dp : nullptr);
-
-  // Full 32-query tiles go through the micro-kernel; the remainder through the streaming kernel.
-  const size_t tiles = b >= kTileQueries ? b / kTileQueries : 0;
-  const size_t rest0 = tiles * kTileQueries;
-  AlignedFloats qtm(tiles * dp * kTileQueries), qts(two ? tiles * dp * kTileQueries : 0);
-  for (size_t t = 0; t < tiles; ++t) {
-    kernels::pack_tile32(qm.data() + t * kTileQueries * dp, kTileQueries, dp, dp, qtm.data() + t * dp * kTileQueries);
-    if (two)
-      kernels::pack_tile32(qs.data() + t * kTileQueries * dp, kTileQueries, dp, dp, qts.data() + t * dp * kTileQueries);
-  }
-
-  const int filter = params.modality ? static_cast<int>(*params.modality) : -1;
-  const int threads_req = params.threads > 0 ? params.threads : omp_get_max_threads();
-  const size_t blocks = (n + kBlockRows - 1) / kBlockRows;
-  const int threads = static_cast<int>(std::min<size_t>(threads_req, blocks));
-  std::vector<Collector> collectors;
-  collectors.reserve(threads);
-  for (int t = 0; t < threads; ++t) collectors.emplace_back(b, k_scan);
-  const size_t dp_stride = store_.stride();
-  const Storage storage = store_.storage();
-  const size_t row_bytes = store_.row_bytes();
-
-  // Dots of one query against nr coded rows from r0 (the single-query path: fused decoding).
-  auto stream1 = [&](const float* q, const uint8_t* codes, const float* scales, size_t r0, size_t nr, float* out) {
-    const uint8_t* rows = codes + r0 * row_bytes;
-    switch (storage) {
-      case Storage::kF32: kernels::dots_1(q, reinterpret_cast<const float*>(rows), nr, dp_stride, dp, out); break;
-      case Storage::kF16: kernels::dots_1_f16(q, reinterpret_cast<const uint16_t*>(rows), nr, dp_stride, dp, out); break;
-      case Storage::kI8:
-        kernels::dots_1_i8(q, reinterpret_cast<const int8_t*>(rows), scales + r0, nr, dp_stride, dp, out);
-        break;
-    }
-  };
-
-#pragma omp parallel num_threads(threads)
-  {
-    const int t = omp_get_thread_num();
-    Collector& c = collectors[t];
-    // A block's dots: one 32-query tile, the < 32 remaining queries, or the single query at a time.
-    AlignedFloats dots(kBlockRows * kTileQueries), dots2(two ? kBlockRows * kTileQueries : 0);
-    // Batches over fp16 / int8 rows: each block is decoded once into floats (L2-resident), then
-    // every query tile runs the fp32 kernels over it.
-    const bool decode = b > 1 && storage != Storage::kF32;
-    AlignedFloats dec_m(decode ? kBlockRows * dp : 0), dec_s(decode && two ? kBlockRows * dp : 0);
-    auto add2 = [&](size_t count) {
-      for (size_t i = 0; i < count; ++i) dots[i] += dots2[i];
-    };
-#pragma omp for schedule(dynamic, kChunkBlocks) nowait
-    for (size_t blk = 0; blk < blocks; ++blk) {
-      const size_t r0 = blk * kBlockRows;
-      const size_t nr = std::min(kBlockRows, n - r0);
-      if (b == 1) {
-        stream1(qm.data(), store_.mean_codes(), store_.mean_scales(), r0, nr, dots.data());
-        if (two) stream1(qs.data(), store_.sigma_codes(), store_.sigma_scales(), r0, nr, dots2.data()), add2(nr);
-        epilogue_1(plans[0], store_, r0, nr, dots.data(), filter, c);
-        continue;
-      }
-      const float* mrows = nullptr;
-      const float* srows = nullptr;
-      if (decode) {
-        store_.decode_means(r0, nr, dec_m.data());
-        mrows = dec_m.data();
-        if (two) store_.decode_sigmas(r0, nr, dec_s.data()), srows = dec_s.data();
-      } else {
-        mrows = store_.mean(r0);
-        srows = two ? store_.sigma(r0) : nullptr;
-      }
-      for (size_t tile = 0; tile < tiles; ++tile) {
-        kernels::dots_tile32(qtm.data() + tile * dp * kTileQueries, mrows, nr, dp_stride, dp, dots.data());
-        if (two)
-          kernels::dots_tile32(qts.data() + tile * dp * kTileQueries, srows, nr, dp_stride, dp, dots2.data()),
-              add2(nr * kTileQueries);
-        epilogue(plans[0], store_, r0, nr, dots.data(), kTileQueries, tile * kTileQueries, kTileQueries,
-                 filter, c);
-      }
-      if (rest0 < b) {
-        const size_t nb = b - rest0;
-        kernels::dots_multi(qm.data() + rest0 * dp, nb, dp, mrows, nr, dp_stride, dp, dots.data());
-        if (two)
-          kernels::dots_multi(qs.data() + rest0 * dp, nb, dp, srows, nr, dp_stride, dp, dots2.data()), add2(nr * nb);
-        epilogue(plans[0], store_, r0, nr, dots.data(), nb, rest0, nb, filter, c);
-      }
-    }
-  }
-
+  const ScanQueries q = prepare_queries(queries, params.score, store_.padded_dim());
+  const std::vector<Collector> collectors = scan(store_, q, k_scan, params);
   for (size_t j = 0; j < b; ++j) {
     TopK merged(k_scan);
     for (const Collector& c : collectors) merged.merge(c.heaps[j]);
@@ -280,7 +292,7 @@ std::vector<std::vector<Hit>> FlatIndex::search_locked(std::span<const GaussianV
       continue;
     }
     out[j].reserve(best.size());
-    for (const auto& e : best) out[j].push_back({store_.id(e.second), plans[j].score_of(e.first)});
+    for (const auto& e : best) out[j].push_back({store_.id(e.second), q.plans[j].score_of(e.first)});
   }
   return out;
 }

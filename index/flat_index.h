@@ -6,32 +6,26 @@
 // Every score is an inner product plus per-item constants (scoring.h), so distributional scores
 // cost the same scan. Rows may be stored as fp32, fp16 or int8 (row_codec.h; factory "Flat",
 // "Flat,fp16", "Flat,int8"): single queries stream the coded rows through fused decoding kernels
-// (2x / 4x fewer bytes than fp32), batches decode each L2-resident block once for all queries. Locking: see index.h (shared_mutex; searches shared, add/remove exclusive).
+// (2x / 4x fewer bytes than fp32), batches decode each L2-resident block once for all queries. Locking: store_index.h.
 #pragma once
 
 #include <shared_mutex>
 
-#include "index/index.h"
-#include "index/vector_store.h"
+#include "index/store_index.h"
 
 namespace clasp::index {
 
-class FlatIndex final : public Index {
+class FlatIndex final : public StoreIndex {
  public:
   explicit FlatIndex(size_t dim, Storage storage = Storage::kF32);
   /// Wraps a loaded store (index_io); the store may be memory-mapped.
   explicit FlatIndex(VectorStore store);
 
-  size_t dim() const override { return store_.dim(); }
   void validate(const Item& item) const override;
-  size_t size() const override;
   /// "Flat" (fp32 rows), "Flat,fp16" or "Flat,int8".
   std::string description() const override;
   void add(const Item& item) override;
   void add_batch(std::span<const Item> items) override;
-  bool remove(uint64_t id) override;
-  std::optional<Item> get(uint64_t id) const override;
-  std::vector<uint64_t> ids() const override;
   std::vector<std::vector<Hit>> search(std::span<const GaussianView> queries, size_t k,
                                        const SearchParams& params = {}) const override;
 
@@ -43,8 +37,6 @@ class FlatIndex final : public Index {
  private:
   std::vector<std::vector<Hit>> search_locked(std::span<const GaussianView> queries, size_t k,
                                               const SearchParams& params) const;
-  mutable std::shared_mutex mu_;
-  VectorStore store_;
 };
 
 }  // namespace clasp::index

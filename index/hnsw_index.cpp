@@ -25,10 +25,12 @@ HnswGraph::Params graph_params(const HnswParams& p) {
 }  // namespace
 
 HnswIndex::HnswIndex(size_t dim, HnswParams params)
-    : params_(params), store_(dim), graph_(graph_params(params)) {}
+    : StoreIndex(VectorStore(dim), VectorStore::Removal::kTombstone), params_(params),
+      graph_(graph_params(params)) {}
 
 HnswIndex::HnswIndex(VectorStore store, HnswGraph graph, HnswParams params)
-    : params_(params), store_(std::move(store)), graph_(std::move(graph)) {
+    : StoreIndex(std::move(store), VectorStore::Removal::kTombstone), params_(params),
+      graph_(std::move(graph)) {
   norm2_.resize(store_.size());
   for (size_t r = 0; r < store_.size(); ++r)
     norm2_[r] = kernels::dot(store_.mean(r), store_.mean(r), store_.padded_dim());
@@ -39,11 +41,6 @@ std::string HnswIndex::description() const {
          ",efC=" + std::to_string(params_.ef_construction);
 }
 
-size_t HnswIndex::size() const {
-  std::shared_lock lock(mu_);
-  return store_.live();
-}
-
 void HnswIndex::insert_rows(size_t first, size_t count) {
   const size_t dp = store_.padded_dim();
   auto sim = [&](uint32_t a, uint32_t b) {
@@ -51,7 +48,7 @@ void HnswIndex::insert_rows(size_t first, size_t count) {
     return 2.0f * kernels::dot(store_.mean(a), store_.mean(b), dp) - norm2_[a] - norm2_[b];
   };
   // The norm is read at random beside the row: at 1M rows (4 MB of norms) an unprefetched read
-  // was a quarter of the build's time in the graph search (perf, session 4).
+  // was a quarter of the build's time in the graph search (measured with perf).
   auto touch = [&](uint32_t x) {
     prefetch_row(store_.mean(x), dp);
     __builtin_prefetch(&norm2_[x]);
@@ -93,30 +90,6 @@ void HnswIndex::add_batch(std::span<const Item> items) {
     throw;
   }
   insert_rows(first, added);
-}
-
-bool HnswIndex::remove(uint64_t id) {
-  std::unique_lock lock(mu_);
-  auto r = store_.find(id);
-  if (!r) return false;
-  store_.mark_dead(*r);
-  return true;
-}
-
-std::optional<Item> HnswIndex::get(uint64_t id) const {
-  std::shared_lock lock(mu_);
-  auto r = store_.find(id);
-  if (!r) return std::nullopt;
-  return store_.item(*r);
-}
-
-std::vector<uint64_t> HnswIndex::ids() const {
-  std::shared_lock lock(mu_);
-  std::vector<uint64_t> out;
-  out.reserve(store_.live());
-  for (size_t r = 0; r < store_.size(); ++r)
-    if (!store_.dead(r)) out.push_back(store_.id(r));
-  return out;
 }
 
 std::vector<std::vector<Hit>> HnswIndex::search(std::span<const GaussianView> queries, size_t k,

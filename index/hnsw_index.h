@@ -3,15 +3,14 @@
 // (scoring.h keys), so every score is served from the one graph and recall is measured per score
 // against FlatIndex. Removal tombstones the row (it still routes searches, never appears in
 // results); filtered searches widen ef until k matching items are found or the graph is exhausted.
-// Factory strings: "HNSW32" (M = 32), "HNSW16,ef=128,efC=200". Locking: see index.h.
+// Factory strings: "HNSW32" (M = 32), "HNSW16,ef=128,efC=200". Locking: store_index.h.
 #pragma once
 
 #include <memory>
 #include <shared_mutex>
 
 #include "index/hnsw_graph.h"
-#include "index/index.h"
-#include "index/vector_store.h"
+#include "index/store_index.h"
 
 namespace clasp::index {
 
@@ -22,19 +21,14 @@ struct HnswParams {
   uint64_t seed = 42;
 };
 
-class HnswIndex final : public Index {
+class HnswIndex final : public StoreIndex {
  public:
   HnswIndex(size_t dim, HnswParams params);
 
-  size_t dim() const override { return store_.dim(); }
-  size_t size() const override;
   std::string description() const override;
   void add(const Item& item) override;
   /// Builds in parallel (OpenMP threads insert concurrently under per-node locks).
   void add_batch(std::span<const Item> items) override;
-  bool remove(uint64_t id) override;
-  std::optional<Item> get(uint64_t id) const override;
-  std::vector<uint64_t> ids() const override;
   std::vector<std::vector<Hit>> search(std::span<const GaussianView> queries, size_t k,
                                        const SearchParams& params = {}) const override;
 
@@ -49,9 +43,7 @@ class HnswIndex final : public Index {
  private:
   HnswIndex(VectorStore store, HnswGraph graph, HnswParams params);
   void insert_rows(size_t first, size_t count);
-  mutable std::shared_mutex mu_;
   HnswParams params_;
-  VectorStore store_;
   HnswGraph graph_;
   AlignedFloats norm2_;  // |mu|^2 per row, for the build distance (read at random)
 };

@@ -170,6 +170,30 @@ Item VectorStore::item(size_t r) const {
   return it;
 }
 
+std::optional<Item> VectorStore::find_item(uint64_t id) const {
+  const auto r = find(id);
+  if (!r) return std::nullopt;
+  return item(*r);
+}
+
+std::vector<uint64_t> VectorStore::live_ids() const {
+  std::vector<uint64_t> out;
+  out.reserve(live());
+  for (size_t r = 0; r < size(); ++r)
+    if (!dead(r)) out.push_back(id(r));
+  return out;
+}
+
+bool VectorStore::remove(uint64_t id, Removal how) {
+  const auto r = find(id);
+  if (!r) return false;
+  if (how == Removal::kSwapLast)
+    swap_remove(*r);
+  else
+    mark_dead(*r);
+  return true;
+}
+
 void VectorStore::save(BinaryWriter& w) const {
   w.put<uint64_t>(dim_);
   w.put<uint32_t>(static_cast<uint32_t>(storage_));

@@ -78,6 +78,14 @@ class VectorStore {
   static constexpr uint64_t kDeadId = ~0ull;  // reserved; refused as an item id
   /// The item stored at row r (fp16 / int8: the decoded values).
   Item item(size_t r) const;
+  /// The item stored under `id`, or nullopt: every index's get().
+  std::optional<Item> find_item(uint64_t id) const;
+  /// Ids of the rows not tombstoned, in row order.
+  std::vector<uint64_t> live_ids() const;
+  /// How remove() takes a row out: swap_remove (the exact scan) or mark_dead (graph indexes).
+  enum class Removal { kSwapLast, kTombstone };
+  /// Removes the row holding `id`; false when no row does: every index's remove().
+  bool remove(uint64_t id, Removal how);
   void reserve(size_t n);
 
   /// Serialises dim, storage, rows, constants, ids, modalities and metadata (snapshot v2).
