@@ -34,6 +34,65 @@ double length_divisor(int length, double length_penalty) {
   return std::pow(static_cast<double>(length), length_penalty);
 }
 
+
+// Every one-token extension of every live hypothesis, scored at its new length (score =
+// log_prob / divisor), as light-weight (parent, token) entries.
+void extensions(const std::vector<Hypothesis>& live, const models::MatF& lp, double divisor,
+                std::vector<Candidate>& candidates) {
+  candidates.clear();
+  for (size_t b = 0; b < live.size(); ++b) {
+    for (Eigen::Index v = 0; v < lp.cols(); ++v) {
+      const double l = lp(static_cast<Eigen::Index>(b), v);
+      CLASP_CHECK(!std::isnan(l) && l <= 1e-3, "beam search: step returned log-prob ", l,
+                  " (NaN or positive) for token ", v);
+      if (!std::isfinite(l)) continue;
+      const double log_prob = live[b].log_prob + l;
+      candidates.push_back({log_prob / divisor, log_prob,
+                            static_cast<uint32_t>(b), static_cast<int>(v)});
+    }
+  }
+}
+
+// Sorts the first `width + live.size()` candidates into rank order and returns how many that is:
+// only those can be taken (each live hypothesis has one end-token extension, so at most that many
+// ranks pass before `width` live ones are found), and only they get token sequences.
+size_t rank_extensions(const std::vector<Hypothesis>& live, size_t width,
+                       std::vector<Candidate>& candidates) {
+  // Best score first; ties on the token sequence, i.e. the parent's tokens, then the new token.
+  const auto ranks_before = [&live](const Candidate& a, const Candidate& c) {
+    if (a.score != c.score) return a.score > c.score;
+    if (a.parent != c.parent) return live[a.parent].tokens < live[c.parent].tokens;
+    return a.token < c.token;
+  };
+  const size_t keep = std::min(candidates.size(), width + live.size());
+  std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(keep),
+                    candidates.end(), ranks_before);
+  return keep;
+}
+
+// The next beam from the top-`width` ranked candidates: finished ones retire to `finished`; live
+// ones are kept until `width` live hypotheses exist (the next-ranked live candidates replace
+// retired ones, so the beam stays full while there is anything to extend).
+std::vector<Hypothesis> advance(const std::vector<Hypothesis>& live,
+                                const std::vector<Candidate>& candidates, size_t keep,
+                                size_t width, int len, int end_token,
+                                std::vector<Hypothesis>& finished) {
+  std::vector<Hypothesis> next;
+  for (size_t r = 0; r < keep && next.size() < width; ++r) {
+    const Candidate& c = candidates[r];
+    const bool finished_now = c.token == end_token;
+    if (finished_now && r >= width) continue;
+    Hypothesis h;
+    h.log_prob = c.log_prob;
+    h.score = c.score;
+    h.finished = finished_now;
+    h.tokens.reserve(static_cast<size_t>(len));
+    h.tokens = live[c.parent].tokens;
+    h.tokens.push_back(c.token);
+    (finished_now ? finished : next).push_back(std::move(h));
+  }
+  return next;
+}
 }  // namespace
 
 double length_normalised(double log_prob, int length, double length_penalty) {
@@ -62,51 +121,10 @@ std::vector<Hypothesis> beam_search(const StepFn& step, const BeamOptions& o) {
       CLASP_CHECK(o.end_token < lp.cols(), "beam search: end token ", o.end_token,
                   " outside a vocabulary of ", lp.cols());
 
-    // Every one-token extension of every live hypothesis, scored at its new length. Only the top
-    // `width + live.size()` can be taken below (each live hypothesis has one end-token extension,
-    // so at most that many ranks pass before `width` live ones are found): rank light-weight
-    // (parent, token) entries and copy token sequences for those alone.
     const double divisor = length_divisor(len, o.length_penalty);  // one pow per step, not per candidate
-    candidates.clear();
-    for (size_t b = 0; b < live.size(); ++b) {
-      for (Eigen::Index v = 0; v < lp.cols(); ++v) {
-        const double l = lp(static_cast<Eigen::Index>(b), v);
-        CLASP_CHECK(!std::isnan(l) && l <= 1e-3, "beam search: step returned log-prob ", l,
-                    " (NaN or positive) for token ", v);
-        if (!std::isfinite(l)) continue;
-        const double log_prob = live[b].log_prob + l;
-        candidates.push_back({log_prob / divisor, log_prob,
-                              static_cast<uint32_t>(b), static_cast<int>(v)});
-      }
-    }
-    // Best score first; ties on the token sequence, i.e. the parent's tokens, then the new token.
-    const auto ranks_before = [&live](const Candidate& a, const Candidate& c) {
-      if (a.score != c.score) return a.score > c.score;
-      if (a.parent != c.parent) return live[a.parent].tokens < live[c.parent].tokens;
-      return a.token < c.token;
-    };
-    const size_t keep = std::min(candidates.size(), width + live.size());
-    std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(keep),
-                      candidates.end(), ranks_before);
-
-    // Top-`width` candidates by rank: finished ones retire to the pool; live ones are kept until
-    // `width` live hypotheses exist (the next-ranked live candidates replace retired ones, so the
-    // beam stays full while there is anything to extend).
-    std::vector<Hypothesis> next;
-    for (size_t r = 0; r < keep && next.size() < width; ++r) {
-      const Candidate& c = candidates[r];
-      const bool finished_now = c.token == o.end_token;
-      if (finished_now && r >= width) continue;
-      Hypothesis h;
-      h.log_prob = c.log_prob;
-      h.score = c.score;
-      h.finished = finished_now;
-      h.tokens.reserve(static_cast<size_t>(len));
-      h.tokens = live[c.parent].tokens;
-      h.tokens.push_back(c.token);
-      (finished_now ? finished : next).push_back(std::move(h));
-    }
-    live = std::move(next);
+    extensions(live, lp, divisor, candidates);
+    const size_t keep = rank_extensions(live, width, candidates);
+    live = advance(live, candidates, keep, width, len, o.end_token, finished);
 
     // With alpha = 0 scores only fall as hypotheses grow, so once n_best finished ones beat the
     // best live hypothesis nothing can overtake them.

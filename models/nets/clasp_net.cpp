@@ -8,6 +8,128 @@
 
 namespace clasp::models {
 
+namespace {
+
+// What one batch's forward keeps for its backward.
+template <typename S>
+struct Pass {
+  GaussianOut<S> gt, gb;  // text rows: the B paired texts, then the negatives
+  typename TextEncoderT<S>::Cache ct;
+  typename BehaviourEncoderT<S>::Cache cb;
+  Eigen::Index pairs = 0;  // B
+  int samples = 1;
+  std::vector<Mat<S>> zt, zb, et, eb;  // per sample: the embeddings and their noise
+  std::vector<ClipLossCache<S>> cc;
+  Mat<S> dmt, dst, dmb, dsb;  // gradients of the means and sigmas, text and behaviour
+  Mat<S> dxt, dxb;            // the extra terms' gradients of sample 0
+};
+
+template <typename S>
+void encode(ClaspNetT<S>& net, const ClaspBatch<S>& batch, Rng* drop, Pass<S>& p) {
+  p.pairs = static_cast<Eigen::Index>(batch.tokens.size());
+  if (batch.negative_tokens.empty()) {
+    net.text().forward(batch.tokens, p.gt, p.ct, drop);
+  } else {  // the negatives are rows B.. of the text side: one encoder pass over all of them
+    std::vector<std::vector<int>> texts = batch.tokens;
+    texts.insert(texts.end(), batch.negative_tokens.begin(), batch.negative_tokens.end());
+    net.text().forward(texts, p.gt, p.ct, drop);
+  }
+  net.behaviour().forward(batch.steps, batch.layout, p.gb, p.cb, drop);
+}
+
+// The CLIP term, averaged over the samples. One (z_text, z_behaviour) pair per sample; sample 0
+// is drawn first (et then eb), so one sample reproduces the single-sample objective draw for draw.
+template <typename S>
+double clip_forward(ClaspNetT<S>& net, Rng& eps_rng, Pass<S>& p) {
+  const bool distributional = net.config().distributional;
+  const int samples = distributional ? net.config().samples : 1;
+  p.samples = samples;
+  p.zt.resize(samples), p.zb.resize(samples), p.et.resize(samples), p.eb.resize(samples);
+  p.cc.resize(samples);
+  double clip = 0;
+  for (int k = 0; k < samples; ++k) {
+    if (distributional) {
+      p.et[k] = standard_normal<S>(p.gt.mu.rows(), p.gt.mu.cols(), eps_rng);
+      p.eb[k] = standard_normal<S>(p.gb.mu.rows(), p.gb.mu.cols(), eps_rng);
+      reparam_forward(p.gt.mu, p.gt.sigma, p.et[k], p.zt[k]);
+      reparam_forward(p.gb.mu, p.gb.sigma, p.eb[k], p.zb[k]);
+    } else {
+      p.zt[k] = p.gt.mu;
+      p.zb[k] = p.gb.mu;
+    }
+    clip += clip_loss_forward(p.zt[k], p.zb[k], net.log_scale().value(0, 0), p.cc[k]);
+  }
+  return clip / samples;
+}
+
+// The KL terms (weight kl_weight * b1), with their gradients when `backward`.
+template <typename S>
+void regularise(const ClaspNetT<S>& net, const ClaspBatch<S>& batch, S b1, bool backward, Pass<S>& p,
+                ClaspLosses& l) {
+  const S w = static_cast<S>(net.config().kl_weight) * b1;
+  const Eigen::Index pairs = p.pairs;
+  p.dmt = Mat<S>::Zero(p.gt.mu.rows(), p.gt.mu.cols()), p.dst = p.dmt;
+  p.dmb = Mat<S>::Zero(p.gb.mu.rows(), p.gb.mu.cols()), p.dsb = p.dmb;
+  if (batch.negative_tokens.empty()) {
+    l.kl_text = kl_standard_normal<S>(p.gt.mu, p.gt.sigma, backward ? w : S(0), &p.dmt, &p.dst);
+  } else {  // the KL regularises the paired texts only: negatives enter the CLIP term alone
+    Mat<S> dm = Mat<S>::Zero(pairs, p.gt.mu.cols()), ds = dm;
+    l.kl_text = kl_standard_normal<S>(Mat<S>(p.gt.mu.topRows(pairs)), Mat<S>(p.gt.sigma.topRows(pairs)),
+                                      backward ? w : S(0), &dm, &ds);
+    p.dmt.topRows(pairs) = dm;
+    p.dst.topRows(pairs) = ds;
+  }
+  l.kl_behaviour = kl_standard_normal<S>(p.gb.mu, p.gb.sigma, backward ? w : S(0), &p.dmb, &p.dsb);
+}
+
+// The extra terms of `aux` on sample 0 of the paired rows: their loss joins the total, their
+// gradients wait for the backward pass.
+template <typename S>
+void add_extra_terms(const AuxLoss<S>& aux, Pass<S>& p, ClaspLosses& l) {
+  const Eigen::Index pairs = p.pairs;
+  p.dxt = Mat<S>::Zero(p.gt.mu.rows(), p.gt.mu.cols());
+  p.dxb = Mat<S>::Zero(p.gb.mu.rows(), p.gb.mu.cols());
+  if (!aux.terms) return;
+  Mat<S> dxt_pairs = Mat<S>::Zero(pairs, p.gt.mu.cols());
+  l.extra = aux.terms(Mat<S>(p.zt[0].topRows(pairs)), p.zb[0], dxt_pairs, p.dxb);
+  CLASP_CHECK(dxt_pairs.rows() == pairs && dxt_pairs.cols() == p.gt.mu.cols() &&
+                  p.dxb.rows() == p.gb.mu.rows() && p.dxb.cols() == p.gb.mu.cols(),
+              "CLASP batch: extra-loss gradients have the wrong shape");
+  p.dxt.topRows(pairs) = dxt_pairs;
+  l.total += l.extra;
+}
+
+// Every sample's CLIP gradient (weight b1 / samples), plus the extra terms' on sample 0, through
+// the reparameterisation into both encoders.
+template <typename S>
+void backpropagate(ClaspNetT<S>& net, S b1, Pass<S>& p) {
+  const bool distributional = net.config().distributional;
+  const S per_sample = b1 / static_cast<S>(p.samples);
+  for (int k = 0; k < p.samples; ++k) {
+    Mat<S> dzt, dzb;
+    S dls = 0;
+    clip_loss_backward(p.cc[k], dzt, dzb, dls);
+    dzt *= per_sample;
+    dzb *= per_sample;
+    if (k == 0) {
+      dzt += p.dxt;
+      dzb += p.dxb;
+    }
+    if (net.config().learn_temperature) net.log_scale().grad(0, 0) += per_sample * dls;
+    if (distributional) {
+      reparam_backward(p.et[k], dzt, p.dmt, p.dst);
+      reparam_backward(p.eb[k], dzb, p.dmb, p.dsb);
+    } else {
+      p.dmt += dzt;
+      p.dmb += dzb;
+    }
+  }
+  net.text().backward(p.ct, p.dmt, p.dst);
+  net.behaviour().backward(p.cb, p.dmb, p.dsb);
+}
+
+}  // namespace
+
 template <typename S>
 ClaspNetT<S>::ClaspNetT(const ClaspNetConfig& c, Rng& rng)
     : config_(c), text_("text", c.text, rng), behaviour_("behaviour", c.behaviour, rng),
@@ -35,90 +157,18 @@ ClaspLosses ClaspNetT<S>::compute(const ClaspBatch<S>& batch, uint64_t seed, boo
               " behaviours");
   Rng drop_rng = Rng::stream(seed, 1);
   Rng eps_rng = Rng::stream(seed, 2);
-  Rng* drop = train ? &drop_rng : nullptr;
-  GaussianOut<S> gt, gb;
-  typename TextEncoderT<S>::Cache ct;
-  typename BehaviourEncoderT<S>::Cache cb;
-  const Eigen::Index pairs = static_cast<Eigen::Index>(batch.tokens.size());
-  if (batch.negative_tokens.empty()) {
-    text_.forward(batch.tokens, gt, ct, drop);
-  } else {  // the negatives are rows B.. of the text side: one encoder pass over all of them
-    std::vector<std::vector<int>> texts = batch.tokens;
-    texts.insert(texts.end(), batch.negative_tokens.begin(), batch.negative_tokens.end());
-    text_.forward(texts, gt, ct, drop);
-  }
-  behaviour_.forward(batch.steps, batch.layout, gb, cb, drop);
-  // One (z_text, z_behaviour) pair per sample; sample 0 is drawn first (et then eb), so one
-  // sample reproduces the single-sample objective draw for draw.
-  const int samples = config_.distributional ? config_.samples : 1;
-  std::vector<Mat<S>> zt(samples), zb(samples), et(samples), eb(samples);
-  std::vector<ClipLossCache<S>> cc(samples);
+  Pass<S> p;
+  encode(*this, batch, train ? &drop_rng : nullptr, p);
   ClaspLosses l;
-  for (int k = 0; k < samples; ++k) {
-    if (config_.distributional) {
-      et[k] = standard_normal<S>(gt.mu.rows(), gt.mu.cols(), eps_rng);
-      eb[k] = standard_normal<S>(gb.mu.rows(), gb.mu.cols(), eps_rng);
-      reparam_forward(gt.mu, gt.sigma, et[k], zt[k]);
-      reparam_forward(gb.mu, gb.sigma, eb[k], zb[k]);
-    } else {
-      zt[k] = gt.mu;
-      zb[k] = gb.mu;
-    }
-    l.clip += clip_loss_forward(zt[k], zb[k], log_scale_.value(0, 0), cc[k]);
-  }
-  l.clip /= samples;
-  const S b1 = static_cast<S>(aux.align_weight);
-  const S w = static_cast<S>(config_.kl_weight) * b1;
-  Mat<S> dmt = Mat<S>::Zero(gt.mu.rows(), gt.mu.cols()), dst = dmt;
-  Mat<S> dmb = Mat<S>::Zero(gb.mu.rows(), gb.mu.cols()), dsb = dmb;
-  if (batch.negative_tokens.empty()) {
-    l.kl_text = kl_standard_normal<S>(gt.mu, gt.sigma, backward ? w : S(0), &dmt, &dst);
-  } else {  // the KL regularises the paired texts only: negatives enter the CLIP term alone
-    Mat<S> dm = Mat<S>::Zero(pairs, gt.mu.cols()), ds = dm;
-    l.kl_text = kl_standard_normal<S>(Mat<S>(gt.mu.topRows(pairs)), Mat<S>(gt.sigma.topRows(pairs)),
-                                      backward ? w : S(0), &dm, &ds);
-    dmt.topRows(pairs) = dm;
-    dst.topRows(pairs) = ds;
-  }
-  l.kl_behaviour = kl_standard_normal<S>(gb.mu, gb.sigma, backward ? w : S(0), &dmb, &dsb);
+  l.clip = clip_forward(*this, eps_rng, p);
+  regularise(*this, batch, static_cast<S>(aux.align_weight), backward, p, l);
   l.total = aux.align_weight * (l.clip + config_.kl_weight * (l.kl_text + l.kl_behaviour));
-  Mat<S> dxt = Mat<S>::Zero(gt.mu.rows(), gt.mu.cols());
-  Mat<S> dxb = Mat<S>::Zero(gb.mu.rows(), gb.mu.cols());
-  if (aux.terms) {
-    Mat<S> dxt_pairs = Mat<S>::Zero(pairs, gt.mu.cols());
-    l.extra = aux.terms(Mat<S>(zt[0].topRows(pairs)), zb[0], dxt_pairs, dxb);
-    CLASP_CHECK(dxt_pairs.rows() == pairs && dxt_pairs.cols() == gt.mu.cols() &&
-                    dxb.rows() == gb.mu.rows() && dxb.cols() == gb.mu.cols(),
-                "CLASP batch: extra-loss gradients have the wrong shape");
-    dxt.topRows(pairs) = dxt_pairs;
-    l.total += l.extra;
-  }
+  add_extra_terms(aux, p, l);
   l.temperature = std::exp(-static_cast<double>(log_scale_.value(0, 0)));
-  l.sigma_text = static_cast<double>(gt.sigma.topRows(pairs).mean());
-  l.sigma_behaviour = static_cast<double>(gb.sigma.mean());
+  l.sigma_text = static_cast<double>(p.gt.sigma.topRows(p.pairs).mean());
+  l.sigma_behaviour = static_cast<double>(p.gb.sigma.mean());
   if (!backward) return l;
-  const S per_sample = b1 / static_cast<S>(samples);
-  for (int k = 0; k < samples; ++k) {
-    Mat<S> dzt, dzb;
-    S dls = 0;
-    clip_loss_backward(cc[k], dzt, dzb, dls);
-    dzt *= per_sample;
-    dzb *= per_sample;
-    if (k == 0) {
-      dzt += dxt;
-      dzb += dxb;
-    }
-    if (config_.learn_temperature) log_scale_.grad(0, 0) += per_sample * dls;
-    if (config_.distributional) {
-      reparam_backward(et[k], dzt, dmt, dst);
-      reparam_backward(eb[k], dzb, dmb, dsb);
-    } else {
-      dmt += dzt;
-      dmb += dzb;
-    }
-  }
-  text_.backward(ct, dmt, dst);
-  behaviour_.backward(cb, dmb, dsb);
+  backpropagate(*this, static_cast<S>(aux.align_weight), p);
   return l;
 }
 
