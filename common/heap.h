@@ -4,7 +4,7 @@
 // temporaries. glibc's defaults give large blocks back to the kernel as soon as they are freed
 // (heap trimming above 128 KiB, mmap for blocks above a dynamic threshold), so the next request
 // page-faults the same memory in again: at beam 64 a quarter of a caption's CPU time went to page
-// faults (docs/captioning.md, "Session 16"). Keeping freed memory for reuse removes that.
+// faults (measured with perf, docs/captioning.md). Keeping freed memory for reuse removes that.
 #pragma once
 
 namespace clasp {

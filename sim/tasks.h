@@ -1,6 +1,6 @@
 // Language-Table's five evaluation task families: how a target is drawn for a layout, the live
-// target the demonstrator steers to, and the success predicate (radii from
-// /work/shared/notes/language-table.md section 3.2, all in metres from the pushed block's centre).
+// target the demonstrator steers to, and the success predicate (radii from Language-Table's task
+// definitions, as the project's notes record them; all in metres from the pushed block's centre).
 #pragma once
 
 #include <optional>

@@ -264,12 +264,20 @@ struct FrameEncoder::Impl {
     return best;
   }
 
-  // Splits one blob holding both blocks of a colour: `convex` (cube/pentagon) and `concave`
-  // (moon/star). The convex block survives an erosion that removes the thin concave one, which
-  // seeds its position; its yaw is scanned; the rest of the blob seeds the other; then both are
-  // refined together.
-  void split(const Blob& blob, Shape convex, Shape concave, Pose& pc, Pose& pk) {
-    // Erode the blob's mask by a metric disc (~14 mm) drawn as an ellipse in pixels.
+  // The metric centroid of a pixel set.
+  Vec2 centroid_of(const std::vector<int>& pix) const {
+    double s = 0, sx = 0, sy = 0;
+    for (int k : pix) {
+      s += pa[k];
+      sx += pa[k] * px[k];
+      sy += pa[k] * py[k];
+    }
+    return {sx / s, sy / s};
+  }
+
+  // What survives eroding the blob's mask by a metric disc (~14 mm, smaller if nothing does),
+  // drawn as an ellipse in pixels: its largest component's pixels, or none.
+  std::vector<int> eroded_core(const Blob& blob) {
     cv::Rect r;
     {
       int i0 = W, i1 = 0, j0 = H, j1 = 0;
@@ -296,29 +304,24 @@ struct FrameEncoder::Impl {
       int best = 1;
       for (int l = 2; l < nl; ++l)
         if (stats.at<int>(l, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = l;
-      core.clear();
       for (int j = 0; j < labels.rows; ++j)
         for (int i = 0; i < labels.cols; ++i)
           if (labels.at<int>(j, i) == best) core.push_back((j + r.y - pad) * W + (i + r.x - pad));
       break;
     }
-    Vec2 seed = blob.centroid;
-    if (!core.empty()) {
-      double s = 0, sx = 0, sy = 0;
-      for (int k : core) {
-        s += pa[k];
-        sx += pa[k] * px[k];
-        sy += pa[k] * py[k];
-      }
-      seed = {sx / s, sy / s};
-    }
+    return core;
+  }
+
+  struct YawCandidate {
+    double yaw, covered;
+  };
+
+  // The convex block's yaw scanned at the seed (its centroid): 24 yaws over its period, best
+  // coverage of the blob's pixels first.
+  std::vector<YawCandidate> scan_yaw(const Blob& blob, Shape convex, Vec2 seed) const {
     const FootprintRaster& tc = footprint_raster(convex);
     const double period = 2 * kPi / symmetry_order(convex);
-    // Scan the convex block's yaw at the seed: best three by coverage inside the blob.
-    struct Cand {
-      double yaw, covered;
-    };
-    std::vector<Cand> cands;
+    std::vector<YawCandidate> cands;
     for (int a = 0; a < 24; ++a) {
       const double yaw = period * a / 24;
       const double c = std::cos(yaw), s = std::sin(yaw);
@@ -329,7 +332,40 @@ struct FrameEncoder::Impl {
         if (tc.contains_posed(px[k], py[k], ox, oy, c, s)) cov += pa[k];
       cands.push_back({yaw, cov});
     }
-    std::sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) { return a.covered > b.covered; });
+    std::sort(cands.begin(), cands.end(),
+              [](const YawCandidate& a, const YawCandidate& b) { return a.covered > b.covered; });
+    return cands;
+  }
+
+  // A concave block hugging the convex one can sit in a local minimum turned by 10-25 deg:
+  // tries turning it about its centroid and keeps any start that descends lower.
+  void turn_concave(const Blob& blob, const Shape* shapes, double good, double& best_cost, Pose& pc, Pose& pk) {
+    const Shape concave = shapes[1];
+    const Pose base = pk;
+    for (double turn : {-0.4, -0.2, 0.2, 0.4}) {
+      if (best_cost <= good) break;
+      Pose c = centroid_from_origin(concave, base);
+      c.yaw += turn;
+      Pose q[2] = {pc, origin_from_centroid(concave, c)};
+      const double cst = refine(blob, shapes, q, 2, 0.002, 4 * kPi / 180, 0.001);
+      if (cst < best_cost) {
+        best_cost = cst;
+        pc = q[0];
+        pk = q[1];
+      }
+    }
+  }
+
+  // Splits one blob holding both blocks of a colour: `convex` (cube/pentagon) and `concave`
+  // (moon/star). The convex block survives an erosion that removes the thin concave one, which
+  // seeds its position; its yaw is scanned; the rest of the blob seeds the other; then both are
+  // refined together. Kept out of line: inlined into its caller, GCC fuses its products into
+  // FMAs differently and the split poses move in the last bits.
+  __attribute__((noinline)) void split(const Blob& blob, Shape convex, Shape concave, Pose& pc, Pose& pk) {
+    const std::vector<int> core = eroded_core(blob);
+    const Vec2 seed = core.empty() ? blob.centroid : centroid_of(core);
+    const FootprintRaster& tc = footprint_raster(convex);
+    const std::vector<YawCandidate> cands = scan_yaw(blob, convex, seed);
     const Shape shapes[2] = {convex, concave};
     double best_cost = 1e300;
     std::vector<int> rest;
@@ -370,25 +406,98 @@ struct FrameEncoder::Impl {
         }
       }
     }
-    // A concave block hugging the convex one can sit in a local minimum turned by 10-25 deg:
-    // try turning it about its centroid and keep any start that descends lower.
-    const Pose base = pk;
-    for (double turn : {-0.4, -0.2, 0.2, 0.4}) {
-      if (best_cost <= good) break;
-      Pose c = centroid_from_origin(concave, base);
-      c.yaw += turn;
-      Pose q[2] = {pc, origin_from_centroid(concave, c)};
-      const double cst = refine(blob, shapes, q, 2, 0.002, 4 * kPi / 180, 0.001);
-      if (cst < best_cost) {
-        best_cost = cst;
-        pc = q[0];
-        pk = q[1];
-      }
-    }
+    turn_concave(blob, shapes, good, best_cost, pc, pk);
     Pose fin[2] = {pc, pk};
     refine(blob, shapes, fin, 2, 0.0005, 1 * kPi / 180);
     pc = fin[0];
     pk = fin[1];
+  }
+  // One pass classifies every pixel through the LUT into `labels` (cheaper than HSV + six
+  // inRange calls).
+  void classify(const cv::Mat& bgr) {
+    for (int j = 0; j < H; ++j) {
+      const uint8_t* src = bgr.ptr<uint8_t>(j);
+      uint8_t* dst = labels.ptr<uint8_t>(j);
+      for (int i = 0; i < W; ++i, src += 3)
+        dst[i] = lut[((src[0] >> 3) << 10) | ((src[1] >> 3) << 5) | (src[2] >> 3)];
+    }
+  }
+
+  static void set_block(FrameEstimate& out, int i, const Pose& p, bool from_split) {
+    BlockEstimate& b = out.blocks[i];
+    b.position = {p.x, p.y};
+    b.yaw = wrap_angle(p.yaw, 2 * kPi / symmetry_order(kBlocks[i].shape));
+    b.visible = on_board(b.position);
+    b.split = from_split;
+  }
+
+  // The two blocks of colour `col`: one convex (cube/pentagon, block ia), one concave
+  // (moon/star, block ib).
+  void estimate_colour(int col, FrameEstimate& out) {
+    cv::compare(labels, cv::Scalar(1 + col), mask, cv::CMP_EQ);
+    int ia = -1, ib = -1;
+    for (int i = 0; i < kNumBlocks; ++i) {
+      if (static_cast<int>(kBlocks[i].color) != col) continue;
+      const Shape s = kBlocks[i].shape;
+      ((s == Shape::kCube || s == Shape::kPentagon) ? ia : ib) = i;
+    }
+    CLASP_ASSERT(ia >= 0 && ib >= 0, "BLOCK_8 has one convex and one concave block per colour");
+    const Shape sa = kBlocks[ia].shape, sb = kBlocks[ib].shape;
+    const double area_a = footprint_raster(sa).area(), area_b = footprint_raster(sb).area();
+    blobs_of(mask, 0.25 * std::min(area_a, area_b));
+    if (blobs.size() > 2) blobs.resize(2);
+    if (blobs.size() == 1 && blobs[0].area > 1.3 * std::max(area_a, area_b)) {
+      Pose pose_a, pose_b;
+      split(blobs[0], sa, sb, pose_a, pose_b);
+      set_block(out, ia, pose_a, true);
+      set_block(out, ib, pose_b, true);
+      return;
+    }
+    assign_blobs(ia, ib, out);
+  }
+
+  // Each blob is one block: picks the assignment whose fitted footprints explain the pixels best.
+  void assign_blobs(int ia, int ib, FrameEstimate& out) {
+    const Shape sa = kBlocks[ia].shape, sb = kBlocks[ib].shape;
+    std::vector<std::array<Pose, 2>> fits;  // per blob: as shape a, as shape b
+    std::vector<std::array<double, 2>> costs;
+    for (const Blob& b : blobs) {
+      std::array<Pose, 2> f{pose_from_moments(b.pixels, sa), pose_from_moments(b.pixels, sb)};
+      std::array<double, 2> c{cost(b, &sa, &f[0], 1), cost(b, &sb, &f[1], 1)};
+      fits.push_back(f);
+      costs.push_back(c);
+    }
+    if (blobs.size() == 1) {
+      if (costs[0][0] <= costs[0][1]) set_block(out, ia, fits[0][0], false); else set_block(out, ib, fits[0][1], false);
+    } else if (blobs.size() == 2) {
+      // A blob cut by the image border fits neither shape well: let the whole one decide.
+      bool straight;
+      if (blobs[0].touches_border != blobs[1].touches_border) {
+        const int w = blobs[0].touches_border ? 1 : 0;
+        straight = (costs[w][0] <= costs[w][1]) == (w == 0);
+      } else {
+        straight = costs[0][0] + costs[1][1] <= costs[0][1] + costs[1][0];
+      }
+      if (straight) {
+        set_block(out, ia, fits[0][0], false);
+        set_block(out, ib, fits[1][1], false);
+      } else {
+        set_block(out, ia, fits[1][0], false);
+        set_block(out, ib, fits[0][1], false);
+      }
+    }
+  }
+
+  // The effector's grey top disc; the workspace centre when it is not seen.
+  void estimate_effector(FrameEstimate& out) {
+    cv::compare(labels, cv::Scalar(kEffectorClass), mask, cv::CMP_EQ);
+    const double disc = kPi * kEffectorRadius * kEffectorRadius;
+    blobs_of(mask, 0.3 * disc);
+    out.effector = {0.5 * (kWorkspaceXMin + kWorkspaceXMax), 0.5 * (kWorkspaceYMin + kWorkspaceYMax)};
+    if (!blobs.empty() && blobs[0].area < 2.0 * disc) {
+      out.effector_found = true;
+      out.effector = blobs[0].centroid;
+    }
   }
 };
 
@@ -443,82 +552,9 @@ FrameEstimate FrameEncoder::estimate(const cv::Mat& bgr) {
               bgr.cols, "x", bgr.rows, ", encoder expects ", config_.width, "x", config_.height);
   Impl& m = *impl_;
   FrameEstimate out;
-  // One pass classifies every pixel through the LUT (cheaper than HSV + six inRange calls).
-  for (int j = 0; j < m.H; ++j) {
-    const uint8_t* src = bgr.ptr<uint8_t>(j);
-    uint8_t* dst = m.labels.ptr<uint8_t>(j);
-    for (int i = 0; i < m.W; ++i, src += 3)
-      dst[i] = m.lut[((src[0] >> 3) << 10) | ((src[1] >> 3) << 5) | (src[2] >> 3)];
-  }
-
-  for (int col = 0; col < 4; ++col) {
-    cv::compare(m.labels, cv::Scalar(1 + col), m.mask, cv::CMP_EQ);
-    // The colour's two blocks: one convex (cube/pentagon), one concave (moon/star).
-    int ia = -1, ib = -1;
-    for (int i = 0; i < kNumBlocks; ++i) {
-      if (static_cast<int>(kBlocks[i].color) != col) continue;
-      const Shape s = kBlocks[i].shape;
-      ((s == Shape::kCube || s == Shape::kPentagon) ? ia : ib) = i;
-    }
-    CLASP_ASSERT(ia >= 0 && ib >= 0, "BLOCK_8 has one convex and one concave block per colour");
-    const Shape sa = kBlocks[ia].shape, sb = kBlocks[ib].shape;
-    const double area_a = footprint_raster(sa).area(), area_b = footprint_raster(sb).area();
-    m.blobs_of(m.mask, 0.25 * std::min(area_a, area_b));
-    if (m.blobs.size() > 2) m.blobs.resize(2);
-
-    auto set = [&](int i, const Pose& p, bool split) {
-      BlockEstimate& b = out.blocks[i];
-      b.position = {p.x, p.y};
-      b.yaw = wrap_angle(p.yaw, 2 * kPi / symmetry_order(kBlocks[i].shape));
-      b.visible = on_board(b.position);
-      b.split = split;
-    };
-    if (m.blobs.size() == 1 && m.blobs[0].area > 1.3 * std::max(area_a, area_b)) {
-      Pose pa, pb;
-      m.split(m.blobs[0], sa, sb, pa, pb);
-      set(ia, pa, true);
-      set(ib, pb, true);
-      continue;
-    }
-    // Each blob is one block: pick the assignment whose fitted footprints explain the pixels best.
-    std::vector<std::array<Pose, 2>> fits;  // per blob: as shape a, as shape b
-    std::vector<std::array<double, 2>> costs;
-    for (const Blob& b : m.blobs) {
-      std::array<Pose, 2> f{m.pose_from_moments(b.pixels, sa), m.pose_from_moments(b.pixels, sb)};
-      std::array<double, 2> c{m.cost(b, &sa, &f[0], 1), m.cost(b, &sb, &f[1], 1)};
-      fits.push_back(f);
-      costs.push_back(c);
-    }
-    if (m.blobs.size() == 1) {
-      if (costs[0][0] <= costs[0][1]) set(ia, fits[0][0], false); else set(ib, fits[0][1], false);
-    } else if (m.blobs.size() == 2) {
-      // A blob cut by the image border fits neither shape well: let the whole one decide.
-      bool straight;
-      if (m.blobs[0].touches_border != m.blobs[1].touches_border) {
-        const int w = m.blobs[0].touches_border ? 1 : 0;
-        straight = (costs[w][0] <= costs[w][1]) == (w == 0);
-      } else {
-        straight = costs[0][0] + costs[1][1] <= costs[0][1] + costs[1][0];
-      }
-      if (straight) {
-        set(ia, fits[0][0], false);
-        set(ib, fits[1][1], false);
-      } else {
-        set(ia, fits[1][0], false);
-        set(ib, fits[0][1], false);
-      }
-    }
-  }
-
-  // The effector's grey top disc.
-  cv::compare(m.labels, cv::Scalar(kEffectorClass), m.mask, cv::CMP_EQ);
-  const double disc = kPi * kEffectorRadius * kEffectorRadius;
-  m.blobs_of(m.mask, 0.3 * disc);
-  out.effector = {0.5 * (kWorkspaceXMin + kWorkspaceXMax), 0.5 * (kWorkspaceYMin + kWorkspaceYMax)};
-  if (!m.blobs.empty() && m.blobs[0].area < 2.0 * disc) {
-    out.effector_found = true;
-    out.effector = m.blobs[0].centroid;
-  }
+  m.classify(bgr);
+  for (int col = 0; col < 4; ++col) m.estimate_colour(col, out);
+  m.estimate_effector(out);
   return out;
 }
 
