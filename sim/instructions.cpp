@@ -1,12 +1,10 @@
 #include "sim/instructions.h"
 
 #include <algorithm>
-#include <cctype>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "common/error.h"
-#include "common/text.h"
 #include "sim/tasks.h"
 
 namespace clasp::sim {
@@ -210,8 +208,6 @@ const std::vector<SemanticLabel>& all_labels() {
   }();
   return labels;
 }
-
-std::string normalise_text(std::string_view text) { return clasp::normalise_text(text); }
 
 std::optional<SemanticLabel> parse_instruction(std::string_view text) {
   const auto& t = parse_table();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/rng.h"
+#include "common/text.h"
 #include "sim/episode.h"
 
 namespace clasp::sim {
@@ -26,8 +27,8 @@ std::string sample_instruction(const SemanticLabel& label, Rng& rng);
 /// named blocks, plus the "group" and "rest" forms).
 const std::vector<SemanticLabel>& all_labels();
 
-/// Lower-case, punctuation to spaces, runs of spaces collapsed, trimmed.
-std::string normalise_text(std::string_view text);
+/// The one text normalisation (common/text.h), shared with the tokenizer.
+using clasp::normalise_text;
 /// The label whose phrasings contain `text` (after normalise_text), or nullopt.
 std::optional<SemanticLabel> parse_instruction(std::string_view text);
 

@@ -1,7 +1,6 @@
 #include "models/text/tokenizer.h"
 
 #include <algorithm>
-#include <cctype>
 #include <map>
 #include <nlohmann/json.hpp>
 

@@ -1,6 +1,6 @@
-// Word-level tokenizer for instructions. Normalisation (as the paper does before CLIP): lower
-// case, every character that is not a letter or digit becomes a space, runs of spaces collapse,
-// ends are trimmed. The vocabulary is built from the training split's phrasings; words never seen
+// Word-level tokenizer for instructions. Text is normalised as the paper does before CLIP, by
+// common/text.h (the instruction parser's normalisation too): lower case, every character that is
+// not a letter or digit becomes a space, runs of spaces collapse, ends are trimmed. The vocabulary is built from the training split's phrasings; words never seen
 // map to <unk>, so any user text encodes. Ids 0..3 are reserved: <pad>, <unk>, <bos>, <eos>.
 #pragma once
 
@@ -24,7 +24,7 @@ class Tokenizer {
   /// descending count then alphabetically (deterministic).
   static Tokenizer build(std::span<const std::string> texts, int min_count = 1);
 
-  /// "Push the RED moon,  to the left!" -> "push the red moon to the left".
+  /// clasp::normalise_text: "Push the RED moon,  to the left!" -> "push the red moon to the left".
   static std::string normalize(std::string_view text);
   /// Normalised words -> ids, optionally wrapped in <bos> ... <eos>; truncated to max_tokens
   /// (including bos/eos) when max_tokens > 0. Text with no word at all -> clasp::Error.
