@@ -51,7 +51,7 @@ void ParticipantDeleter::operator()(dds::DomainParticipant* p) const {
 
 namespace {
 
-// The loopback recipe of /work/shared/notes/fastdds.md, step 5, built in code.
+// The loopback recipe of the project notes on Fast DDS, step 5, built in code.
 dds::DomainParticipantQos loopback_qos() {
   dds::DomainParticipantQos q = dds::PARTICIPANT_QOS_DEFAULT;
   q.transport().use_builtin_transports = false;

@@ -1,5 +1,5 @@
 // The one way clasp processes join a DDS domain: shared memory plus UDP on 127.0.0.1 only (the
-// recipe in /work/shared/notes/fastdds.md), never Fast DDS's built-in transports, which would
+// recipe in the project notes on Fast DDS), never Fast DDS's built-in transports, which would
 // multicast discovery off the machine. A profile XML may replace the transports (deploy/fastdds/),
 // but a profile that enables the built-in transports is refused.
 #pragma once

@@ -50,8 +50,8 @@ BENCHMARK(BM_CaptionBeam)->Arg(1)->Arg(5)->Unit(benchmark::kMillisecond);
 // What the daemon serves on the shipped file (deploy/data/clasp-default.model, its own text
 // encoder): n-best 3 of beam width arg 1, in the beam's order (arg 0 = 0), re-ranked in the aligned
 // space (arg 0 = 1: caption_nbest embeds every caption of the beam with the text encoder), or
-// re-ranked with instructions of the grammar first (arg 0 = 2: the shipped heads' order since
-// session 11, one parse per caption). Beam 64 is Table II's width since session 16. Skipped
+// re-ranked with instructions of the grammar first (arg 0 = 2: the shipped heads' order,
+// one parse per caption). Beam 64 is Table II's width. Skipped
 // without the file.
 void BM_CaptionServed(benchmark::State& state) {
   static const std::string path = std::string(CLASP_SOURCE_DIR) + "/deploy/data/clasp-default.model";

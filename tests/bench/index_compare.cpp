@@ -1,7 +1,7 @@
 // Side-by-side comparison on the same vectors in one run: clasp Flat / HNSW against FAISS 1.7.3
 // (IndexFlatIP, IndexHNSWFlat) and hnswlib 0.6.2, Debian builds. Prints markdown table rows.
 //   index_compare --n 100000 --d 256 --data lowrank --exact --hnsw
-// Peak figures for the "share" columns are the measured anchors of /work/shared/notes/index.md
+// Peak figures for the "share" columns are the measured anchors of the project notes on vector search (docs/index.md quotes them)
 // (2 cores: 413 GFLOP/s FMA, 55.7 GB/s streaming read).
 #include <faiss/IndexFlat.h>
 #include <faiss/IndexHNSW.h>

@@ -1,4 +1,4 @@
-// Synthetic benchmark data matching /work/shared/notes/index.md: unit-norm means, either uniform
+// Synthetic benchmark data matching the project notes on vector search (docs/index.md quotes them): unit-norm means, either uniform
 // on the sphere ("random") or a shared rank-32 subspace plus 30% isotropic noise ("lowrank", like
 // learned embeddings); sigmas log-uniform in [0.02, 0.3]. Generated in chunks with fixed seeds.
 #pragma once

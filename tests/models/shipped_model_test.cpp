@@ -11,7 +11,7 @@
 namespace clasp::models {
 namespace {
 
-constexpr double kFloorR1 = 70.0;  // measured 87.7 (t->b) / 87.5 (b->t) here (session 9)
+constexpr double kFloorR1 = 70.0;  // measured 87.7 (t->b) / 87.5 (b->t) here
 constexpr double kFloorR5 = 95.0;  // measured 99.1 (semantic R@5)
 
 TEST(ShippedModel, RetrievalFloorOnFreshUnseenEpisodes) {

@@ -200,7 +200,7 @@ TEST(Heads, ConfigPolicyAndCorpusOptions) {
   EXPECT_EQ(old.train.lm_corpus, "train");
   EXPECT_EQ(old.train.dart_episodes, 0);
   EXPECT_EQ(old.train.policy_batch, 128);
-  // Session 5: z noise for the policy, the prior's fitting target and its standardisation.
+  // z noise for the policy, the prior's fitting target and its standardisation.
   EXPECT_THROW(heads::HeadsConfig::from_json({{"train", {{"policy_z_noise", -0.1}}}}), Error);
   EXPECT_THROW(heads::HeadsConfig::from_json({{"train", {{"prior_sample_z", 3}}}}), Error);
   EXPECT_EQ(old.train.policy_z_noise, 0.0);
@@ -229,13 +229,13 @@ TEST(Heads, ConfigCaptionTextOptions) {
   EXPECT_EQ(c.train.caption_text_share, 0.5);
   EXPECT_EQ(c.train.caption_text_corpus, "grammar");
   EXPECT_EQ(c.train.caption_noise, 0.05);
-  EXPECT_FALSE(c.train.caption_text_shift);  // session 6's key: off unless asked for
+  EXPECT_FALSE(c.train.caption_text_shift);  // off unless asked for
   EXPECT_EQ(heads::HeadsConfig::from_json(c.to_json()).to_json(), c.to_json());
   EXPECT_TRUE(heads::HeadsConfig::from_json({{"train", {{"caption_text_shift", true}}}}).train.caption_text_shift);
   EXPECT_THROW(heads::HeadsConfig::from_json({{"train", {{"caption_text_shift", 2.5}}}}), Error);
 }
 
-// The "caption" section (session 6): how the captioner orders its n-best. Absent (every older
+// The "caption" section: how the captioner orders its n-best. Absent (every older
 // file) = the beam's order, and such heads write no section; on round-trips; bad keys -> Error.
 TEST(Heads, ConfigCaptionRerankSection) {
   const heads::HeadsConfig old_style = heads::HeadsConfig::from_json(nlohmann::json::object());

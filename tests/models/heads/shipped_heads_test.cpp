@@ -33,7 +33,7 @@ TEST(ShippedHeads, CaptionFloorOnFreshUnseenBehaviours) {
   o.rerank_lm_weight = heads.config.caption.lm_weight;
   o.well_formed_first = heads.config.caption.well_formed_first;
   const CaptionEval ev = evaluate_captions(model, heads, data, o);
-  // Measured here 51 % exact, 73 % describing, 100 % well-formed (session 13), and 51.0 / 68.7 /
+  // Measured here 51 % exact, 73 % describing, 100 % well-formed, and 51.0 / 68.7 /
   // 99.7 % on the 300 episodes of seed 424242 (docs/notebook.md); chance: 1 label in 1224 exact,
   // 0.45 % describing.
   EXPECT_GT(ev.accuracy(), 0.30) << ev.to_json(0).dump();
@@ -44,7 +44,7 @@ TEST(ShippedHeads, CaptionFloorOnFreshUnseenBehaviours) {
 TEST(ShippedHeads, GenerationFloorOnFreshUnseenLayouts) {
   const auto model = models::ClaspModel::load(kModel);
   const auto heads = heads::Heads::load(kModel);
-  // Measured here 86 % (text) and 93 % (prior) useful (session 13), 89.6 / 92.3 % over 900
+  // Measured here 86 % (text) and 93 % (prior) useful, 89.6 / 92.3 % over 900
   // layouts (docs/notebook.md, Table III (B)); random exploration: 27.9 %.
   for (const auto& [mode, floor] : {std::pair{GenerationMode::kText, 0.70},
                                     std::pair{GenerationMode::kPrior, 0.80}}) {
