@@ -272,6 +272,107 @@ std::vector<std::string> run_bundles(const TablesSpec& spec, const std::string& 
   return paths;
 }
 
+namespace {
+
+// The results' skeleton: the spec's budget, no runs yet.
+json tables_skeleton(const TablesSpec& spec) {
+  return {{"spec",
+           {{"train", {{"episodes", spec.train.episodes}, {"seed", spec.train.seed}}},
+            {"unseen", {{"episodes", spec.unseen.episodes}, {"seed", spec.unseen.seed}}},
+            {"epochs", spec.epochs},
+            {"beam", spec.beam},
+            {"generation_episodes", spec.generation_episodes},
+            {"horizon", spec.horizon},
+            {"gallery", spec.gallery},
+            {"galleries", spec.galleries}}},
+          {"runs", json::array()},
+          {"baselines", json::object()}};
+}
+
+// Random exploration and the demonstrator at every seed of the spec.
+json baseline_generations(const TablesSpec& spec, GenerationOptions& go) {
+  json baselines = json::object();
+  for (auto mode : {GenerationMode::kRandom, GenerationMode::kDemonstrator}) {
+    json per = json::array();
+    for (uint64_t seed : spec.seeds) {
+      go.seed = seed;
+      go.mode = mode;
+      auto g = generation_json(evaluate_generation(nullptr, nullptr, go));
+      g["seed"] = seed;
+      per.push_back(g);
+    }
+    baselines[mode == GenerationMode::kRandom ? "random" : "demonstrator"] = per;
+  }
+  return baselines;
+}
+
+json retrieval_json(const models::ClaspModel& model, const sim::Dataset& unseen, const TablesSpec& spec,
+                    uint64_t seed) {
+  models::RetrievalOptions ro;
+  ro.gallery = spec.gallery;
+  ro.galleries = spec.galleries;
+  ro.seed = seed;
+  const auto rr = models::evaluate_retrieval(models::embed_split(model, unseen), ro);
+  return {{"text_r1", rr.text_to_behaviour_strict.r1},
+          {"text_r5", rr.text_to_behaviour_strict.r5},
+          {"behaviour_r1", rr.behaviour_to_text_strict.r1},
+          {"behaviour_r5", rr.behaviour_to_text_strict.r5}};
+}
+
+// What one run's training seed needs beyond the spec: the datasets, the options and whether
+// the contact sheets (the first evaluated run's) are written.
+struct RunContext {
+  const sim::Dataset& train;
+  const sim::Dataset& unseen;
+  const TablesOptions& o;
+  const fs::path& out;
+  GenerationOptions& go;
+  bool& sheets_done;
+};
+
+// Trains (or reuses) one run at one seed and measures its retrieval, captions and generation.
+json evaluate_run_seed(const TablesSpec& spec, const TablesSpec::Run& run, uint64_t seed, RunContext& c) {
+  json rec = {{"seed", seed}};
+  const std::string path = train_run(spec, run, seed, c.train, c.o, rec);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto model = models::ClaspModel::load(path);
+  const auto heads = heads::Heads::load(path);
+  rec["variant"] = model.config().variant;
+  rec["retrieval"] = retrieval_json(model, c.unseen, spec, seed);
+  const auto ce = evaluate_captions(model, heads, c.unseen, spec.beam, spec.max_length);
+  rec["caption"] = ce.to_json(6);
+  c.go.seed = seed;
+  GenerationSheet sheet(c.sheets_done ? 0 : spec.sheet_examples);
+  for (auto mode : {GenerationMode::kText, GenerationMode::kPrior}) {
+    c.go.mode = mode;
+    c.go.on_episode = mode == GenerationMode::kText ? sheet.recorder() : nullptr;
+    rec[mode == GenerationMode::kText ? "text" : "prior"] = generation_json(evaluate_generation(&model, &heads, c.go));
+  }
+  if (!c.sheets_done && spec.sheet_examples > 0) {
+    caption_sheet(ce, c.unseen, spec.sheet_examples,
+                  "captions of unseen behaviours: " + run.name + ", seed " + std::to_string(seed) +
+                      " (start | end + caption)",
+                  (c.out / "captions.png").string());
+    sheet.write("text-conditioned generation on unseen layouts: " + run.name + ", seed " +
+                    std::to_string(seed) + " (start | end)",
+                (c.out / "generated.png").string());
+    c.sheets_done = true;
+  }
+  rec["eval_seconds"] = seconds_since(t0);
+  spdlog::info("{} seed {}: caption {:.1f}% (family {:.1f}, block {:.1f}, target {:.1f}; "
+               "describes the behaviour {:.1f}), text useful {:.1f}% success {:.1f}%, "
+               "prior useful {:.1f}%, t->b R@1 {:.1f}",
+               run.name, seed, 100 * ce.accuracy(), 100 * ce.share(ce.family),
+               100 * ce.share(ce.block), 100 * ce.share(ce.target), 100 * ce.share(ce.describes),
+               100 * rec["text"]["useful_rate"].get<double>(),
+               100 * rec["text"]["success_rate"].get<double>(),
+               100 * rec["prior"]["useful_rate"].get<double>(),
+               rec["retrieval"]["text_r1"].get<double>());
+  return rec;
+}
+
+}  // namespace
+
 json run_tables(const TablesSpec& spec, const TablesOptions& o) {
   CLASP_CHECK(!o.out_dir.empty(), "tables: no output directory");
   const auto t_all = std::chrono::steady_clock::now();
@@ -280,17 +381,7 @@ json run_tables(const TablesSpec& spec, const TablesOptions& o) {
   const sim::Dataset train = ensure_dataset((out / "data/train").string(), sim::Split::kTrain, spec.train, o.reuse);
   const sim::Dataset unseen = ensure_dataset((out / "data/unseen").string(), sim::Split::kUnseen, spec.unseen, o.reuse);
 
-  json results = {{"spec",
-                   {{"train", {{"episodes", spec.train.episodes}, {"seed", spec.train.seed}}},
-                    {"unseen", {{"episodes", spec.unseen.episodes}, {"seed", spec.unseen.seed}}},
-                    {"epochs", spec.epochs},
-                    {"beam", spec.beam},
-                    {"generation_episodes", spec.generation_episodes},
-                    {"horizon", spec.horizon},
-                    {"gallery", spec.gallery},
-                    {"galleries", spec.galleries}}},
-                  {"runs", json::array()},
-                  {"baselines", json::object()}};
+  json results = tables_skeleton(spec);
   GenerationOptions go;
   go.episodes = spec.generation_episodes;
   go.horizon = spec.horizon;
@@ -302,17 +393,8 @@ json run_tables(const TablesSpec& spec, const TablesOptions& o) {
     std::ofstream(out / "results.md") << tables_markdown(results);
   };
   // Baselines first: they need no training, and the tables can then be written after every run.
-  for (auto mode : {GenerationMode::kRandom, GenerationMode::kDemonstrator}) {
-    json per = json::array();
-    for (uint64_t seed : spec.seeds) {
-      go.seed = seed;
-      go.mode = mode;
-      auto g = generation_json(evaluate_generation(nullptr, nullptr, go));
-      g["seed"] = seed;
-      per.push_back(g);
-    }
-    results["baselines"][mode == GenerationMode::kRandom ? "random" : "demonstrator"] = per;
-  }
+  results["baselines"] = baseline_generations(spec, go);
+  RunContext context{train, unseen, o, out, go, sheets_done};
   for (const auto& run : spec.runs) {
     json rj = {{"name", run.name},
                {"config", fs::path(run.config).filename().string()},
@@ -320,51 +402,7 @@ json run_tables(const TablesSpec& spec, const TablesOptions& o) {
                {"per_seed", json::array()}};
     results["runs"].push_back(rj);  // filled seed by seed; the tables skip runs still empty
     for (uint64_t seed : run.seeds.empty() ? spec.seeds : run.seeds) {
-      json rec = {{"seed", seed}};
-      const std::string path = train_run(spec, run, seed, train, o, rec);
-      const auto t0 = std::chrono::steady_clock::now();
-      const auto model = models::ClaspModel::load(path);
-      const auto heads = heads::Heads::load(path);
-      rec["variant"] = model.config().variant;
-      models::RetrievalOptions ro;
-      ro.gallery = spec.gallery;
-      ro.galleries = spec.galleries;
-      ro.seed = seed;
-      const auto rr = models::evaluate_retrieval(models::embed_split(model, unseen), ro);
-      rec["retrieval"] = {{"text_r1", rr.text_to_behaviour_strict.r1},
-                          {"text_r5", rr.text_to_behaviour_strict.r5},
-                          {"behaviour_r1", rr.behaviour_to_text_strict.r1},
-                          {"behaviour_r5", rr.behaviour_to_text_strict.r5}};
-      const auto ce = evaluate_captions(model, heads, unseen, spec.beam, spec.max_length);
-      rec["caption"] = ce.to_json(6);
-      go.seed = seed;
-      GenerationSheet sheet(sheets_done ? 0 : spec.sheet_examples);
-      for (auto mode : {GenerationMode::kText, GenerationMode::kPrior}) {
-        go.mode = mode;
-        go.on_episode = mode == GenerationMode::kText ? sheet.recorder() : nullptr;
-        rec[mode == GenerationMode::kText ? "text" : "prior"] =
-            generation_json(evaluate_generation(&model, &heads, go));
-      }
-      if (!sheets_done && spec.sheet_examples > 0) {
-        caption_sheet(ce, unseen, spec.sheet_examples,
-                      "captions of unseen behaviours: " + run.name + ", seed " + std::to_string(seed) +
-                          " (start | end + caption)",
-                      (out / "captions.png").string());
-        sheet.write("text-conditioned generation on unseen layouts: " + run.name + ", seed " +
-                        std::to_string(seed) + " (start | end)",
-                    (out / "generated.png").string());
-        sheets_done = true;
-      }
-      rec["eval_seconds"] = seconds_since(t0);
-      spdlog::info("{} seed {}: caption {:.1f}% (family {:.1f}, block {:.1f}, target {:.1f}; "
-                   "describes the behaviour {:.1f}), text useful {:.1f}% success {:.1f}%, "
-                   "prior useful {:.1f}%, t->b R@1 {:.1f}",
-                   run.name, seed, 100 * ce.accuracy(), 100 * ce.share(ce.family),
-                   100 * ce.share(ce.block), 100 * ce.share(ce.target), 100 * ce.share(ce.describes),
-                   100 * rec["text"]["useful_rate"].get<double>(),
-                   100 * rec["text"]["success_rate"].get<double>(),
-                   100 * rec["prior"]["useful_rate"].get<double>(), rr.text_to_behaviour_strict.r1);
-      results["runs"].back()["per_seed"].push_back(rec);
+      results["runs"].back()["per_seed"].push_back(evaluate_run_seed(spec, run, seed, context));
       write_results();
     }
   }
@@ -396,21 +434,21 @@ std::string paper(const std::string& name, const char* dist, const char* det, co
 
 }  // namespace
 
-std::string tables_markdown(const json& r) {
-  std::ostringstream md;
-  const json& sp = r["spec"];
-  md << "Unseen split: " << sp["unseen"]["episodes"] << " episodes (seed " << sp["unseen"]["seed"]
-     << "); training: " << sp["train"]["episodes"] << " train-split episodes (seed "
-     << sp["train"]["seed"] << "), " << sp["epochs"] << " epochs. Cells: mean ± sample sd over "
-     << "training seeds (n per row). Whole run: " << static_cast<int>(r.value("seconds", 0.0))
-     << " s.\n\n";
+namespace {
+
+// The runs with a measured seed (the tables skip runs still empty).
+json measured_runs(const json& r) {
+  json runs = json::array();
+  for (const auto& run : r["runs"])
+    if (!run["per_seed"].empty()) runs.push_back(run);
+  return runs;
+}
+
+void retrieval_table(std::ostream& md, const json& sp, const json& runs) {
   md << "### Table I: retrieval on unseen (gallery " << sp["gallery"] << ", " << sp["galleries"]
      << " galleries, ip, strict)\n\n"
      << "| run | betas (align, caption, policy) | n | text R@1 | text R@5 | behaviour R@1 | behaviour R@5 |\n"
      << "|---|---|---|---|---|---|---|\n";
-  json runs = json::array();
-  for (const auto& run : r["runs"])
-    if (!run["per_seed"].empty()) runs.push_back(run);
   for (const auto& run : runs) {
     if (run["betas"][0].get<double>() == 0) continue;  // no aligned space: no retrieval
     const auto& p = run["per_seed"];
@@ -419,6 +457,9 @@ std::string tables_markdown(const json& r) {
        << " | " << cell(p, "/retrieval/behaviour_r1", 1) << " | "
        << cell(p, "/retrieval/behaviour_r5", 1) << " |\n";
   }
+}
+
+void caption_table(std::ostream& md, const json& sp, const json& runs) {
   md << "\n### Table II: caption accuracy on unseen behaviours (beam " << sp["beam"] << ")\n\n"
      << "| run | n | accuracy (exact label) | describes the behaviour | paper | well-formed | family | "
         "pushed block | target |\n"
@@ -441,10 +482,12 @@ std::string tables_markdown(const json& r) {
           "label scores "
        << chance << " % on it.\n";
   }
+}
+
+void generation_table(std::ostream& md, const json& sp, const json& runs, const json& base) {
   md << "\n### Table III: useful trajectories on unseen layouts (" << sp["generation_episodes"]
      << " episodes per cell and seed, horizon " << sp["horizon"] << ")\n\n"
      << "| mode | run | n | useful | paper useful | task success |\n|---|---|---|---|---|---|\n";
-  const json& base = r["baselines"];
   md << "| random exploration | - | " << base["random"].size() << " | "
      << cell(base["random"], "/useful_rate") << " | 27.7 | " << cell(base["random"], "/success_rate")
      << " |\n";
@@ -461,6 +504,9 @@ std::string tables_markdown(const json& r) {
   md << "| scripted demonstrator | - | " << base["demonstrator"].size() << " | "
      << cell(base["demonstrator"], "/useful_rate") << " | - | "
      << cell(base["demonstrator"], "/success_rate") << " |\n";
+}
+
+void family_table(std::ostream& md, const json& runs, const json& base) {
   md << "\nText-conditioned task success by family (mean ± sd over seeds):\n\n| run |";
   std::vector<std::string> fams;
   for (int f = 0; f < sim::kNumTaskFamilies; ++f)
@@ -479,6 +525,23 @@ std::string tables_markdown(const json& r) {
     for (const auto& f : fams) md << " " << cell(base[b], "/by_family/" + f + "/success_rate") << " |";
     md << "\n";
   }
+}
+
+}  // namespace
+
+std::string tables_markdown(const json& r) {
+  std::ostringstream md;
+  const json& sp = r["spec"];
+  md << "Unseen split: " << sp["unseen"]["episodes"] << " episodes (seed " << sp["unseen"]["seed"]
+     << "); training: " << sp["train"]["episodes"] << " train-split episodes (seed "
+     << sp["train"]["seed"] << "), " << sp["epochs"] << " epochs. Cells: mean ± sample sd over "
+     << "training seeds (n per row). Whole run: " << static_cast<int>(r.value("seconds", 0.0))
+     << " s.\n\n";
+  const json runs = measured_runs(r);
+  retrieval_table(md, sp, runs);
+  caption_table(md, sp, runs);
+  generation_table(md, sp, runs, r["baselines"]);
+  family_table(md, runs, r["baselines"]);
   return md.str();
 }
 

@@ -27,36 +27,6 @@ using heads::save_bundle;
 
 namespace {
 
-Error spec_error(const std::string& what) {
-  return Error(ErrorCode::kInvalidArgument, "results spec: " + what);
-}
-
-constexpr std::string_view kWhat = "results spec";
-
-void only_keys(const json& j, const std::string& where, const std::vector<std::string_view>& keys) {
-  json_config::only_keys(j, kWhat, where, keys);
-}
-
-template <typename T>
-void get(const json& j, const char* key, T& out) {
-  json_config::read(j, kWhat, key, out);
-}
-
-template <typename T>
-T need(const json& j, const std::string& where, const char* key) {
-  if (!j.contains(key)) throw spec_error("'" + where + "' needs '" + key + "'");
-  T out{};
-  json_config::read(j, kWhat, key, out);
-  return out;
-}
-
-std::vector<std::string> models_of(const json& row, const std::string& where, bool required) {
-  std::vector<std::string> models;
-  get(row, "models", models);
-  if (required && models.empty()) throw spec_error("'" + where + ".models' must list a model");
-  return models;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -221,170 +191,23 @@ std::string seed_cell(const std::vector<double>& values) {
   return cell + " (" + fixed1(st.mean) + " ± " + fixed1(st.sd) + ")";
 }
 
-std::string ResultsSpec::path(const std::string& relative) const {
-  return (fs::path(root) / relative).lexically_normal().string();
-}
+namespace {
 
-ResultsSpec ResultsSpec::load(const std::string& file) {
-  std::ifstream in(file);
-  CLASP_CHECK_CODE(in.good(), ErrorCode::kNotFound, "cannot open results spec ", file);
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw spec_error(file + ": not JSON: " + e.what());
-  }
-  only_keys(j, "spec", {"comment", "root", "doc", "out", "data", "table1", "table2", "table3",
-                        "loss_ablations", "sheets", "ablations"});
-  ResultsSpec s;
-  const fs::path dir = fs::absolute(fs::path(file)).parent_path();
-  fs::path root = (dir / need<std::string>(j, "spec", "root")).lexically_normal();
-  if (root.filename().empty() && root.has_parent_path()) root = root.parent_path();  // no trailing '/'
-  s.root = root.string();
-  get(j, "doc", s.doc);
-  get(j, "out", s.out);
+using Clock = std::chrono::steady_clock;
 
-  const json& data = j.value("data", json::object());
-  only_keys(data, "data", {"unseen", "fresh"});
-  s.unseen = need<std::string>(data, "data", "unseen");
-  s.fresh = need<std::string>(data, "data", "fresh");
-
-  const json& t1 = need<json>(j, "spec", "table1");
-  only_keys(t1, "table1", {"comment", "gallery", "galleries", "score", "seed", "rows"});
-  get(t1, "gallery", s.retrieval.gallery);
-  get(t1, "galleries", s.retrieval.galleries);
-  get(t1, "seed", s.retrieval.seed);
-  s.retrieval.score = models::parse_score(t1.value("score", std::string("ip")));
-  if (s.retrieval.galleries < 1) throw spec_error("table1.galleries must be >= 1");
-  for (const auto& r : need<json>(t1, "table1", "rows")) {
-    only_keys(r, "table1.rows[]", {"name", "chart_label", "paper", "models"});
-    RetrievalRow row;
-    row.name = need<std::string>(r, "table1.rows[]", "name");
-    row.chart_label = r.value("chart_label", row.name);
-    row.paper = need<std::array<double, 4>>(r, "table1.rows[]", "paper");
-    row.models = models_of(r, "table1.rows[" + row.name + "]", true);
-    s.table1.push_back(row);
-  }
-
-  const json& t2 = need<json>(j, "spec", "table2");
-  only_keys(t2, "table2", {"comment", "beam", "max_length", "rows"});
-  get(t2, "beam", s.beam);
-  get(t2, "max_length", s.max_length);
-  if (s.beam < 1 || s.beam > 64 || s.max_length < 1 || s.max_length > 64)
-    throw spec_error("table2.beam and max_length must be in [1, 64]");
-  for (const auto& r : need<json>(t2, "table2", "rows")) {
-    only_keys(r, "table2.rows[]", {"name", "paper", "decoded", "well_formed_first", "seeds"});
-    CaptionRow row;
-    row.name = need<std::string>(r, "table2.rows[]", "name");
-    const std::string where = "table2.rows[" + row.name + "]";
-    row.paper = need<double>(r, where, "paper");
-    get(r, "decoded", row.decoded);
-    if (r.contains("well_formed_first")) row.well_formed_first = need<bool>(r, where, "well_formed_first");
-    for (const auto& h : need<json>(r, where, "seeds")) {
-      only_keys(h, where + ".seeds[]", {"model", "aux"});
-      row.seeds.push_back({need<std::string>(h, where + ".seeds[]", "model"), h.value("aux", std::string())});
-    }
-    if (row.seeds.empty()) throw spec_error("'" + where + ".seeds' must list a model");
-    s.table2.push_back(row);
-  }
-
-  const json& t3 = need<json>(j, "spec", "table3");
-  only_keys(t3, "table3", {"comment", "episodes", "horizon", "eval_seeds", "rows"});
-  get(t3, "episodes", s.episodes);
-  get(t3, "horizon", s.horizon);
-  get(t3, "eval_seeds", s.eval_seeds);
-  if (s.episodes < 1 || s.horizon < 1 || s.eval_seeds.empty())
-    throw spec_error("table3 needs episodes and horizon >= 1 and an evaluation seed");
-  for (const auto& r : need<json>(t3, "table3", "rows")) {
-    only_keys(r, "table3.rows[]", {"name", "mode", "paper", "models"});
-    GenerationRow row;
-    row.name = need<std::string>(r, "table3.rows[]", "name");
-    const std::string where = "table3.rows[" + row.name + "]";
-    row.mode = parse_generation_mode(need<std::string>(r, where, "mode"));
-    if (r.contains("paper")) row.paper = need<double>(r, where, "paper");
-    const bool learned = row.mode == GenerationMode::kText || row.mode == GenerationMode::kPrior;
-    row.models = models_of(r, where, learned);
-    if (!learned && !row.models.empty()) throw spec_error("'" + where + "': random and demonstrator take no models");
-    s.table3.push_back(row);
-  }
-
-  const json& la = j.value("loss_ablations", json::object());
-  only_keys(la, "loss_ablations", {"comment", "rows"});
-  for (const auto& r : la.value("rows", json::array())) {
-    only_keys(r, "loss_ablations.rows[]", {"name", "betas", "model", "captions", "generation"});
-    LossAblationRow row;
-    row.name = need<std::string>(r, "loss_ablations.rows[]", "name");
-    const std::string where = "loss_ablations.rows[" + row.name + "]";
-    row.betas = need<std::array<double, 3>>(r, where, "betas");
-    row.model = need<std::string>(r, where, "model");
-    const json& c = need<json>(r, where, "captions");
-    only_keys(c, where + ".captions", {"model", "aux"});
-    row.captions = {need<std::string>(c, where + ".captions", "model"), c.value("aux", std::string())};
-    row.generation = need<std::string>(r, where, "generation");
-    s.loss_ablations.push_back(row);
-  }
-
-  const json& sheets = j.value("sheets", json::object());
-  only_keys(sheets, "sheets", {"examples", "captions", "generated", "chart"});
-  get(sheets, "examples", s.sheet_examples);
-  get(sheets, "captions", s.caption_sheet);
-  get(sheets, "generated", s.generation_sheet);
-  get(sheets, "chart", s.chart);
-  if (s.sheet_examples < 1 || s.sheet_examples > 64) throw spec_error("sheets.examples must be in [1, 64]");
-
-  if (j.contains("ablations")) {
-    const json& a = j["ablations"];
-    only_keys(a, "ablations", {"spec", "out"});
-    s.ablations = need<std::string>(a, "ablations", "spec");
-    s.ablations_out = need<std::string>(a, "ablations", "out");
-  }
-  if (s.table1.empty() || s.table2.empty() || s.table3.empty())
-    throw spec_error("table1, table2 and table3 each need a row");
-  return s;
-}
-
-std::vector<std::string> ResultsSpec::inputs() const {
-  std::vector<std::string> in;
-  auto add = [&](const std::string& rel) {
-    if (!rel.empty() && std::find(in.begin(), in.end(), rel) == in.end()) in.push_back(rel);
-  };
-  add(unseen + "/episodes.bin");
-  add(fresh + "/episodes.bin");
-  for (const auto& r : table1)
-    for (const auto& m : r.models) add(m);
-  for (const auto& r : table2)
-    for (const auto& h : r.seeds) {
-      add(h.model);
-      add(h.aux);
-    }
-  for (const auto& r : table3)
-    for (const auto& m : r.models) add(m);
-  for (const auto& r : loss_ablations) {
-    add(r.model);
-    add(r.captions.model);
-    add(r.captions.aux);
-    add(r.generation);
-  }
-  return in;
-}
-
-std::vector<std::string> missing_inputs(const ResultsSpec& spec) {
-  std::vector<std::string> missing;
-  for (const auto& f : spec.inputs())
-    if (!fs::exists(spec.path(f))) missing.push_back(f);
-  return missing;
-}
-
-json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
-  const auto t_all = std::chrono::steady_clock::now();
+void check_inputs(const ResultsSpec& spec) {
   if (const auto missing = missing_inputs(spec); !missing.empty()) {
     std::string list;
     for (const auto& f : missing) list += "\n  " + f;
     throw Error(ErrorCode::kNotFound,
                 "results: missing inputs (bash experiments/reproduce.sh trains them):" + list);
   }
+}
+
+// Table (A)'s tables spec, when the spec names one; without --train-ablations its runs must exist.
+std::optional<TablesSpec> ablation_tables(const ResultsSpec& spec, const ResultsOptions& options,
+                                          TablesOptions& ablation_options) {
   std::optional<TablesSpec> tables;
-  TablesOptions ablation_options;
   if (!spec.ablations.empty()) {
     tables = TablesSpec::load(spec.path(spec.ablations));
     ablation_options.out_dir = spec.path(spec.ablations_out);
@@ -395,23 +218,28 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
         CLASP_CHECK_CODE(fs::exists(b), ErrorCode::kNotFound, "results: Table (A)'s ", b,
                          " is missing (--train-ablations trains it in-process)");
   }
-  json results = {{"table1", json::array()}, {"table2", json::array()}, {"table3", json::array()}};
-  // The contact sheets' episodes, drawn once every cell is measured, so that a failed run leaves
-  // the page and its images as they were.
-  std::optional<CaptionEval> sheet_captions;
-  GenerationSheet text_sheet(spec.generation_sheet.empty() ? 0 : spec.sheet_examples);
-  std::string generation_title;
-  const auto unseen = sim::load_dataset(spec.path(spec.unseen));
-  const auto fresh = sim::load_dataset(spec.path(spec.fresh));
-  Cells cells(spec, unseen);
+  return tables;
+}
 
+// The contact sheets' episodes, drawn once every cell is measured, so that a failed run leaves
+// the page and its images as they were.
+struct Sheets {
+  std::optional<CaptionEval> captions;
+  GenerationSheet text;
+  std::string generation_title;
+};
+
+void measure_table1(const ResultsSpec& spec, Cells& cells, json& results, Clock::time_point t_all) {
   for (const auto& row : spec.table1) {
     json per = json::array();
     for (const auto& m : row.models) per.push_back(cells.retrieval(m));
     results["table1"].push_back({{"name", row.name}, {"per_seed", per}});
     spdlog::info("Table I {}: {:.0f} s", row.name, seconds_since(t_all));
   }
+}
 
+void measure_table2(const ResultsSpec& spec, Cells& cells, const sim::Dataset& unseen, const sim::Dataset& fresh,
+                    Sheets& sheets, json& results, Clock::time_point t_all) {
   for (size_t ri = 0; ri < spec.table2.size(); ++ri) {
     const auto& row = spec.table2[ri];
     json per = json::array();
@@ -420,7 +248,7 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
       json rec = {{"model", h.model}, {"aux", h.aux}};
       for (const auto& [set, data] : {std::pair{"unseen", &unseen}, {"fresh", &fresh}}) {
         CaptionEval* keep = nullptr;
-        if (ri == 0 && si == 0 && std::string(set) == "unseen") keep = &sheet_captions.emplace();
+        if (ri == 0 && si == 0 && std::string(set) == "unseen") keep = &sheets.captions.emplace();
         rec[set] = cells.captions(row, h, set, *data, keep);
       }
       per.push_back(rec);
@@ -428,7 +256,9 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
     results["table2"].push_back({{"name", row.name}, {"per_seed", per}});
     spdlog::info("Table II {}: {:.0f} s", row.name, seconds_since(t_all));
   }
+}
 
+void measure_table3(const ResultsSpec& spec, Cells& cells, Sheets& sheets, json& results, Clock::time_point t_all) {
   bool sheet_pending = !spec.generation_sheet.empty();  // the first text row's first run
   for (const auto& row : spec.table3) {
     json rj = {{"name", row.name}, {"models", json::array()}, {"baseline", json::array()}};
@@ -439,10 +269,11 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
       json evals = json::array();
       for (uint64_t e : spec.eval_seeds) {
         const bool sheet_here = sheet_pending && row.mode == GenerationMode::kText;
-        evals.push_back(cells.generation(row.mode, m, e, sheet_here ? &text_sheet : nullptr));
+        evals.push_back(cells.generation(row.mode, m, e, sheet_here ? &sheets.text : nullptr));
         if (sheet_here) {
-          generation_title = "text-conditioned generation: " + m + ", unseen layouts, seed " +
-                             std::to_string(e) + ", " + std::to_string(spec.horizon) + " steps (start | end)";
+          sheets.generation_title = "text-conditioned generation: " + m + ", unseen layouts, seed " +
+                                    std::to_string(e) + ", " + std::to_string(spec.horizon) +
+                                    " steps (start | end)";
           sheet_pending = false;
         }
       }
@@ -451,7 +282,10 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
     results["table3"].push_back(rj);
     spdlog::info("Table III {}: {:.0f} s", row.name, seconds_since(t_all));
   }
+}
 
+void measure_loss_ablations(const ResultsSpec& spec, Cells& cells, const sim::Dataset& unseen, json& results,
+                            Clock::time_point t_all) {
   results["loss_ablations"] = json::array();
   for (const auto& row : spec.loss_ablations) {
     json rj = {{"name", row.name}, {"retrieval", cells.retrieval(row.model)}};
@@ -464,26 +298,23 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
     results["loss_ablations"].push_back(rj);
     spdlog::info("ablation {}: {:.0f} s", row.name, seconds_since(t_all));
   }
+}
 
-  if (tables) {
-    results["ablations"] = run_tables(*tables, ablation_options);
-    spdlog::info("Table (A): {:.0f} s", seconds_since(t_all));
-  }
-
-  results["seconds"] = seconds_since(t_all);
-  const std::string page = results_markdown(spec, results);
+// The chart, the contact sheets, results.json and the page (written whole or not at all: a
+// temporary file renamed over it).
+void write_outputs(const ResultsSpec& spec, const json& results, const std::string& page, Sheets& sheets,
+                   const sim::Dataset& unseen, Clock::time_point t_all) {
   if (!spec.chart.empty())
     write_results_chart(chart_panels(spec, results), "CLASP on the simulated board against the paper",
                         spec.path(spec.chart));
-  if (sheet_captions && !spec.caption_sheet.empty())
-    caption_sheet(*sheet_captions, unseen, spec.sheet_examples,
+  if (sheets.captions && !spec.caption_sheet.empty())
+    caption_sheet(*sheets.captions, unseen, spec.sheet_examples,
                   "captions: " + spec.table2[0].seeds[0].model + " on " + spec.unseen + ", beam " +
                       std::to_string(spec.beam),
                   spec.path(spec.caption_sheet));
-  if (!generation_title.empty()) text_sheet.write(generation_title, spec.path(spec.generation_sheet));
+  if (!sheets.generation_title.empty()) sheets.text.write(sheets.generation_title, spec.path(spec.generation_sheet));
   fs::create_directories(spec.path(spec.out));
   std::ofstream(spec.path(spec.out + "/results.json")) << results.dump(1) << "\n";
-  // Written whole or not at all: a temporary file renamed over the page.
   const std::string doc = spec.path(spec.doc), tmp = doc + ".tmp";
   {
     std::ofstream out(tmp);
@@ -493,16 +324,49 @@ json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
   }
   fs::rename(tmp, doc);
   spdlog::info("wrote {} in {:.0f} s", doc, seconds_since(t_all));
+}
+
+}  // namespace
+
+json run_results(const ResultsSpec& spec, const ResultsOptions& options) {
+  const auto t_all = Clock::now();
+  check_inputs(spec);
+  TablesOptions ablation_options;
+  const std::optional<TablesSpec> tables = ablation_tables(spec, options, ablation_options);
+  json results = {{"table1", json::array()}, {"table2", json::array()}, {"table3", json::array()}};
+  Sheets sheets{std::nullopt, GenerationSheet(spec.generation_sheet.empty() ? 0 : spec.sheet_examples), ""};
+  const auto unseen = sim::load_dataset(spec.path(spec.unseen));
+  const auto fresh = sim::load_dataset(spec.path(spec.fresh));
+  Cells cells(spec, unseen);
+
+  measure_table1(spec, cells, results, t_all);
+  measure_table2(spec, cells, unseen, fresh, sheets, results, t_all);
+  measure_table3(spec, cells, sheets, results, t_all);
+  measure_loss_ablations(spec, cells, unseen, results, t_all);
+  if (tables) {
+    results["ablations"] = run_tables(*tables, ablation_options);
+    spdlog::info("Table (A): {:.0f} s", seconds_since(t_all));
+  }
+
+  results["seconds"] = seconds_since(t_all);
+  const std::string page = results_markdown(spec, results);
+  write_outputs(spec, results, page, sheets, unseen, t_all);
   return results;
 }
 
-std::string results_markdown(const ResultsSpec& spec, const json& r) {
-  std::ostringstream md;
+namespace {
+
+// A spec path as the page links it: relative to the page's directory.
+std::string doc_link(const ResultsSpec& spec, const std::string& rel) {
+  const fs::path doc_dir = fs::path(spec.path(spec.doc)).parent_path();
+  return fs::path(spec.path(rel)).lexically_relative(doc_dir).string();
+}
+
+// The title, the date and how the page was made.
+void markdown_header(std::ostream& md, const ResultsSpec& spec, const json& r) {
   const std::time_t now = std::time(nullptr);
   char date[16];
   std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
-  const fs::path doc_dir = fs::path(spec.path(spec.doc)).parent_path();
-  auto link = [&](const std::string& rel) { return fs::path(spec.path(rel)).lexically_relative(doc_dir).string(); };
   md << "# Results\n\n"
      << "Written by `clasp-eval all --spec experiments/configs/results.json` on " << date
      << " in " << static_cast<int>(r.value("seconds", 0.0))
@@ -512,7 +376,9 @@ std::string results_markdown(const ResultsSpec& spec, const json& r) {
      << "Test set: the unseen split (" << spec.unseen
      << ": held-out label combinations and held-out words). Cells are training seeds 1 / 2 / 3 "
         "(mean ± sample sd) where a row has three; one figure where it is one model.\n\n";
+}
 
+void markdown_table1(std::ostream& md, const ResultsSpec& spec, const json& r) {
   md << "## Table I: zero-shot retrieval (gallery " << spec.retrieval.gallery << " x "
      << spec.retrieval.galleries << ", " << models::score_name(spec.retrieval.score) << ", strict)\n\n"
      << "A hit: the query's own partner in the top k of its gallery; every gallery member is "
@@ -542,7 +408,9 @@ std::string results_markdown(const ResultsSpec& spec, const json& r) {
     md << (i ? "; " : " ") << spec.table1[i].name << " " << misses << " of " << queries;
   }
   md << ".\n\n";
+}
 
+void markdown_table2(std::ostream& md, const ResultsSpec& spec, const json& r) {
   md << "## Table II: caption accuracy (beam " << spec.beam << ")\n\n"
      << "Exact label: the caption parses (instruction grammar) to the episode's label. Describes: "
         "the caption's command, posed at the episode's first state, is achieved at its last (the "
@@ -568,7 +436,9 @@ std::string results_markdown(const ResultsSpec& spec, const json& r) {
        << " % of the time; a captioner whose every caption describes it, naming one of the labels "
           "that do at random, has the exact label "
        << fixed1(100 * first[set]["uniform_describer_exact"].get<double>()) << " %.\n";
+}
 
+void markdown_table3(std::ostream& md, const ResultsSpec& spec, const json& r) {
   md << "\n## Table III: useful trajectories, " << spec.horizon << " steps (" << spec.episodes
      << " unseen layouts x evaluation seeds";
   for (size_t i = 0; i < spec.eval_seeds.size(); ++i) md << (i ? ", " : " ") << spec.eval_seeds[i];
@@ -586,6 +456,10 @@ std::string results_markdown(const ResultsSpec& spec, const json& r) {
        << (commanded ? generation_cell(rj, "/final_success_rate") : "") << " | "
        << generation_cell(rj, "/pushed_off_rate") << " | " << generation_cell(rj, "/still_rate") << " |\n";
   }
+}
+
+// Table III's commanded rows (text and the demonstrator), by task family.
+void markdown_table3_families(std::ostream& md, const ResultsSpec& spec, const json& r) {
   md << "\n### Table III, beyond the paper: the commanded task achieved at the end, by family\n\n| family";
   std::vector<size_t> commanded_rows;
   for (size_t i = 0; i < spec.table3.size(); ++i)
@@ -603,7 +477,9 @@ std::string results_markdown(const ResultsSpec& spec, const json& r) {
       md << " | " << generation_cell(r["table3"][i], "/by_family/" + fam + "/final_success_rate");
     md << " |\n";
   }
+}
 
+void markdown_loss_ablations(std::ostream& md, const ResultsSpec& spec, const json& r) {
   if (!spec.loss_ablations.empty()) {
     md << "\n## Ablations of the total loss at the joint row's budget (training seed 1)\n\n"
        << "b1 L_align + b2 L_caption + b3 L_pi with one auxiliary term off, trained as the joint row "
@@ -627,18 +503,25 @@ std::string results_markdown(const ResultsSpec& spec, const json& r) {
          << rate("prior") << " |\n";
     }
   }
+}
+
+// The chart and the contact sheets.
+void markdown_figures(std::ostream& md, const ResultsSpec& spec) {
   if (!spec.chart.empty())
     md << "\n## Every headline cell against the paper\n\n![the headline cells against the paper]("
-       << link(spec.chart) << ")\n";
+       << doc_link(spec, spec.chart) << ")\n";
   md << "\n## Contact sheets\n\n";
   if (!spec.caption_sheet.empty())
     md << "Captions of unseen behaviours (" << spec.table2[0].name << ", training seed 1; start "
        << "with the true instruction | end with the caption):\n\n![captions of unseen behaviours]("
-       << link(spec.caption_sheet) << ")\n\n";
+       << doc_link(spec, spec.caption_sheet) << ")\n\n";
   if (!spec.generation_sheet.empty())
     md << "Text-conditioned behaviours (start | end, with the command and the outcome):\n\n"
-       << "![text-conditioned generation](" << link(spec.generation_sheet) << ")\n\n";
+       << "![text-conditioned generation](" << doc_link(spec, spec.generation_sheet) << ")\n\n";
+}
 
+// Table (A), its headings marked as (A)'s.
+void markdown_table_a(std::ostream& md, const ResultsSpec& spec, const json& r) {
   if (r.contains("ablations")) {
     std::string a = tables_markdown(r["ablations"]);
     for (size_t at = a.find("### Table"); at != std::string::npos; at = a.find("### Table", at + 4))
@@ -649,6 +532,20 @@ std::string results_markdown(const ResultsSpec& spec, const json& r) {
           "encoder), so the terms' effects compare at equal steps.\n\n"
        << a;
   }
+}
+
+}  // namespace
+
+std::string results_markdown(const ResultsSpec& spec, const json& r) {
+  std::ostringstream md;
+  markdown_header(md, spec, r);
+  markdown_table1(md, spec, r);
+  markdown_table2(md, spec, r);
+  markdown_table3(md, spec, r);
+  markdown_table3_families(md, spec, r);
+  markdown_loss_ablations(md, spec, r);
+  markdown_figures(md, spec);
+  markdown_table_a(md, spec, r);
   return md.str();
 }
 
