@@ -88,6 +88,35 @@ CaptionTargetFn caption_target_fn(const HeadsTrainConfig& t, const models::Token
   };
 }
 
+namespace {
+
+// The modality gap as the training episodes measure it (caption_text_shift): mean(z_b - z_l).
+// Logged for every text-row run, applied only with caption_text_shift (`shifted`).
+Eigen::RowVectorXf modality_gap(const std::vector<EncodedEpisode>& episodes, bool shifted) {
+  const Eigen::Index width = episodes[0].z_b_mu.cols();
+  Eigen::RowVectorXf gap = Eigen::RowVectorXf::Zero(width);
+  for (const auto& e : episodes) {
+    CLASP_CHECK(e.z_l_mu.cols() == width,
+                "aux training: caption_text_share > 0 needs the episodes' text embeddings");
+    gap += e.z_b_mu.row(0) - e.z_l_mu.row(0);
+  }
+  gap /= static_cast<float>(episodes.size());
+  double cos = 0, resid = 0;
+  for (const auto& e : episodes) {
+    const auto b = e.z_b_mu.row(0), l = e.z_l_mu.row(0);
+    cos += b.dot(l) / std::max(b.norm() * l.norm(), 1e-12f);
+    resid += (b - l - gap).squaredNorm();
+  }
+  spdlog::info("caption: modality gap on {} training episodes: mean cos(z_b, z_l) {:.3f}, "
+               "|mean(z_b - z_l)| {:.3f}, residual sd per dimension {:.4f}{}",
+               episodes.size(), cos / episodes.size(), gap.norm(),
+               std::sqrt(resid / (episodes.size() * width)),
+               shifted ? " (text rows shifted by the mean)" : "");
+  return gap;
+}
+
+}  // namespace
+
 void train_caption_head(Heads& h, bool sample, const std::vector<EncodedEpisode>& episodes,
                         TrainStats* stats, bool progress, const std::vector<EncodedEpisode>& texts,
                         const CaptionTargetFn& target) {
@@ -105,28 +134,9 @@ void train_caption_head(Heads& h, bool sample, const std::vector<EncodedEpisode>
       CLASP_CHECK(e.z_l_mu.cols() == episodes[0].z_b_mu.cols() && !e.caption.empty(),
                   "aux training: caption_text_share > 0 needs a text embedding and a caption per "
                   "sentence");
-  // The modality gap as the training episodes measure it (caption_text_shift): mean(z_b - z_l).
-  const Eigen::Index width = episodes[0].z_b_mu.cols();
-  Eigen::RowVectorXf gap = Eigen::RowVectorXf::Zero(width);
-  if (with_text) {  // logged for every text-row run, applied with caption_text_shift
-    for (const auto& e : episodes) {
-      CLASP_CHECK(e.z_l_mu.cols() == width,
-                  "aux training: caption_text_share > 0 needs the episodes' text embeddings");
-      gap += e.z_b_mu.row(0) - e.z_l_mu.row(0);
-    }
-    gap /= static_cast<float>(episodes.size());
-    double cos = 0, resid = 0;
-    for (const auto& e : episodes) {
-      const auto b = e.z_b_mu.row(0), l = e.z_l_mu.row(0);
-      cos += b.dot(l) / std::max(b.norm() * l.norm(), 1e-12f);
-      resid += (b - l - gap).squaredNorm();
-    }
-    spdlog::info("caption: modality gap on {} training episodes: mean cos(z_b, z_l) {:.3f}, "
-                 "|mean(z_b - z_l)| {:.3f}, residual sd per dimension {:.4f}{}",
-                 episodes.size(), cos / episodes.size(), gap.norm(),
-                 std::sqrt(resid / (episodes.size() * width)),
-                 t.caption_text_shift ? " (text rows shifted by the mean)" : "");
-  }
+  const Eigen::RowVectorXf gap =
+      with_text ? modality_gap(episodes, t.caption_text_shift)
+                : Eigen::RowVectorXf(Eigen::RowVectorXf::Zero(episodes[0].z_b_mu.cols()));
   // The sentences the rows learn (`target`), mapped once.
   std::vector<std::vector<int>> episode_says, text_says;
   if (target) {
