@@ -72,11 +72,7 @@ struct BatchTerms {
   }
 };
 
-}  // namespace
-
-Heads train_joint(models::ClaspModel& model, const HeadsConfig& config, const sim::Dataset& data,
-                     const JointRun& run, std::vector<JointEpoch>* epochs, TrainStats* stats) {
-  const models::TrainConfig& tc = model.config().train;
+void check_joint(const HeadsConfig& config, const sim::Dataset& data) {
   const HeadsTrainConfig& t = config.train;
   CLASP_CHECK(data.episodes.size() >= 2, "joint training needs at least 2 episodes");
   CLASP_CHECK(t.beta_align > 0 || t.beta_caption > 0 || t.beta_policy > 0,
@@ -84,17 +80,13 @@ Heads train_joint(models::ClaspModel& model, const HeadsConfig& config, const si
   CLASP_CHECK(!config.done.enabled,
               "joint training: the done head is trained on a frozen encoder only "
               "(clasp-heads train); remove the \"done\" section");
-  Eigen::setNbThreads(tc.threads);
-  omp_set_num_threads(tc.threads);
-  Heads h = Heads::create(config, model.tokenizer().size(), model.embed_dim());
-  TrainStats st;
-  pretrain_lm(h, lm_corpus(t.lm_corpus, model.tokenizer(), data), &st, run.progress);
+}
 
-  const auto prepared = models::prepare_episodes(model, data);
-  // Near-miss text negatives (train.text_negatives, docs/models.md "Session 12") as the models
-  // trainer draws them: from epoch train.text_negatives_after on, from a stream of their own.
-  std::optional<models::TextNegatives> negatives;
-  if (tc.text_negatives > 0) negatives.emplace(model);
+// Each episode's captions (as `target` maps them; its instruction when it has no phrasings) and
+// its demonstration pairs, lined up with `prepared`.
+std::vector<JointEpisode> joint_episodes(const models::ClaspModel& model, const HeadsTrainConfig& t,
+                                         const sim::Dataset& data,
+                                         const std::vector<models::PreparedEpisode>& prepared) {
   std::vector<JointEpisode> extra(data.episodes.size());
   const CaptionTargetFn target = caption_target_fn(t, model.tokenizer());
   for (size_t i = 0; i < data.episodes.size(); ++i) {
@@ -108,30 +100,119 @@ Heads train_joint(models::ClaspModel& model, const HeadsConfig& config, const si
                 "joint training: phrasings of episode ", e.id, " do not line up");
     policy::episode_pairs(e, extra[i].states, extra[i].actions);
   }
+  return extra;
+}
 
-  // Only what some active term trains is optimised (AdamW's decay would move the rest): the text
-  // encoder by L_align or L_pi, the behaviour encoder by L_align or L_caption.
-  models::ParamList<float> net_params, params, lm_params, mapper_params, policy_params;
-  h.mapper.collect(mapper_params);
-  h.policy.collect(policy_params);
+struct JointParams {
+  models::ParamList<float> trained;        // what the optimiser steps
+  models::ParamList<float> lm, mapper, policy;
+};
+
+// Only what some active term trains is optimised (AdamW's decay would move the rest): the text
+// encoder by L_align or L_pi, the behaviour encoder by L_align or L_caption.
+JointParams joint_params(Heads& h, models::ClaspModel& model, const HeadsTrainConfig& t) {
+  JointParams jp;
+  models::ParamList<float> net_params;
+  h.mapper.collect(jp.mapper);
+  h.policy.collect(jp.policy);
   model.net().collect(net_params);
   for (auto* p : net_params) {
     const bool text = p->name.rfind("text.", 0) == 0, behaviour = p->name.rfind("behaviour.", 0) == 0;
     if (text ? (t.beta_align > 0 || t.beta_policy > 0)
              : behaviour ? (t.beta_align > 0 || t.beta_caption > 0) : t.beta_align > 0)
-      params.push_back(p);
+      jp.trained.push_back(p);
   }
-  if (t.beta_caption > 0) params.insert(params.end(), mapper_params.begin(), mapper_params.end());
-  if (t.beta_policy > 0) params.insert(params.end(), policy_params.begin(), policy_params.end());
-  h.lm.collect(lm_params);  // frozen: its gradients are dropped every step
-  models::AdamW opt({.lr = tc.lr, .weight_decay = tc.weight_decay, .clip_norm = tc.clip_norm});
-  // Failed demonstrations are left out (as clasp-train does): their instruction does not describe
-  // what the behaviour did, so they would be mislabelled pairs for every term.
+  if (t.beta_caption > 0) jp.trained.insert(jp.trained.end(), jp.mapper.begin(), jp.mapper.end());
+  if (t.beta_policy > 0) jp.trained.insert(jp.trained.end(), jp.policy.begin(), jp.policy.end());
+  h.lm.collect(jp.lm);  // frozen: its gradients are dropped every step
+  return jp;
+}
+
+// Failed demonstrations are left out (as clasp-train does): their instruction does not describe
+// what the behaviour did, so they would be mislabelled pairs for every term.
+std::vector<size_t> successful_episodes(const sim::Dataset& data) {
   std::vector<size_t> kept;
   for (size_t i = 0; i < data.episodes.size(); ++i)
     if (data.episodes[i].success) kept.push_back(i);
   CLASP_CHECK(kept.size() >= 2, "joint training needs at least 2 successful episodes, got ",
               kept.size());
+  return kept;
+}
+
+// What one step draws for its `batch_episodes` episodes: per episode a phrasing (with its
+// caption), its near-miss negatives when `negatives` is set, and train.policy_pairs demonstration
+// pairs, in that order from `rng`.
+void fill_batch(const std::vector<models::PreparedEpisode>& prepared,
+                const std::vector<JointEpisode>& extra, const size_t* batch_episodes, size_t bs,
+                Eigen::Index pairs, const models::TextNegatives* negatives, int n_negatives,
+                Rng& rng, Rng& negative_rng, models::ClaspBatch<float>& batch, BatchTerms& terms) {
+  std::vector<const models::MatF*> steps;
+  terms.states.resize(static_cast<Eigen::Index>(bs) * pairs, sim::kStateDim);
+  terms.actions.resize(static_cast<Eigen::Index>(bs) * pairs, policy::kActionDim);
+  for (size_t k = 0; k < bs; ++k) {
+    const size_t i = batch_episodes[k];
+    const size_t ph = rng.below(prepared[i].phrasings.size());
+    batch.tokens.push_back(prepared[i].phrasings[ph]);
+    terms.captions.push_back(extra[i].captions[ph]);
+    if (negatives)
+      negatives->draw(prepared[i].near_misses, n_negatives, negative_rng, batch.negative_tokens);
+    steps.push_back(&prepared[i].steps);
+    for (Eigen::Index p = 0; p < pairs; ++p) {
+      const auto r = static_cast<Eigen::Index>(rng.below(static_cast<uint64_t>(extra[i].states.rows())));
+      terms.states.row(static_cast<Eigen::Index>(k) * pairs + p) = extra[i].states.row(r);
+      terms.actions.row(static_cast<Eigen::Index>(k) * pairs + p) = extra[i].actions.row(r);
+    }
+  }
+  models::ClaspModel::pack_steps(steps, batch.steps, batch.layout);
+}
+
+// The bar after step `s` (from 0) of `epoch`: the epoch's running means.
+void show_step(ProgressBar& bar, int epoch, int64_t steps_per_epoch, int64_t s,
+               const JointEpoch& je) {
+  const double n = static_cast<double>(s + 1);
+  bar.update(static_cast<uint64_t>(epoch * steps_per_epoch + s + 1),
+             detail::concat("epoch ", epoch + 1, " align ", je.align / n, " caption ",
+                            je.caption / n, " policy ", je.policy / n));
+}
+
+// An epoch's step sums to means, and the epoch's line of the JSON-lines log.
+void finish_epoch(JointEpoch& je, int64_t steps_per_epoch, std::ofstream& log) {
+  const double n = static_cast<double>(std::max<int64_t>(steps_per_epoch, 1));
+  je.total /= n;
+  je.align /= n;
+  je.caption /= n;
+  je.policy /= n;
+  if (log.is_open())
+    log << nlohmann::json{{"epoch", je.epoch},     {"total", je.total},
+                          {"align", je.align},     {"caption", je.caption},
+                          {"policy", je.policy},   {"seconds", je.seconds}}
+               .dump()
+        << "\n"
+        << std::flush;
+}
+
+}  // namespace
+
+Heads train_joint(models::ClaspModel& model, const HeadsConfig& config, const sim::Dataset& data,
+                     const JointRun& run, std::vector<JointEpoch>* epochs, TrainStats* stats) {
+  const models::TrainConfig& tc = model.config().train;
+  const HeadsTrainConfig& t = config.train;
+  check_joint(config, data);
+  Eigen::setNbThreads(tc.threads);
+  omp_set_num_threads(tc.threads);
+  Heads h = Heads::create(config, model.tokenizer().size(), model.embed_dim());
+  TrainStats st;
+  pretrain_lm(h, lm_corpus(t.lm_corpus, model.tokenizer(), data), &st, run.progress);
+
+  const auto prepared = models::prepare_episodes(model, data);
+  // Near-miss text negatives (train.text_negatives, docs/models.md) as the models trainer draws
+  // them: from epoch train.text_negatives_after on, from a stream of their own.
+  std::optional<models::TextNegatives> negatives;
+  if (tc.text_negatives > 0) negatives.emplace(model);
+  const std::vector<JointEpisode> extra = joint_episodes(model, t, data, prepared);
+  JointParams jp = joint_params(h, model, t);
+  models::AdamW opt({.lr = tc.lr, .weight_decay = tc.weight_decay, .clip_norm = tc.clip_norm});
+  const std::vector<size_t> kept = successful_episodes(data);
   const size_t bs = std::min(static_cast<size_t>(tc.batch_size), kept.size());
   const int64_t steps_per_epoch = static_cast<int64_t>(kept.size() / bs);
   const models::LrSchedule sched{tc.lr, tc.warmup_steps, steps_per_epoch * tc.epochs,
@@ -155,56 +236,24 @@ Heads train_joint(models::ClaspModel& model, const HeadsConfig& config, const si
     const auto t0 = std::chrono::steady_clock::now();
     for (int64_t s = 0; s < steps_per_epoch; ++s) {
       models::ClaspBatch<float> batch;
-      std::vector<const models::MatF*> steps;
-      BatchTerms terms{&h, &t, &mapper_params, &policy_params, {}, {}, {}};
-      const Eigen::Index pairs = t.policy_pairs;
-      terms.states.resize(static_cast<Eigen::Index>(bs) * pairs, sim::kStateDim);
-      terms.actions.resize(static_cast<Eigen::Index>(bs) * pairs, policy::kActionDim);
-      for (size_t k = 0; k < bs; ++k) {
-        const size_t i = order[static_cast<size_t>(s) * bs + k];
-        const size_t ph = rng.below(prepared[i].phrasings.size());
-        batch.tokens.push_back(prepared[i].phrasings[ph]);
-        terms.captions.push_back(extra[i].captions[ph]);
-        if (draw_negatives)
-          negatives->draw(prepared[i].near_misses, tc.text_negatives, negative_rng, batch.negative_tokens);
-        steps.push_back(&prepared[i].steps);
-        for (Eigen::Index p = 0; p < pairs; ++p) {
-          const auto r = static_cast<Eigen::Index>(rng.below(static_cast<uint64_t>(extra[i].states.rows())));
-          terms.states.row(static_cast<Eigen::Index>(k) * pairs + p) = extra[i].states.row(r);
-          terms.actions.row(static_cast<Eigen::Index>(k) * pairs + p) = extra[i].actions.row(r);
-        }
-      }
-      models::ClaspModel::pack_steps(steps, batch.steps, batch.layout);
+      BatchTerms terms{&h, &t, &jp.mapper, &jp.policy, {}, {}, {}};
+      fill_batch(prepared, extra, order.data() + static_cast<size_t>(s) * bs, bs, t.policy_pairs,
+                 draw_negatives ? &*negatives : nullptr, tc.text_negatives, rng, negative_rng,
+                 batch, terms);
       aux.terms = std::ref(terms);
-      models::zero_grads(params);
+      models::zero_grads(jp.trained);
       const models::ClaspLosses l = model.net().compute(batch, rng.next_u64(), true, true, aux);
-      models::zero_grads(lm_params);
-      opt.step(params, sched.at(opt.steps()));
+      models::zero_grads(jp.lm);
+      opt.step(jp.trained, sched.at(opt.steps()));
       model.net().clamp_scale();
       je.total += l.total;
       je.align += l.clip;
       je.caption += terms.caption;
       je.policy += terms.policy;
-      if (bar) {
-        const double n = static_cast<double>(s + 1);
-        bar->update(static_cast<uint64_t>(epoch * steps_per_epoch + s + 1),
-                    detail::concat("epoch ", epoch + 1, " align ", je.align / n, " caption ",
-                                   je.caption / n, " policy ", je.policy / n));
-      }
+      if (bar) show_step(*bar, epoch, steps_per_epoch, s, je);
     }
-    const double n = static_cast<double>(std::max<int64_t>(steps_per_epoch, 1));
-    je.total /= n;
-    je.align /= n;
-    je.caption /= n;
-    je.policy /= n;
     je.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (log.is_open())
-      log << nlohmann::json{{"epoch", je.epoch},     {"total", je.total},
-                            {"align", je.align},     {"caption", je.caption},
-                            {"policy", je.policy},   {"seconds", je.seconds}}
-                 .dump()
-          << "\n"
-          << std::flush;
+    finish_epoch(je, steps_per_epoch, log);
     if (epochs) epochs->push_back(je);
     if (epoch == 0) {
       st.caption_loss_first = je.caption;
