@@ -53,15 +53,15 @@ using TextEmbedFn = std::function<models::MatF(const std::vector<std::vector<int
 std::vector<Hypothesis> rerank_hypotheses(std::vector<Hypothesis> hyps, const models::MatF& z,
                                           const TextEmbedFn& embed, double lm_weight);
 
-/// How a captioner orders its n-best (heads::HeadsConfig::caption, the heads' "caption" section). Off (the
-/// default, and every heads file written before session 6): the beam's own order. On: the beam's
-/// whole n-best re-ranked by rerank_hypotheses with this LM weight.
+/// How a captioner orders its n-best (heads::HeadsConfig::caption, the heads' "caption" section).
+/// Off (the default, also for heads files without the section): the beam's own order. On: the
+/// beam's whole n-best re-ranked by rerank_hypotheses with this LM weight.
 struct CaptionRerank {
   bool enabled = false;
   double lm_weight = 0.0;
   /// (With enabled.) Captions the instruction grammar parses come before those it does not, each
-  /// group in the re-ranked order (session 11): a sentence that is no instruction ("push the red
-  /// moon next to the red moon") is never served while the beam holds one that is.
+  /// group in the re-ranked order: a sentence that is no instruction ("push the red moon next to
+  /// the red moon") is never served while the beam holds one that is.
   bool well_formed_first = false;
 };
 /// A hypothesis' words: its tokens up to (not including) the end token.

@@ -35,26 +35,25 @@ namespace clasp::heads {
 
 struct HeadsTrainConfig {
   int lm_steps = 800;        // LM pre-training on the instruction corpus
-  std::string lm_corpus = "train";  // what the LM pre-trains on (aux_train.h, lm_corpus())
+  std::string lm_corpus = "train";  // what the LM pre-trains on (caption_training.h, lm_corpus())
   int caption_steps = 1500;  // mapper (prefix tuning) on sampled behaviour embeddings
-  // Beyond the paper (docs/captioning.md, "Captions (session 5)"): each row of a mapper batch is,
-  // with probability caption_text_share, a text embedding z_l instead of z_b. In the aligned space
-  // the two are interchangeable, so the mapper also learns the regions the text side of the
-  // space reaches. caption_text_corpus: "train" = z_l of the episode's own instruction;
+  // Beyond the paper (docs/captioning.md): each row of a mapper batch is, with probability
+  // caption_text_share, a text embedding z_l instead of z_b. In the aligned space the two are
+  // interchangeable, so the mapper also learns the regions the text side of the space reaches. caption_text_corpus: "train" = z_l of the episode's own instruction;
   // "grammar" = z_l of a phrasing drawn from every label of the instruction grammar (the
   // "grammar" LM corpus: held-out label combinations included, held-out words not), text only,
   // never paired with a behaviour. caption_noise: std of Gaussian noise added to every z.
   double caption_text_share = 0.0;
   std::string caption_text_corpus = "train";
   double caption_noise = 0.0;
-  // Session 6, beyond the paper: the text rows are moved across the modality gap before the
-  // mapper sees them, z_l + mean(z_b - z_l) over the training episodes (scaled back to z_l's
-  // length), so the text side teaches the mapper the region behaviour embeddings occupy.
+  // Beyond the paper: the text rows are moved across the modality gap before the mapper sees
+  // them, z_l + mean(z_b - z_l) over the training episodes (scaled back to z_l's length), so the
+  // text side teaches the mapper the region behaviour embeddings occupy.
   bool caption_text_shift = false;
-  // What the mapper learns to say (session 15, beyond the paper): "instruction" = each row's own
-  // sentence (the paper); "canonical" = one fixed phrasing of the row's command
-  // (canonical_phrasing), so the decoder's probability for a command is not spread over its up
-  // to 50 phrasings and a beam of 5 holds 5 commands, not 5 wordings of one.
+  // What the mapper learns to say (beyond the paper): "instruction" = each row's own sentence
+  // (the paper); "canonical" = one fixed phrasing of the row's command (canonical_phrasing), so
+  // the decoder's probability for a command is not spread over its up to 50 phrasings and a beam
+  // of 5 holds 5 commands, not 5 wordings of one.
   std::string caption_target = "instruction";
   int prior_steps = 1500;
   int policy_steps = 3000;
@@ -62,7 +61,7 @@ struct HeadsTrainConfig {
   double lr = 1e-3;
   uint64_t seed = 1;
   // The paper's total loss b1 L_align + b2 L_caption + b3 L_pi. In joint training
-  // (joint_train.h) all three reach the encoders; 0 turns a term off (the ablations; b1 = 0 with
+  // (joint_training.h) all three reach the encoders; 0 turns a term off (the ablations; b1 = 0 with
   // b3 = 0 is the Seq2Seq baseline). On a frozen encoder (train_heads) the heads share no
   // parameters, so a beta would only rescale its head's gradient, which Adam undoes: there b2,
   // b3 only switch a head off (0).
@@ -91,7 +90,7 @@ struct HeadsTrainConfig {
   std::string prior_z = "behaviour";
   // The prior learns from samples mu + eps * sigma of those embeddings (the paper's sampled z) or,
   // false, from their means alone: the unit-length points the policy follows at run time (with
-  // this encoder's broad Gaussians a sample is mostly noise: docs/captioning.md, session 5).
+  // this encoder's broad Gaussians a sample is mostly noise: docs/captioning.md).
   bool prior_sample_z = true;
   // Noise-injected demonstrations for the policy (policy/noisy_demos.h; beyond the paper): this
   // many extra train-split episodes, seed `dart_seed`, executed-action noise `dart_noise` (std,
