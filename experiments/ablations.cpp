@@ -8,11 +8,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include "common/json_config.h"
 #include "experiments/caption_eval.h"
 #include "experiments/generation_eval.h"
 #include "experiments/imitation_eval.h"
-#include "models/heads/joint_training.h"
 #include "experiments/seed_stats.h"
+#include "models/heads/joint_training.h"
 #include "models/eval/retrieval.h"
 #include "models/train/episode_data.h"
 #include "sim/generate.h"
@@ -37,22 +38,12 @@ using heads::lm_corpus;
 namespace {
 
 void only_keys(const json& j, const char* where, std::initializer_list<const char*> keys) {
-  CLASP_CHECK(j.is_object(), "tables spec: '", where, "' must be an object");
-  for (const auto& [k, v] : j.items()) {
-    bool known = false;
-    for (const char* key : keys) known = known || k == key;
-    CLASP_CHECK(known, "tables spec: unknown key '", where, ".", k, "'");
-  }
+  json_config::only_keys(j, "tables spec", where, std::vector<std::string_view>(keys.begin(), keys.end()));
 }
 
 template <typename T>
 void get(const json& j, const char* key, T& out) {
-  if (!j.contains(key)) return;
-  try {
-    out = j.at(key).get<T>();
-  } catch (const json::exception& e) {
-    throw Error(ErrorCode::kInvalidArgument, detail::concat("tables spec: ", key, ": ", e.what()));
-  }
+  json_config::read(j, "tables spec", key, out);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "common/error.h"
+#include "common/json_config.h"
 #include "sim/state.h"
 
 namespace clasp::models {
@@ -12,20 +13,13 @@ namespace clasp::models {
 namespace {
 using nlohmann::json;
 
-void check_keys(const json& j, const char* where, std::set<std::string> allowed) {
-  CLASP_CHECK(j.is_object(), "config: '", where, "' must be an object");
-  for (const auto& [k, v] : j.items())
-    CLASP_CHECK(allowed.count(k), "config: unknown key '", k, "' in '", where, "'");
+void check_keys(const json& j, const char* where, const std::set<std::string>& allowed) {
+  json_config::only_keys(j, "config", where, std::vector<std::string_view>(allowed.begin(), allowed.end()));
 }
 
 template <typename T>
 void read(const json& j, const char* key, T& out) {
-  if (!j.contains(key)) return;
-  try {
-    out = j.at(key).get<T>();
-  } catch (const json::exception& e) {
-    CLASP_CHECK(false, "config: bad value for '", key, "': ", e.what());
-  }
+  json_config::read(j, "config", key, out);
 }
 
 struct Flag {

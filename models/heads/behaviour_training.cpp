@@ -1,17 +1,10 @@
 #include "models/heads/behaviour_training.h"
 
-#include <algorithm>
-#include <cmath>
-
-#include <spdlog/spdlog.h>
-
 #include "models/heads/training_support.h"
 #include "models/optim/adamw.h"
 #include "models/policy/noisy_demos.h"
 #include "models/policy/rollout.h"
 #include "models/train/episode_data.h"
-#include "sim/instructions.h"
-#include "sim/split.h"
 #include "sim/state.h"
 
 namespace clasp::heads {
@@ -19,7 +12,7 @@ namespace clasp::heads {
 using namespace internal;
 void train_prior(Heads& h, bool sample, const std::vector<EncodedEpisode>& episodes,
                  TrainStats* stats, bool progress) {
-  CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
+  CLASP_CHECK(!episodes.empty(), "heads training: no episodes");
   const auto& t = h.config.train;
   Rng rng = Rng::stream(t.seed, 13);
   Tail tail;
@@ -46,7 +39,7 @@ void train_prior(Heads& h, bool sample, const std::vector<EncodedEpisode>& episo
     }
     models::zero_grads(p);
     tail.add(prior::nll_loss<float>(h.prior, z, c, nullptr));
-    opt.step(p, lr_at(t, s, t.prior_steps));
+    opt.step(p, lr_at(t.lr, s, t.prior_steps));
     bar.tick(s, tail.mean_last());
   }
   if (stats) {
@@ -58,18 +51,16 @@ void train_prior(Heads& h, bool sample, const std::vector<EncodedEpisode>& episo
 void train_policy_head(Heads& h, bool sample, const std::vector<EncodedEpisode>& episodes,
                        TrainStats* stats, bool progress,
                        const std::vector<EncodedEpisode>& extra) {
-  CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
+  CLASP_CHECK(!episodes.empty(), "heads training: no episodes");
   const auto& t = h.config.train;
   const StepSampler steps(episodes, extra);
-  CLASP_CHECK(steps.size() > 0, "aux training: no state-action pairs for the policy");
+  CLASP_CHECK(steps.size() > 0, "heads training: no state-action pairs for the policy");
   Rng rng = Rng::stream(t.seed, 14);
   Tail tail;
   models::ParamList<float> p;
   h.policy.collect(p);
   const double lr = t.policy_lr > 0 ? t.policy_lr : t.lr;
   models::AdamW opt({.lr = lr, .weight_decay = 0.0, .clip_norm = 1.0});
-  HeadsTrainConfig sched = t;
-  sched.lr = lr;
   const Eigen::Index rows = t.policy_batch;
   const Eigen::Index D = episodes[0].z_l_mu.cols();
   StageBar bar(progress, "policy", t.policy_steps);
@@ -84,7 +75,7 @@ void train_policy_head(Heads& h, bool sample, const std::vector<EncodedEpisode>&
     }
     models::zero_grads(p);
     tail.add(policy::policy_loss<float>(h.policy, z, st_rows, act, nullptr));
-    opt.step(p, lr_at(sched, s, t.policy_steps));
+    opt.step(p, lr_at(lr, s, t.policy_steps));
     bar.tick(s, tail.mean_last());
   }
   if (stats) {
@@ -95,22 +86,20 @@ void train_policy_head(Heads& h, bool sample, const std::vector<EncodedEpisode>&
 
 void train_done_head(Heads& h, bool sample, const std::vector<EncodedEpisode>& episodes,
                      TrainStats* stats, bool progress, const std::vector<EncodedEpisode>& extra) {
-  CLASP_CHECK(h.config.done.enabled, "aux training: these heads have no done head");
+  CLASP_CHECK(h.config.done.enabled, "heads training: these heads have no done head");
   const auto& t = h.config.train;
   // (state, done label) pairs drawn uniformly over both sets, as the policy's pairs.
   const StepSampler steps(episodes, extra);
-  CLASP_CHECK(steps.size() > 0, "aux training: no states for the done head");
+  CLASP_CHECK(steps.size() > 0, "heads training: no states for the done head");
   for (const auto* e : steps.episodes())
     CLASP_CHECK(e->done.rows() == e->states.rows() && e->s0.cols() == sim::kStateDim,
-                "aux training: the done head needs a start state and a done label per state");
+                "heads training: the done head needs a start state and a done label per state");
   Rng rng = Rng::stream(t.seed, 15);
   Tail tail;
   models::ParamList<float> p;
   h.done.collect(p);
   const double lr = t.done_lr > 0 ? t.done_lr : t.lr;
   models::AdamW opt({.lr = lr, .weight_decay = 0.0, .clip_norm = 1.0});
-  HeadsTrainConfig sched = t;
-  sched.lr = lr;
   const Eigen::Index rows = t.done_batch, D = steps.episodes()[0]->z_l_mu.cols();
   StageBar bar(progress, "done", t.done_steps);
   for (int s = 0; s < t.done_steps; ++s) {
@@ -125,7 +114,7 @@ void train_done_head(Heads& h, bool sample, const std::vector<EncodedEpisode>& e
     }
     models::zero_grads(p);
     tail.add(policy::done_loss<float>(h.done, z, s0, st, y, nullptr));
-    opt.step(p, lr_at(sched, s, t.done_steps));
+    opt.step(p, lr_at(lr, s, t.done_steps));
     bar.tick(s, tail.mean_last());
   }
   if (stats) {

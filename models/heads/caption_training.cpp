@@ -1,14 +1,11 @@
 #include "models/heads/caption_training.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include <spdlog/spdlog.h>
 
 #include "models/heads/training_support.h"
 #include "models/optim/adamw.h"
-#include "models/policy/noisy_demos.h"
-#include "models/policy/rollout.h"
 #include "models/train/episode_data.h"
 #include "sim/instructions.h"
 #include "sim/split.h"
@@ -47,7 +44,7 @@ std::vector<std::vector<int>> lm_corpus(const std::string& kind, const models::T
 
 void pretrain_lm(Heads& h, const std::vector<std::vector<int>>& corpus, TrainStats* stats,
                  bool progress) {
-  CLASP_CHECK(!corpus.empty(), "aux training: empty LM corpus");
+  CLASP_CHECK(!corpus.empty(), "heads training: empty LM corpus");
   const auto& t = h.config.train;
   Rng rng = Rng::stream(t.seed, 11);
   Tail tail;
@@ -61,7 +58,7 @@ void pretrain_lm(Heads& h, const std::vector<std::vector<int>>& corpus, TrainSta
     models::zero_grads(p);
     Rng drop = Rng::stream(t.seed, 1000000u + static_cast<uint64_t>(s));
     tail.add(caption::lm_loss(h.lm, caption::make_lm_batch(batch, 0), true, &drop));
-    opt.step(p, lr_at(t, s, t.lm_steps));
+    opt.step(p, lr_at(t.lr, s, t.lm_steps));
     bar.tick(s, tail.mean_last());
   }
   if (stats) {
@@ -79,10 +76,10 @@ std::string canonical_phrasing(const sim::SemanticLabel& label) {
 
 CaptionTargetFn caption_target_fn(const HeadsTrainConfig& t, const models::Tokenizer& tokenizer) {
   if (t.caption_target == "instruction") return {};
-  CLASP_CHECK(t.caption_target == "canonical", "aux training: unknown caption_target \"",
+  CLASP_CHECK(t.caption_target == "canonical", "heads training: unknown caption_target \"",
               t.caption_target, "\"");
   return [&tokenizer](const std::vector<int>& caption, const std::optional<sim::SemanticLabel>& label) {
-    CLASP_CHECK(label.has_value(), "aux training: canonical caption target of '",
+    CLASP_CHECK(label.has_value(), "heads training: canonical caption target of '",
                 tokenizer.decode(caption), "', which carries no label");
     return tokenizer.encode(canonical_phrasing(*label), false, false);
   };
@@ -97,7 +94,7 @@ Eigen::RowVectorXf modality_gap(const std::vector<EncodedEpisode>& episodes, boo
   Eigen::RowVectorXf gap = Eigen::RowVectorXf::Zero(width);
   for (const auto& e : episodes) {
     CLASP_CHECK(e.z_l_mu.cols() == width,
-                "aux training: caption_text_share > 0 needs the episodes' text embeddings");
+                "heads training: caption_text_share > 0 needs the episodes' text embeddings");
     gap += e.z_b_mu.row(0) - e.z_l_mu.row(0);
   }
   gap /= static_cast<float>(episodes.size());
@@ -120,19 +117,19 @@ Eigen::RowVectorXf modality_gap(const std::vector<EncodedEpisode>& episodes, boo
 void train_caption_head(Heads& h, bool sample, const std::vector<EncodedEpisode>& episodes,
                         TrainStats* stats, bool progress, const std::vector<EncodedEpisode>& texts,
                         const CaptionTargetFn& target) {
-  CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
+  CLASP_CHECK(!episodes.empty(), "heads training: no episodes");
   const auto& t = h.config.train;
   // The text side of the batches (train.caption_text_share): the given sentences, or else the
   // episodes' own instructions.
   const auto& text_side = texts.empty() ? episodes : texts;
   const bool with_text = t.caption_text_share > 0;
   CLASP_CHECK(!with_text || t.caption_text_corpus != "grammar" || !texts.empty(),
-              "aux training: caption_text_corpus \"grammar\" needs its sentences "
+              "heads training: caption_text_corpus \"grammar\" needs its sentences "
               "(prepare_caption_texts)");
   if (with_text)
     for (const auto& e : text_side)
       CLASP_CHECK(e.z_l_mu.cols() == episodes[0].z_b_mu.cols() && !e.caption.empty(),
-                  "aux training: caption_text_share > 0 needs a text embedding and a caption per "
+                  "heads training: caption_text_share > 0 needs a text embedding and a caption per "
                   "sentence");
   const Eigen::RowVectorXf gap =
       with_text ? modality_gap(episodes, t.caption_text_shift)
@@ -180,7 +177,7 @@ void train_caption_head(Heads& h, bool sample, const std::vector<EncodedEpisode>
     const double loss = caption::caption_loss<float>(h.lm, h.mapper, z, caps, nullptr);
     models::zero_grads(lp);  // the decoder is frozen: its accumulated gradients are dropped
     tail.add(loss);
-    opt.step(mp, lr_at(t, s, t.caption_steps));
+    opt.step(mp, lr_at(t.lr, s, t.caption_steps));
     bar.tick(s, tail.mean_last());
   }
   if (stats) {

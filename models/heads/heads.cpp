@@ -7,7 +7,7 @@ namespace clasp::heads {
 
 using nlohmann::json;
 Heads Heads::create(HeadsConfig c, int vocab, int z_dim) {
-  CLASP_CHECK(vocab > caption::kEosToken && z_dim > 0, "aux heads: vocab ", vocab, ", z_dim ", z_dim);
+  CLASP_CHECK(vocab > caption::kEosToken && z_dim > 0, "heads: vocab ", vocab, ", z_dim ", z_dim);
   c.lm.vocab = vocab;
   c.mapper.z_dim = z_dim;
   c.mapper.dim = c.lm.dim;

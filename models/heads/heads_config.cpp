@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "common/json_config.h"
 #include "sim/state.h"
 
 namespace clasp::heads {
@@ -10,25 +11,14 @@ namespace {
 
 using nlohmann::json;
 
-// Reads j[key] into `out` when present, checking its type; unknown keys are rejected by caller.
+// The section-aware readers of common/json_config, named for this file's errors.
 template <typename T>
 void get(const json& j, const char* section, const char* key, T& out) {
-  if (!j.contains(key)) return;
-  try {
-    out = j.at(key).get<T>();
-  } catch (const json::exception& e) {
-    throw Error(ErrorCode::kInvalidArgument,
-                detail::concat("aux config: ", section, ".", key, ": ", e.what()));
-  }
+  json_config::read(j, std::string("heads config: ") + section, key, out);
 }
 
 void only_keys(const json& j, const char* section, std::initializer_list<const char*> keys) {
-  CLASP_CHECK(j.is_object(), "aux config: '", section, "' must be an object");
-  for (const auto& [k, v] : j.items()) {
-    bool known = false;
-    for (const char* key : keys) known = known || k == key;
-    CLASP_CHECK(known, "aux config: unknown key '", section, ".", k, "'");
-  }
+  json_config::only_keys(j, "heads config", section, std::vector<std::string_view>(keys.begin(), keys.end()));
 }
 
 void read_lm(const json& s, HeadsConfig& c) {
@@ -99,9 +89,9 @@ void read_caption(const json& s, HeadsConfig& c) {
   get(s, "caption", "rerank_lm_weight", c.caption.lm_weight);
   get(s, "caption", "well_formed_first", c.caption.well_formed_first);
   CLASP_CHECK(c.caption.enabled || !c.caption.well_formed_first,
-              "aux config: caption.well_formed_first needs caption.rerank");
+              "heads config: caption.well_formed_first needs caption.rerank");
   CLASP_CHECK(std::isfinite(c.caption.lm_weight) && c.caption.lm_weight >= 0,
-              "aux config: caption.rerank_lm_weight must be finite and >= 0, got ",
+              "heads config: caption.rerank_lm_weight must be finite and >= 0, got ",
               c.caption.lm_weight);
 }
 
@@ -150,22 +140,22 @@ void read_train(const json& s, HeadsTrainConfig& t) {
 
 void check_train(const HeadsTrainConfig& t) {
   CLASP_CHECK(t.prior_z == "behaviour" || t.prior_z == "text",
-              "aux config: train.prior_z must be \"behaviour\" or \"text\", got \"", t.prior_z,
+              "heads config: train.prior_z must be \"behaviour\" or \"text\", got \"", t.prior_z,
               "\"");
   CLASP_CHECK(t.policy_z == "text" || t.policy_z == "text+behaviour",
-              "aux config: train.policy_z must be \"text\" or \"text+behaviour\", got \"",
+              "heads config: train.policy_z must be \"text\" or \"text+behaviour\", got \"",
               t.policy_z, "\"");
   CLASP_CHECK(t.lm_corpus == "train" || t.lm_corpus == "grammar",
-              "aux config: train.lm_corpus must be \"train\" or \"grammar\", got \"", t.lm_corpus,
+              "heads config: train.lm_corpus must be \"train\" or \"grammar\", got \"", t.lm_corpus,
               "\"");
   CLASP_CHECK(t.caption_text_corpus == "train" || t.caption_text_corpus == "grammar",
-              "aux config: train.caption_text_corpus must be \"train\" or \"grammar\", got \"",
+              "heads config: train.caption_text_corpus must be \"train\" or \"grammar\", got \"",
               t.caption_text_corpus, "\"");
   CLASP_CHECK(t.caption_target == "instruction" || t.caption_target == "canonical",
-              "aux config: train.caption_target must be \"instruction\" or \"canonical\", got \"",
+              "heads config: train.caption_target must be \"instruction\" or \"canonical\", got \"",
               t.caption_target, "\"");
   CLASP_CHECK(t.caption_text_share >= 0 && t.caption_text_share <= 1 && t.caption_noise >= 0,
-              "aux config: train.caption_text_share must be in [0, 1] and train.caption_noise >= 0, "
+              "heads config: train.caption_text_share must be in [0, 1] and train.caption_noise >= 0, "
               "got ", t.caption_text_share, " / ", t.caption_noise);
   CLASP_CHECK(t.lm_steps >= 0 && t.caption_steps >= 0 && t.prior_steps >= 0 &&
                   t.policy_steps >= 0 && t.batch_size >= 1 && t.lr > 0 && t.beta_align >= 0 &&
@@ -174,38 +164,38 @@ void check_train(const HeadsTrainConfig& t) {
                   t.dart_episodes >= 0 &&
                   t.dart_noise >= 0 && t.dart_idle_steps >= 0 && t.done_steps >= 0 &&
                   t.done_batch >= 1 && t.done_lr >= 0,
-              "aux config: train steps, betas, policy_lr, dart_*, done_lr must be >= 0, "
+              "heads config: train steps, betas, policy_lr, dart_*, done_lr must be >= 0, "
               "batch_size, policy_pairs, policy_batch, done_batch >= 1, lr > 0");
 }
 
 // The done head and the prior's draws and rollouts; stop rules and rejection need a done head.
 void check_done_and_prior(const HeadsConfig& c) {
   CLASP_CHECK(c.done.features == "state" || c.done.features == "relations",
-              "aux config: done.features must be \"state\" or \"relations\", got \"",
+              "heads config: done.features must be \"state\" or \"relations\", got \"",
               c.done.features, "\"");
-  CLASP_CHECK(c.done.rank >= 0, "aux config: done.rank must be >= 0, got ", c.done.rank);
+  CLASP_CHECK(c.done.rank >= 0, "heads config: done.rank must be >= 0, got ", c.done.rank);
   CLASP_CHECK(c.done.align >= 0 && c.done.align < 1,
-              "aux config: done.align must be in [0, 1) (0: off), got ", c.done.align);
+              "heads config: done.align must be in [0, 1) (0: off), got ", c.done.align);
   CLASP_CHECK(c.done.threshold > 0 && c.done.threshold < 1 && c.done.patience >= 1 &&
                   c.done.hidden >= 1 && c.done.layers >= 2,
-              "aux config: done.threshold must be in (0, 1), done.patience and done.hidden >= 1, "
+              "heads config: done.threshold must be in (0, 1), done.patience and done.hidden >= 1, "
               "done.layers >= 2");
-  CLASP_CHECK(c.prior.temperature > 0, "aux config: prior.temperature must be > 0, got ",
+  CLASP_CHECK(c.prior.temperature > 0, "heads config: prior.temperature must be > 0, got ",
               c.prior.temperature);
   CLASP_CHECK(c.prior_draw.resample >= 1 && c.prior_draw.min_action >= 0 &&
                   c.prior_draw.reach_steps >= 0 && c.prior_draw.reach_distance > 0,
-              "aux config: prior.resample must be >= 1, prior.min_action and reach_steps >= 0, "
+              "heads config: prior.resample must be >= 1, prior.min_action and reach_steps >= 0, "
               "prior.reach_distance > 0");
   const auto& r = c.prior_rollout;
   CLASP_CHECK(r.horizon >= 0 && r.stop_patience >= 0 &&
                   (r.stop_threshold == 0 || (r.stop_threshold > 0 && r.stop_threshold < 1)),
-              "aux config: prior.horizon and prior.stop_patience must be >= 0, "
+              "heads config: prior.horizon and prior.stop_patience must be >= 0, "
               "prior.stop_threshold 0 (the done head's) or in (0, 1)");
   CLASP_CHECK((r.stop_threshold == 0 && r.stop_patience == 0) || c.done.enabled,
-              "aux config: prior.stop_threshold / stop_patience need a done head (a \"done\" "
+              "heads config: prior.stop_threshold / stop_patience need a done head (a \"done\" "
               "section)");
   CLASP_CHECK(!c.prior_draw.reject_done || c.done.enabled,
-              "aux config: prior.reject_done needs a done head (a \"done\" section)");
+              "heads config: prior.reject_done needs a done head (a \"done\" section)");
 }
 
 }  // namespace

@@ -1,27 +1,12 @@
 #include "models/heads/heads_training.h"
 
-#include <algorithm>
-#include <cmath>
-
-#include <spdlog/spdlog.h>
-
-#include "models/heads/training_support.h"
-#include "models/optim/adamw.h"
-#include "models/policy/noisy_demos.h"
-#include "models/policy/rollout.h"
-#include "models/train/episode_data.h"
-#include "sim/instructions.h"
-#include "sim/split.h"
-#include "sim/state.h"
-
 namespace clasp::heads {
 
-using namespace internal;
 Heads train_heads(const HeadsConfig& config, const models::ClaspModel& model,
                    const std::vector<EncodedEpisode>& episodes,
                    const std::vector<std::vector<int>>& corpus, TrainStats* stats,
                    bool progress) {
-  CLASP_CHECK(!episodes.empty(), "aux training: no episodes");
+  CLASP_CHECK(!episodes.empty(), "heads training: no episodes");
   const auto& t = config.train;
   Heads h = Heads::create(config, model.tokenizer().size(), model.embed_dim());
   const bool sample = model.distributional();

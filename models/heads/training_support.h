@@ -72,9 +72,9 @@ inline void draw_condition(const EncodedEpisode& e, const HeadsTrainConfig& t, b
 }
 
 // Cosine-decayed learning rate with a short warm-up.
-inline double lr_at(const HeadsTrainConfig& t, int step, int total) {
+inline double lr_at(double lr, int step, int total) {
   models::LrSchedule s;
-  s.lr = t.lr;
+  s.lr = lr;
   s.warmup = std::min(50, total / 10);
   s.total = std::max(total, 1);
   s.kind = models::DecayKind::kCosine;

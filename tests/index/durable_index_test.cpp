@@ -17,17 +17,10 @@
 namespace clasp::index {
 namespace {
 
+using testing::expect_item_eq;
 using testing::make_items;
 using testing::TempDir;
 namespace fs = std::filesystem;
-
-void expect_item_eq(const Item& a, const Item& b) {
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.modality, b.modality);
-  EXPECT_EQ(a.mean, b.mean);
-  EXPECT_EQ(a.sigma, b.sigma);
-  EXPECT_EQ(a.meta, b.meta);
-}
 
 // The item as an index of this description stores it (fp16 / int8 rows return decoded values;
 // encoding is deterministic, so a replayed add must give exactly this).

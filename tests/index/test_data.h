@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "common/rng.h"
 #include "index/index.h"
 
@@ -51,6 +53,15 @@ inline std::vector<GaussianView> views(const std::vector<Item>& items) {
   std::vector<GaussianView> v;
   for (const Item& it : items) v.push_back(it.view());
   return v;
+}
+
+/// Every field of two items is equal (a failure names the field).
+inline void expect_item_eq(const Item& a, const Item& b) {
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.modality, b.modality);
+  EXPECT_EQ(a.mean, b.mean);
+  EXPECT_EQ(a.sigma, b.sigma);
+  EXPECT_EQ(a.meta, b.meta);
 }
 
 }  // namespace clasp::index::testing

@@ -13,6 +13,7 @@
 namespace clasp::index {
 namespace {
 
+using testing::expect_item_eq;
 constexpr std::string_view kMagic = "VSTEST01";
 
 Item simple(uint64_t id, std::vector<float> mean, std::vector<float> sigma, std::string label = "") {
@@ -23,14 +24,6 @@ Item simple(uint64_t id, std::vector<float> mean, std::vector<float> sigma, std:
   it.sigma = std::move(sigma);
   it.meta = {label, "text " + std::to_string(id), "train/" + std::to_string(id)};
   return it;
-}
-
-void expect_item_eq(const Item& a, const Item& b) {
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.modality, b.modality);
-  EXPECT_EQ(a.mean, b.mean);
-  EXPECT_EQ(a.sigma, b.sigma);
-  EXPECT_EQ(a.meta, b.meta);
 }
 
 TEST(VectorStore, RowsArePaddedAndConstantsPrecomputed) {

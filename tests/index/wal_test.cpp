@@ -12,17 +12,10 @@
 namespace clasp::index {
 namespace {
 
+using testing::expect_item_eq;
 using testing::make_items;
 using testing::TempDir;
 namespace fs = std::filesystem;
-
-void expect_item_eq(const Item& a, const Item& b) {
-  EXPECT_EQ(a.id, b.id);
-  EXPECT_EQ(a.modality, b.modality);
-  EXPECT_EQ(a.mean, b.mean);
-  EXPECT_EQ(a.sigma, b.sigma);
-  EXPECT_EQ(a.meta, b.meta);
-}
 
 std::vector<char> read_bytes(const std::string& p) {
   std::vector<char> b(fs::file_size(p));

@@ -29,6 +29,6 @@ done < <(ctags --c++-kinds=f --fields=+ne --extras=-q -f - "${sources[@]}" |
 while IFS= read -r hit; do breach "history outside docs/notebook.md: $hit"; done < <(
   git grep -niE "session [0-9]+" -- . ':!docs/notebook.md' ':!tests/layout/check_layout.sh')
 while IFS= read -r hit; do breach "absolute machine path: $hit"; done < <(
-  git grep -nE "(/work/|/home/[a-z]|/root/)" -- . ':!tests/layout/check_layout.sh')
+  git grep -nE "/(work|root|home/[a-z]+)/" -- . ':!tests/layout/check_layout.sh')
 
 exit $failed
