@@ -13,6 +13,11 @@
 
 namespace clasp::json_config {
 
+/// The JSON document in file `path`; `what` names the file kind in errors: kNotFound "cannot open
+/// WHAT 'PATH'" when it cannot be read, kInvalidArgument "WHAT 'PATH' is not valid JSON: ..." when
+/// it does not parse.
+nlohmann::json load_file(const std::string& path, std::string_view what);
+
 /// Throws kInvalidArgument unless `j` is an object whose keys are all in `allowed`;
 /// `what` names the file kind ("config", "aux config", ...), `section` the object checked.
 void only_keys(const nlohmann::json& j, std::string_view what, std::string_view section,

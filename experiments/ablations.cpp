@@ -68,14 +68,7 @@ json generation_json(const GenerationEval& g) { return g.to_json(); }
 
 // A run's CLASP config: its file with the spec's merge patch applied.
 models::ClaspConfig run_config(const TablesSpec& spec, const TablesSpec::Run& run) {
-  std::ifstream in(run.config);
-  CLASP_CHECK_CODE(in.good(), ErrorCode::kNotFound, "cannot open CLASP config ", run.config);
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw Error(ErrorCode::kInvalidArgument, detail::concat(run.config, ": not JSON: ", e.what()));
-  }
+  json j = json_config::load_file(run.config, "CLASP config");
   if (!spec.clasp.is_null()) j.merge_patch(spec.clasp);
   return models::ClaspConfig::from_json(j);
 }
@@ -186,14 +179,7 @@ json stats_of(const std::vector<double>& v) {
 }  // namespace
 
 TablesSpec TablesSpec::load(const std::string& path) {
-  std::ifstream in(path);
-  CLASP_CHECK_CODE(in.good(), ErrorCode::kNotFound, "cannot open tables spec ", path);
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw Error(ErrorCode::kInvalidArgument, detail::concat(path, ": not JSON: ", e.what()));
-  }
+  const json j = json_config::load_file(path, "tables spec");
   only_keys(j, "spec",
             {"comment", "train", "unseen", "seeds", "epochs", "clasp", "aux", "runs", "eval"});
   TablesSpec s;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 
 #include <nlohmann/json.hpp>
 
@@ -43,18 +42,6 @@ std::vector<std::string> models_of(const json& row, const std::string& where, bo
   get(row, "models", models);
   if (required && models.empty()) throw spec_error("'" + where + ".models' must list a model");
   return models;
-}
-
-json parse_spec_file(const std::string& file) {
-  std::ifstream in(file);
-  CLASP_CHECK_CODE(in.good(), ErrorCode::kNotFound, "cannot open results spec ", file);
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw spec_error(file + ": not JSON: " + e.what());
-  }
-  return j;
 }
 
 // "root" (relative to the spec's directory), the page's and the results' paths, the datasets.
@@ -180,7 +167,7 @@ std::string ResultsSpec::path(const std::string& relative) const {
 }
 
 ResultsSpec ResultsSpec::load(const std::string& file) {
-  const json j = parse_spec_file(file);
+  const json j = json_config::load_file(file, "results spec");
   only_keys(j, "spec", {"comment", "root", "doc", "out", "data", "table1", "table2", "table3",
                         "loss_ablations", "sheets", "ablations"});
   ResultsSpec s;

@@ -1,6 +1,5 @@
 #include "models/config.h"
 
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -215,15 +214,7 @@ ClaspConfig ClaspConfig::from_json(const json& j) {
 }
 
 ClaspConfig ClaspConfig::load(const std::string& path) {
-  std::ifstream in(path);
-  CLASP_CHECK_CODE(in.good(), ErrorCode::kNotFound, "config file '", path, "' not found");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    CLASP_CHECK(false, "config file '", path, "': ", e.what());
-  }
-  return from_json(j);
+  return from_json(json_config::load_file(path, "config file"));
 }
 
 json ClaspConfig::to_json() const {

@@ -1,7 +1,6 @@
 #include "server/config.h"
 
 #include <filesystem>
-#include <fstream>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -73,14 +72,7 @@ ServerConfig config_from_json(const json& j, const std::string& base_dir) {
 }
 
 ServerConfig load_config(const std::string& path) {
-  std::ifstream in(path);
-  CLASP_CHECK_CODE(in.good(), ErrorCode::kNotFound, "cannot open config file '", path, "'");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw Error(ErrorCode::kInvalidArgument, "config file '" + path + "' is not valid JSON: " + e.what());
-  }
+  const json j = json_config::load_file(path, "config file");
   try {
     return config_from_json(j, std::filesystem::absolute(path).parent_path().string());
   } catch (const Error& e) {

@@ -1,7 +1,6 @@
 #include "models/heads/heads_config.h"
 
 #include <cmath>
-#include <fstream>
 
 #include "common/json_config.h"
 #include "sim/state.h"
@@ -219,13 +218,7 @@ HeadsConfig HeadsConfig::from_json(const json& j) {
 
 HeadsConfig HeadsConfig::load(const std::string& path) {
   if (path.empty()) return from_json(nullptr);
-  std::ifstream in(path);
-  CLASP_CHECK_CODE(in.good(), ErrorCode::kNotFound, "cannot open heads config ", path);
-  try {
-    return from_json(json::parse(in));
-  } catch (const json::exception& e) {
-    throw Error(ErrorCode::kInvalidArgument, path + ": " + e.what());
-  }
+  return from_json(json_config::load_file(path, "heads config"));
 }
 
 json HeadsConfig::to_json() const {

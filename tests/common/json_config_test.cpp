@@ -2,7 +2,10 @@
 // naming the file kind, the section and the key; absent keys keep their defaults.
 #include "common/json_config.h"
 
+#include <filesystem>
+#include <fstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -68,6 +71,26 @@ TEST(JsonConfig, ReadRefusesAWrongTypeNamingTheKey) {
   std::vector<int> layers{9};
   const auto msg2 = error_of([&] { read(j, "results spec", "layers", layers); });
   EXPECT_NE(msg2.find("results spec: bad value for 'layers'"), std::string::npos) << msg2;
+}
+
+TEST(JsonConfig, LoadFileReadsAFileAndNamesItsKindAndPathOnFailure) {
+  const auto dir = std::filesystem::temp_directory_path() / ("json_config_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string good = (dir / "good.json").string(), bad = (dir / "bad.json").string();
+  std::ofstream(good) << R"({"lr": 0.5})";
+  std::ofstream(bad) << R"({"lr": )";
+  EXPECT_EQ(load_file(good, "config").at("lr").get<double>(), 0.5);
+  try {
+    load_file((dir / "missing.json").string(), "heads config");
+    ADD_FAILURE() << "a missing file loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kNotFound);
+    EXPECT_NE(std::string(e.what()).find("cannot open heads config '" + (dir / "missing.json").string() + "'"),
+              std::string::npos) << e.what();
+  }
+  const std::string msg = error_of([&] { load_file(bad, "tables spec"); });
+  EXPECT_NE(msg.find("tables spec '" + bad + "' is not valid JSON"), std::string::npos) << msg;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
