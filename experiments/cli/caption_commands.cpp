@@ -17,9 +17,9 @@
 #include <memory>
 #include <spdlog/spdlog.h>
 
-#include "experiments/ablations.h"
 #include "experiments/caption_eval.h"
 #include "experiments/cli/commands.h"
+#include "experiments/contact_sheets.h"
 
 namespace clasp::experiments {
 namespace {

@@ -16,9 +16,9 @@
 #include <optional>
 #include <spdlog/spdlog.h>
 
-#include "experiments/ablations.h"
 #include "experiments/caption_eval.h"
 #include "experiments/cli/commands.h"
+#include "experiments/contact_sheets.h"
 #include "experiments/generation_eval.h"
 #include "experiments/imitation_eval.h"
 #include "sim/tasks.h"

@@ -1,7 +1,8 @@
 # Tests for experiments/: Table (A)'s runner and the results page on tiny configurations, and
 # clasp-eval through the executable (a run on the demonstrator; clear errors on a missing model
 # and a missing spec).
-clasp_test(experiments_eval_test LIBS clasp_experiments SOURCES caption_eval_test.cpp generation_eval_test.cpp)
+clasp_test(experiments_eval_test LIBS clasp_experiments SOURCES caption_eval_test.cpp generation_eval_test.cpp
+  contact_sheets_test.cpp)
 set_tests_properties(experiments_eval_test PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
 clasp_test(experiments_ablations_test LIBS clasp_experiments SOURCES ablations_test.cpp LABEL e2e)
 clasp_test(experiments_results_page_test LIBS clasp_experiments SOURCES results_page_test.cpp LABEL e2e)
